@@ -1,0 +1,3 @@
+from herdphys.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,65 @@
+"""The command line: ``python -m herdphys WORLD`` runs a world; subcommands do the rest.
+
+Each subcommand lives in its own module under :mod:`herdphys.commands` with
+``add_arguments(parser)`` and ``main(args) -> int``, imported only when used, so ``check`` does
+not pay for matplotlib. Errors a user can cause print one line on stderr and exit 2; a
+simulation fault exits 1; Ctrl-C exits 130.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from herdphys.errors import HerdphysError, UsageError
+
+COMMANDS: dict[str, tuple[str, str]] = {
+    "run": ("herdphys.commands.run", "run a world file (the default: herdphys WORLD ...)"),
+    "check": ("herdphys.commands.check", "validate world files without running them"),
+    "schema": ("herdphys.commands.schema", "print the world file schema (JSON Schema)"),
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage mistake is one line and exit 2 (no usage dump)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise UsageError(f"{self.prog}: {message} (see --help)")
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="herdphys",
+        description="Robots leading a herd of cows in a 2-D physics engine.",
+        epilog="Run a world: herdphys WORLD.yaml --headless. Commands: "
+        + ", ".join(COMMANDS),
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name, (module, help_text) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        if command is None or command == name:
+            importlib.import_module(module).add_arguments(p)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    if args_list and args_list[0] not in COMMANDS and not args_list[0].startswith("-"):
+        args_list.insert(0, "run")
+    command = args_list[0] if args_list and args_list[0] in COMMANDS else None
+    try:
+        parser = build_parser(command)
+        if not args_list:
+            parser.print_help()
+            return 2
+        args = parser.parse_args(args_list)
+        module = importlib.import_module(COMMANDS[args.command][0])
+        return int(module.main(args))
+    except HerdphysError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130

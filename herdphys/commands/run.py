@@ -1,0 +1,138 @@
+"""``herdphys WORLD [--headless] [--out DIR] ...``: run one world and write its run folder."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from herdphys.commands.common import add_world_arguments, load_from_args, world_warnings
+from herdphys.errors import UsageError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_world_arguments(parser)
+    parser.add_argument("--headless", action="store_true",
+                        help="no window: simulate as fast as possible and write the numbers")
+    parser.add_argument("--out", type=Path, default=None, metavar="DIR",
+                        help="run folder (default runs/<name>-<UTC time>/)")
+    parser.add_argument("--force", action="store_true", help="write into a non-empty --out")
+    parser.add_argument("--quiet", action="store_true",
+                        help="print nothing on success (no summary, no progress bar)")
+
+
+def main(args: argparse.Namespace) -> int:
+    world = load_from_args(args.world, args)
+    if not args.headless and not display_available():
+        raise UsageError("no display found to open a window; add --headless to run without one")
+    for warning in world_warnings(world, args.world):
+        print(f"warning: {warning}", file=sys.stderr)
+    out = args.out if args.out is not None else default_run_folder(world.name)
+
+    from herdphys.run import run_world
+
+    observers: list[Any] = []
+    if not args.headless:
+        from herdphys.render.live import LiveWindow
+
+        observers.append(LiveWindow(world))
+    with progress_bar(world.max_steps, enabled=sys.stdout.isatty() and not args.quiet) as bar:
+        result = run_world(world, args.world, out, force=args.force, observers=observers,
+                           progress=bar)
+    for obs in observers:
+        close = getattr(obs, "close", None)
+        if close is not None:
+            close()
+    if result.error is not None:
+        print(f"error: {result.error} (recorded so far is in {out})", file=sys.stderr)
+    elif result.interrupted:
+        print(f"interrupted: what was recorded is in {out}", file=sys.stderr)
+    if not args.quiet:
+        print(summary_table(result.metrics, out))
+    return result.exit_code
+
+
+def display_available() -> bool:
+    """Whether a window can open: a desktop OS, an X or Wayland display, or SDL told otherwise."""
+    if os.environ.get("SDL_VIDEODRIVER"):
+        return True
+    if sys.platform in ("win32", "darwin"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def default_run_folder(name: str) -> Path:
+    stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
+    base = Path("runs") / f"{name}-{stamp}"
+    candidate, n = base, 1
+    while candidate.exists():
+        n += 1
+        candidate = base.with_name(f"{base.name}-{n}")
+    return candidate
+
+
+class progress_bar:
+    """A tqdm bar over simulation steps when enabled; a no-op callable otherwise."""
+
+    def __init__(self, total: int, enabled: bool) -> None:
+        self.total = total
+        self.enabled = enabled
+        self._bar: Any = None
+        self._done = 0
+
+    def __enter__(self) -> progress_bar:
+        if self.enabled:
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=self.total, unit="step", dynamic_ncols=True, leave=False)
+        return self
+
+    def __call__(self, steps: int) -> None:
+        if self._bar is not None:
+            self._bar.update(steps - self._done)
+            self._done = steps
+
+    def __exit__(self, *exc: object) -> None:
+        if self._bar is not None:
+            self._bar.close()
+
+
+def summary_table(metrics: dict[str, Any], out: Path) -> str:
+    """The run's headline numbers, one per line, for a person reading the terminal."""
+
+    def fmt(value: Any, unit: str = "") -> str:
+        if value is None:
+            return "-"
+        if isinstance(value, bool):
+            return "yes" if value else "no"
+        if isinstance(value, float):
+            return f"{value:.3f}{unit}" if abs(value) < 1000 else f"{value:.0f}{unit}"
+        return f"{value}{unit}"
+
+    rows = [
+        ("world", f"{metrics['world']} ({metrics['method']}, {metrics['mode']} mode, "
+                  f"seed {metrics['seed']})"),
+        ("reached goal", fmt(metrics["reached_goal"])),
+        ("time to goal", fmt(metrics["time_to_goal"], " s")),
+        ("steps / sim time", f"{metrics['steps']} / {fmt(metrics['sim_time'], ' s')}"),
+        ("max path deviation", fmt(metrics["max_path_deviation"], " m")),
+        ("fraction outside bounds", fmt(metrics["fraction_outside_bounds"])),
+        ("mean lead distance", fmt(metrics["mean_lead_distance"], " m")),
+    ]
+    for name, d in metrics["danger"].items():
+        text = f"{d['entries']} entries, {d['cow_seconds']:.0f} cow s"
+        if "touches" in d:
+            text += f", {d['touches']} touches"
+        rows.append((f"danger {name}", text))
+    rows += [
+        ("min cow distance", fmt(metrics["min_cow_distance"], " m")),
+        ("speed", f"{fmt(metrics['steps_per_second'])} steps/s "
+                  f"({fmt(metrics['wall_time_s'], ' s')} wall)"),
+        ("complete", f"{fmt(metrics['complete'])} ({metrics['end_reason']})"),
+        ("run folder", str(out)),
+    ]
+    width = max(len(k) for k, _ in rows)
+    return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)

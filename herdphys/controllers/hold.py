@@ -1,0 +1,31 @@
+"""``hold``: every robot stays where it started (the paper's calibration setup, section V.A)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+
+from herdphys.controllers.base import Controller, register
+from herdphys.world import ControllerSpec
+
+if TYPE_CHECKING:
+    from herdphys.robots import Formation
+    from herdphys.sim import SimState
+
+
+class HoldSpec(ControllerSpec):
+    method: Literal["hold"] = "hold"
+
+
+class Hold(Controller):
+    """Commands zero velocity to every robot, whatever the formation."""
+
+    def leader_velocity(self, state: SimState) -> tuple[float, float]:
+        return 0.0, 0.0
+
+    def command(self, state: SimState, formation: Formation, out: np.ndarray) -> None:
+        out[:] = 0.0
+
+
+register(HoldSpec, Hold)

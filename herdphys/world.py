@@ -1,0 +1,297 @@
+"""The schema of a world file: every section, key, default and allowed range.
+
+A world is immutable once validated (frozen pydantic models). Unknown keys are errors
+(``extra="forbid"``) and numbers are strict (``"1.0"`` in quotes is rejected), so a typo in a
+world file never silently runs the wrong experiment. Loading, ``--set`` overrides and the
+one-line error messages live in :mod:`herdphys.loading`.
+
+Units are SI throughout: metres, seconds, and a unit mass (the herd model's forces are
+accelerations, so mass only matters for collisions).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, ClassVar, Literal
+
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    SerializeAsAny,
+    Strict,
+    model_validator,
+)
+
+
+def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> Any:
+    """A strict float restricted to an interval, with the interval in the error message."""
+    left = "(" if lo_open else "["
+    right = ")" if hi_open else "]"
+    if lo is not None and hi is not None:
+        text = f"must be in {left}{_num(lo)}, {_num(hi)}{right}"
+    elif lo is not None:
+        text = f"must be {'>' if lo_open else '>='} {_num(lo)}"
+    else:
+        assert hi is not None
+        text = f"must be {'<' if hi_open else '<='} {_num(hi)}"
+
+    def check(value: float) -> float:
+        below = lo is not None and (value <= lo if lo_open else value < lo)
+        above = hi is not None and (value >= hi if hi_open else value > hi)
+        if below or above:
+            raise ValueError(text)
+        return value
+
+    return Annotated[float, Strict(), AfterValidator(check)]
+
+
+def _num(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() else str(x)
+
+
+def _int_at_least(lo: int) -> Any:
+    def check(value: int) -> int:
+        if value < lo:
+            raise ValueError(f"must be >= {lo}")
+        return value
+
+    return Annotated[int, Strict(), AfterValidator(check)]
+
+
+Number = Annotated[float, Strict()]
+Positive = _interval(0, None, True, False)
+NonNegative = _interval(0, None, False, False)
+Fraction = _interval(0, 1, False, False)
+Damping = _interval(0, 1, True, False)
+Count = _int_at_least(1)
+CountOrZero = _int_at_least(0)
+Vec2 = tuple[Number, Number]
+Name = Annotated[str, Strict(), Field(min_length=1)]
+
+
+class Section(BaseModel):
+    """Base of every world section: frozen, unknown keys rejected, no NaN or infinity."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+class MapSpec(Section):
+    """The rectangle [0, width] x [0, height] the scenario lives in (drawn, not a wall)."""
+
+    width: Positive = 600.0
+    height: Positive = 400.0
+
+
+class TimeSpec(Section):
+    """Time stepping. ``dt`` is the paper's step (its herd data was logged at 1 s)."""
+
+    dt: Positive = 1.0
+    duration: Positive = 30000.0
+    substeps: Count | Literal["auto"] = "auto"
+    """pymunk steps per ``dt``; ``auto`` is 1 in paper mode (exact) and 8 in contact mode."""
+
+
+class PhysicsSpec(Section):
+    """Paper mode (``collisions: false``) or contact mode, and the contact parameters."""
+
+    collisions: Annotated[bool, Strict()] = True
+    friction: NonNegative = 0.3
+    elasticity: Fraction = 0.0
+    collision_slop: NonNegative = 0.01
+    """Allowed overlap in metres before contacts push back (pymunk's default 0.1 suits pixels)."""
+    iterations: Count = 10
+
+
+class DiscSpec(Section):
+    """A disc to place bodies in."""
+
+    center: Vec2
+    radius: NonNegative
+
+
+class HerdModelSpec(Section):
+    """The Schwager herd model's parameters (section II.A of the paper)."""
+
+    damping: Damping = 0.9294
+    theta1: NonNegative = 0.0225
+    theta2: NonNegative = 0.0732
+    noise_var: NonNegative = 0.0122
+
+
+class HerdSpec(Section):
+    """The cows: how many and where they start, their body size, and their model."""
+
+    count: Count | None = None
+    positions: list[Vec2] | None = None
+    start: DiscSpec | None = None
+    spacing: NonNegative | None = None
+    """Smallest centre distance when placing cows at random; default twice the radius."""
+    radius: Positive = 0.75
+    mass: Positive = 1.0
+    model: HerdModelSpec = HerdModelSpec()
+
+    @model_validator(mode="after")
+    def _placement(self) -> HerdSpec:
+        _check_placement(self.count, self.positions, self.start, minimum=1)
+        return self
+
+    @property
+    def size(self) -> int:
+        return len(self.positions) if self.positions is not None else int(self.count or 0)
+
+
+class DriveSpec(Section):
+    """Limits of a robot's drive in contact mode (paper mode robots are ideal integrators)."""
+
+    max_speed: Positive = 2.0
+    max_accel: Positive = 0.5
+
+
+class RobotsSpec(Section):
+    """The robots: the first is the overall leader, the others follow it in a formation."""
+
+    count: CountOrZero | None = None
+    positions: list[Vec2] | None = None
+    start: DiscSpec | None = None
+    """Leader at the centre, followers evenly on the circle of this radius around it."""
+    radius: Positive = 0.5
+    mass: Positive = 1.0
+    formation: Literal["paper", "rigid"] = "rigid"
+    drive: DriveSpec = DriveSpec()
+
+    @model_validator(mode="after")
+    def _placement(self) -> RobotsSpec:
+        _check_placement(self.count, self.positions, self.start, minimum=0)
+        return self
+
+    @property
+    def size(self) -> int:
+        return len(self.positions) if self.positions is not None else int(self.count or 0)
+
+
+def _check_placement(
+    count: int | None, positions: list[Any] | None, start: DiscSpec | None, minimum: int
+) -> None:
+    if positions is not None:
+        if len(positions) < minimum:
+            raise ValueError(f"positions: needs at least {minimum} entry")
+        if count is not None and count != len(positions):
+            raise ValueError(f"count: is {count} but positions has {len(positions)} entries")
+        return
+    if count is None:
+        raise ValueError("give count (with start) or positions")
+    if start is None and count > 0:
+        raise ValueError("start: required with count (a disc {center, radius})")
+
+
+class PathSpec(Section):
+    """The path the herd should follow and the bound ``d`` either side of it."""
+
+    waypoints: Annotated[list[Vec2], Field(min_length=2)]
+    bound: Positive
+
+    @model_validator(mode="after")
+    def _distinct(self) -> PathSpec:
+        for i in range(1, len(self.waypoints)):
+            if self.waypoints[i] == self.waypoints[i - 1]:
+                raise ValueError(f"waypoints: entries {i - 1} and {i} are the same point")
+        return self
+
+
+class CircleSpec(Section):
+    center: Vec2
+    radius: Positive
+
+
+class DangerSpec(Section):
+    """A region the herd should avoid: a circle or a polygon."""
+
+    name: Name
+    circle: CircleSpec | None = None
+    polygon: Annotated[list[Vec2], Field(min_length=3)] | None = None
+    influence: Positive | None = None
+    """Method 3's influence radius r_i, measured from the region's centre; default its size."""
+    k_obst: Positive | None = None
+    """Method 3's repulsion constant for this region; default the controller's ``k_obst``."""
+
+    @model_validator(mode="after")
+    def _one_shape(self) -> DangerSpec:
+        if (self.circle is None) == (self.polygon is None):
+            raise ValueError("give exactly one of circle or polygon")
+        return self
+
+
+class FenceSpec(Section):
+    """A fence: an open polyline or a closed polygon; solid in contact mode."""
+
+    polyline: Annotated[list[Vec2], Field(min_length=2)] | None = None
+    polygon: Annotated[list[Vec2], Field(min_length=3)] | None = None
+    thickness: Positive = 0.2
+
+    @model_validator(mode="after")
+    def _one_shape(self) -> FenceSpec:
+        if (self.polyline is None) == (self.polygon is None):
+            raise ValueError("give exactly one of polyline or polygon")
+        return self
+
+    @property
+    def points(self) -> list[tuple[float, float]]:
+        """The fence as a polyline (a polygon is closed back to its first point)."""
+        if self.polygon is not None:
+            return [*self.polygon, self.polygon[0]]
+        assert self.polyline is not None
+        return list(self.polyline)
+
+
+class GoalSpec(Section):
+    """Point B: the run ends when the herd centre is inside this circle."""
+
+    center: Vec2
+    radius: Positive
+
+
+class OutputSpec(Section):
+    record_every: Count = 10
+
+
+class ControllerSpec(Section):
+    """Base of every controller's parameters; ``method`` names the controller."""
+
+    method: str
+    needs_path: ClassVar[bool] = False
+    needs_robots: ClassVar[bool] = False
+    needs_goal: ClassVar[bool] = False
+
+
+class World(Section):
+    """A whole world file, validated. Build a simulation from it with ``Simulation(world)``."""
+
+    name: Name
+    seed: CountOrZero = 0
+    map: MapSpec = MapSpec()
+    time: TimeSpec = TimeSpec()
+    physics: PhysicsSpec = PhysicsSpec()
+    herd: HerdSpec
+    robots: RobotsSpec = RobotsSpec(count=0)
+    path: PathSpec | None = None
+    danger: list[DangerSpec] = []
+    fences: list[FenceSpec] = []
+    goal: GoalSpec | None = None
+    controller: SerializeAsAny[ControllerSpec]
+    output: OutputSpec = OutputSpec()
+
+    @property
+    def substeps(self) -> int:
+        """pymunk steps per dt, with ``auto`` resolved for the mode."""
+        if self.time.substeps == "auto":
+            return 8 if self.physics.collisions else 1
+        return int(self.time.substeps)
+
+    @property
+    def mode(self) -> str:
+        return "contact" if self.physics.collisions else "paper"
+
+    @property
+    def max_steps(self) -> int:
+        return max(1, round(self.time.duration / self.time.dt))
