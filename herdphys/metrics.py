@@ -8,6 +8,7 @@ Definitions (all per simulation step, after the bodies moved):
   their nearest point on the path, ``s`` the arc length: how far ahead the leader scouts (m).
 * ``danger.<name>.entries``: how many times a cow's centre went from outside to inside the
   region; ``cow_seconds``: the time cows' centres spent inside, summed over cows (cow s).
+  ``closest_approach``: the smallest distance of the herd centre from the region (0 inside).
   ``touches`` (contact mode only): how many times a cow's body began to overlap the region,
   reported by the region's pymunk sensor.
 * ``min_cow_distance``: the smallest centre distance between two cows seen in the run (m).
@@ -24,7 +25,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from herdphys.geometry import CIRCLE, project, region_contains
+from herdphys.geometry import CIRCLE, project, region_contains, region_distance
 
 OK = 0
 GOAL = 1
@@ -52,8 +53,10 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
     """One step's observation and metric update, in one compiled call.
 
     ``params`` is [bound, goal x, goal y, goal radius] (radius < 0: no goal). ``floats`` and
-    ``ints`` are the accumulators laid out by the slot constants above. Few, packed arguments:
-    passing an array to a compiled function costs about 0.1 us, a lot at 30 cows.
+    ``ints`` are the accumulators laid out by the slot constants above; ``floats`` ends with
+    the telemetry sums and then each region's closest approach of the herd centre. The
+    arguments are few and packed because passing an array to a compiled function costs about
+    0.1 us, a lot at 30 cows.
     Returns OK, GOAL or NOT_FINITE.
     """
     for i in range(positions.shape[0]):
@@ -106,8 +109,12 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
                 inside[i, k] = 1
             else:
                 inside[i, k] = 0
+    closest = TELEMETRY + telemetry.shape[0]
     for k in range(n_regions):
         ints[INSIDE_STEPS, k] += ints[COUNTS, k]
+        gap = region_distance(kinds, circles, verts, offsets, k, cx, cy)
+        if gap < floats[closest + k]:
+            floats[closest + k] = gap
 
     if params[3] >= 0.0:
         dx = cx - params[1]
@@ -136,12 +143,15 @@ class Metrics:
         k = len(danger_names)
         self.inside = np.zeros((cows, k), dtype=np.uint8)
         self.ints = np.zeros((3, k), dtype=np.int64)
-        self.floats = np.zeros(TELEMETRY + len(telemetry_names))
+        t = len(telemetry_names)
+        self.floats = np.zeros(TELEMETRY + t + k)
+        self.floats[TELEMETRY + t:] = np.inf
         self.center = self.floats[CENTER]
         self.counts = self.ints[COUNTS]
         self.entries = self.ints[ENTRIES]
         self.inside_steps = self.ints[INSIDE_STEPS]
-        self.telemetry_sums = self.floats[TELEMETRY:]
+        self.telemetry_sums = self.floats[TELEMETRY:TELEMETRY + t]
+        self.closest_approach = self.floats[TELEMETRY + t:]
         self.touches = np.zeros(k, dtype=np.int64)
         self.min_cow_distance = math.inf
         self.time_to_goal: float | None = None
@@ -157,7 +167,7 @@ class Metrics:
     def clear_counts(self) -> None:
         """Zero what accumulates over steps (the start state is observed, not counted)."""
         self.ints[ENTRIES:] = 0
-        self.floats[MAX_DEVIATION:] = 0.0
+        self.floats[MAX_DEVIATION:TELEMETRY + len(self.telemetry_names)] = 0.0
 
     def summary(self, steps: int, sim_time: float, wall_time: float,
                 complete: bool) -> dict[str, Any]:
@@ -168,6 +178,7 @@ class Metrics:
             danger[name] = {
                 "entries": int(self.entries[k]),
                 "cow_seconds": float(self.inside_steps[k] * self.dt),
+                "closest_approach": float(self.closest_approach[k]),
             }
             if self.contact:
                 danger[name]["touches"] = int(self.touches[k])
