@@ -1,0 +1,1 @@
+"""Experiments built from many runs: parameter sweeps, calibration, the paper's figures."""
