@@ -85,6 +85,8 @@ def parse_world(raw: dict[str, Any], source: str, overrides: Sequence[str] = (),
     raw = _deep_copy(raw)
     set_paths = [apply_override(raw, text) for text in overrides]
     if seed is not None:
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise WorldError("--seed", None, "must be >= 0")
         raw["seed"] = seed
     return validate_world(raw, source, set_paths)
 

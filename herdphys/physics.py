@@ -207,5 +207,13 @@ def _danger_shapes(static: pymunk.Body, circle: object, polygon: list[tuple[floa
     if circle is not None:
         return [pymunk.Circle(static, circle.radius, offset=circle.center)]  # type: ignore[attr-defined]
     assert polygon is not None
-    pieces = pymunk.autogeometry.convex_decomposition([*polygon, polygon[0]], 0.01)
+    points = list(polygon)
+    if _signed_area(points) < 0:           # pymunk wants counter-clockwise winding
+        points.reverse()
+    pieces = pymunk.autogeometry.convex_decomposition([*points, points[0]], 0.01)
     return [pymunk.Poly(static, list(piece)) for piece in pieces]
+
+
+def _signed_area(points: list[tuple[float, float]]) -> float:
+    return 0.5 * sum(x0 * y1 - x1 * y0
+                     for (x0, y0), (x1, y1) in zip(points, [*points[1:], points[0]], strict=True))

@@ -54,10 +54,9 @@ def run_world(
     ``record=False`` skips the trajectory (metrics only, for sweeps). ``progress`` is called
     with the number of steps done, every few hundred steps.
     """
+    sim = Simulation(world, source)      # may still reject the world (say, a crowded start)
     if out is not None:
         prepare_run_folder(out, force)
-    sim = Simulation(world, source)
-    if out is not None:
         atomic_write_text(out / "world.yaml", dump_world(world))
     recorder = Recorder(sim) if (record or observers) else None
     max_steps = world.max_steps

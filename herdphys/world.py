@@ -219,7 +219,30 @@ class DangerSpec(Section):
     def _one_shape(self) -> DangerSpec:
         if (self.circle is None) == (self.polygon is None):
             raise ValueError("give exactly one of circle or polygon")
+        if self.polygon is not None:
+            crossing = _first_crossing(self.polygon)
+            if crossing is not None:
+                raise ValueError(f"polygon: edges {crossing[0]} and {crossing[1]} cross; "
+                                 "a region's outline must not cross itself")
         return self
+
+
+def _first_crossing(points: list[tuple[float, float]]) -> tuple[int, int] | None:
+    """The first pair of non-adjacent edges of a closed polygon that intersect, if any."""
+
+    def orient(a: tuple[float, float], b: tuple[float, float], c: tuple[float, float]) -> float:
+        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+    n = len(points)
+    edges = [(points[i], points[(i + 1) % n]) for i in range(n)]
+    for i in range(n):
+        for j in range(i + 2, n):
+            if i == 0 and j == n - 1:
+                continue                         # the two edges that meet at vertex 0
+            (a, b), (c, d) = edges[i], edges[j]
+            if (orient(a, b, c) * orient(a, b, d) < 0) and (orient(c, d, a) * orient(c, d, b) < 0):
+                return i, j
+    return None
 
 
 class FenceSpec(Section):

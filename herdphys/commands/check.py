@@ -1,4 +1,8 @@
-"""``herdphys check WORLD...``: validate world files without running them."""
+"""``herdphys check WORLD...``: validate world files without running them.
+
+Besides the schema this builds each world's simulation (no step is taken), which catches what
+only placement can tell, such as a start disc too small for the herd.
+"""
 
 from __future__ import annotations
 
@@ -12,8 +16,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
+    from herdphys.sim import Simulation
+
     for path in args.world:
         world = load_from_args(path, args)
+        Simulation(world, path)   # placing the bodies can still reject a world
         for warning in world_warnings(world, path):
             print(f"warning: {warning}")
         print(f"ok: {path} ({describe(world)})")
