@@ -142,6 +142,26 @@ class Bodies:
     shapes: list[pymunk.Shape] = field(default_factory=list)
     danger_of_shape: dict[int, int] = field(default_factory=dict)
     """Region index of each danger sensor shape, keyed by ``id(shape)``."""
+    sensor_body: pymunk.Body | None = None
+    """The static body that carries the danger sensors (fences hang on the space's own)."""
+
+    def contact_count(self) -> int:
+        """How many pairs of shapes touch now: cows, robots and fences, not danger sensors."""
+        fields = (batch.ArbiterFields.BODY_A_ID | batch.ArbiterFields.BODY_B_ID
+                  | batch.ArbiterFields.CONTACT_COUNT)
+        layout = batch.get_arbiter_layout(fields)
+        buf = batch.Buffer()
+        batch.get_space_arbiters(self.space, fields, buf)
+        rows = np.frombuffer(buf.int_buf(), dtype=np.uintp).reshape(-1, layout.int_stride)
+        if rows.size == 0:
+            return 0
+        a = rows[:, layout[batch.ArbiterFields.BODY_A_ID][0]]
+        b = rows[:, layout[batch.ArbiterFields.BODY_B_ID][0]]
+        touching = rows[:, layout[batch.ArbiterFields.CONTACT_COUNT][0]] > 0
+        if self.sensor_body is not None:
+            sensor = self.sensor_body.id
+            touching &= (a != sensor) & (b != sensor)
+        return int(np.count_nonzero(touching))
 
 
 def build_space(world: World, cows: np.ndarray, robots: np.ndarray) -> Bodies:
@@ -183,8 +203,12 @@ def build_space(world: World, cows: np.ndarray, robots: np.ndarray) -> Bodies:
                 seg.collision_type = FENCE
                 space.add(seg)
                 out.shapes.append(seg)
+        if world.danger:
+            out.sensor_body = pymunk.Body(body_type=pymunk.Body.STATIC)
+            space.add(out.sensor_body)
         for k, region in enumerate(world.danger):
-            for shape in _danger_shapes(space.static_body, region.circle, region.polygon):
+            assert out.sensor_body is not None
+            for shape in _danger_shapes(out.sensor_body, region.circle, region.polygon):
                 shape.sensor = True
                 shape.collision_type = DANGER
                 space.add(shape)

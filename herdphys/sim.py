@@ -194,7 +194,7 @@ class Simulation:
         """How many pairs of shapes touch right now (0 in paper mode)."""
         if not self.contact:
             return 0
-        return _count_contacts(self.space)
+        return self.bodies.contact_count()
 
     def _watch_danger_touches(self) -> None:
         """Count each time a cow's body begins to overlap a danger region (pymunk sensor)."""
@@ -219,12 +219,3 @@ class Simulation:
             touching[k] = max(0, touching.get(k, 0) - 1)
 
         self.space.on_collision(COW, DANGER, begin=begin, separate=separate)
-
-
-def _count_contacts(space: pymunk.Space) -> int:
-    import pymunk.batch as batch
-
-    buf = batch.Buffer()
-    batch.get_space_arbiters(space, batch.ArbiterFields.CONTACT_COUNT, buf)
-    counts = np.frombuffer(buf.int_buf(), dtype=np.uintp)
-    return int(np.count_nonzero(counts))
