@@ -19,6 +19,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("herdphys.commands.run", "run a world file (the default: herdphys WORLD ...)"),
     "check": ("herdphys.commands.check", "validate world files without running them"),
     "schema": ("herdphys.commands.schema", "print the world file schema (JSON Schema)"),
+    "sweep": ("herdphys.commands.sweep", "run a grid of world values times seeds, one table"),
 }
 
 

@@ -1,0 +1,292 @@
+"""Where a sweep's runs execute: this process, a local process pool, or a Dask cluster.
+
+Every executor does one thing, :meth:`Executor.map_unordered`: call a function on each task and
+yield ``(task, value, error)`` as runs finish, in any order (the sweep sorts its rows). Only a
+bounded number of tasks is in flight at a time, so a sweep of 100 000 runs does not queue
+100 000 worlds, and Ctrl-C stops it quickly.
+
+* ``serial``: in this process, one run after another (what ``--workers 1`` gives).
+* ``processes``: a pool of ``--workers`` processes started with ``spawn`` on every platform
+  (forking a process that holds threads, such as tqdm's or Dask's, can hang). A worker ignores
+  Ctrl-C; the sweep stops the pool.
+* ``dask://HOST:PORT``: an existing Dask scheduler (``tcp://HOST:PORT``); ``dask-local`` starts a
+  ``LocalCluster`` of ``--workers`` single-threaded worker processes. Dask is imported only
+  here, and only when asked for.
+
+A run is a pure function of its world and seed, so which executor ran it, and where, does not
+change its numbers.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing
+import os
+import signal
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any, Protocol, TypeVar
+
+from herdphys import __version__
+from herdphys.errors import HerdphysError, UsageError
+
+T = TypeVar("T")
+Finished = tuple[Any, Any, BaseException | None]
+"""(task, value, error): error is None when the call returned ``value``."""
+
+INSTALL_HINT = "pip install 'herdphys[cluster]'"
+
+
+class WorkersLost(HerdphysError):
+    """The executor lost its workers; the runs finished so far are kept."""
+
+    exit_code = 1
+
+
+class Executor(Protocol):
+    """Runs tasks somewhere and yields them back as they finish."""
+
+    description: str
+    slots: int
+    """How many runs can go at once (for the number of tasks kept in flight)."""
+
+    def map_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]
+                      ) -> Iterator[Finished]: ...
+
+    def close(self, abort: bool = False) -> None: ...
+
+
+def available_cores() -> int:
+    """Cores this process may use (its affinity mask where the platform has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - macOS, Windows
+        return os.cpu_count() or 1
+
+
+class SerialExecutor:
+    """Runs in this process, in order: no start-up cost, and the easiest to debug."""
+
+    description = "this process"
+    slots = 1
+
+    def map_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]
+                      ) -> Iterator[Finished]:
+        for task in tasks:
+            try:
+                value = fn(task)
+            except Exception as exc:
+                yield task, None, exc
+            else:
+                yield task, value, None
+
+    def close(self, abort: bool = False) -> None:
+        pass
+
+
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class ProcessExecutor:
+    """A pool of ``workers`` processes on this machine."""
+
+    def __init__(self, workers: int | None = None) -> None:
+        self.workers = workers or available_cores()
+        if self.workers < 1:
+            raise UsageError(f"--workers {self.workers}: must be >= 1")
+        self.description = f"{self.workers} process{'es' if self.workers > 1 else ''}"
+        self.slots = self.workers
+        self._pool: cf.ProcessPoolExecutor | None = None
+
+    def _get_pool(self) -> cf.ProcessPoolExecutor:
+        if self._pool is None:
+            self._pool = cf.ProcessPoolExecutor(
+                self.workers, mp_context=multiprocessing.get_context("spawn"),
+                initializer=_ignore_sigint)
+        return self._pool
+
+    def map_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]
+                      ) -> Iterator[Finished]:
+        pool = self._get_pool()
+        todo = iter(tasks)
+        pending: dict[cf.Future[Any], Any] = {}
+        window = 2 * self.workers
+
+        def fill() -> None:
+            for task in todo:
+                pending[pool.submit(fn, task)] = task
+                if len(pending) >= window:
+                    return
+
+        try:
+            fill()
+            while pending:
+                done, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+                for future in done:
+                    task = pending.pop(future)
+                    try:
+                        value = future.result()
+                    except cf.process.BrokenProcessPool as exc:
+                        raise WorkersLost(
+                            f"a worker process died ({exc}); the finished runs are kept, run "
+                            "the same command again to go on") from None
+                    except Exception as exc:
+                        yield task, None, exc
+                    else:
+                        yield task, value, None
+                fill()
+        finally:
+            for future in pending:
+                future.cancel()
+
+    def close(self, abort: bool = False) -> None:
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        if abort:
+            terminate = getattr(pool, "terminate_workers", None)   # Python 3.14+
+            if terminate is not None:
+                terminate()
+            else:
+                for process in list(getattr(pool, "_processes", {}).values()):
+                    process.terminate()
+            pool.shutdown(wait=False, cancel_futures=True)
+        else:
+            pool.shutdown(wait=True)
+
+
+def _herdphys_version() -> str:
+    """Run on each Dask worker: which herdphys it imports."""
+    import herdphys
+
+    return herdphys.__version__
+
+
+class DaskExecutor:
+    """Runs on a Dask distributed cluster: an existing scheduler, or a LocalCluster."""
+
+    def __init__(self, address: str | None = None, workers: int | None = None,
+                 processes: bool = True, client: Any = None) -> None:
+        distributed = import_distributed("dask-local" if address is None else address)
+        self._cluster: Any = None
+        self._owns_client = client is None
+        if client is not None:
+            self.client = client
+            self.description = f"Dask cluster {client.scheduler.address}"
+        elif address is None:
+            import logging
+
+            n = workers or available_cores()
+            self._cluster = distributed.LocalCluster(
+                n_workers=n, threads_per_worker=1, processes=processes,
+                dashboard_address=None, silence_logs=logging.ERROR)
+            self.client = distributed.Client(self._cluster)
+            kind = "processes" if processes else "threads"
+            self.description = f"Dask LocalCluster ({n} worker {kind})"
+        else:
+            try:
+                self.client = distributed.Client(address, timeout="10s")
+            except (OSError, TimeoutError) as exc:
+                raise UsageError(f"--executor {address}: cannot reach the Dask scheduler "
+                                 f"({_one_line(exc)})") from None
+            self.description = f"Dask scheduler {address}"
+        self._distributed = distributed
+        self._check_workers()
+
+    @property
+    def slots(self) -> int:
+        return max(1, sum(self.client.nthreads().values()))
+
+    def _check_workers(self) -> None:
+        """Every worker must import the same herdphys as this process."""
+        try:
+            versions = self.client.run(_herdphys_version)
+        except Exception as exc:
+            self.close()
+            raise UsageError(f"a Dask worker cannot run herdphys ({_one_line(exc)}); install "
+                             "herdphys on every worker machine") from None
+        wrong = {addr: v for addr, v in versions.items() if v != __version__}
+        if wrong:
+            self.close()
+            listed = ", ".join(f"{addr} has {v}" for addr, v in sorted(wrong.items()))
+            raise UsageError(f"Dask workers run another herdphys than this {__version__}: "
+                             f"{listed}")
+
+    def map_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]
+                      ) -> Iterator[Finished]:
+        distributed = self._distributed
+        todo = iter(tasks)
+        pending: dict[Any, Any] = {}
+        done_queue = distributed.as_completed()
+
+        def fill() -> None:
+            window = max(64, 4 * self.slots)
+            for task in todo:
+                future = self.client.submit(fn, task, pure=False)
+                pending[future] = task
+                done_queue.add(future)
+                if len(pending) >= window:
+                    return
+
+        try:
+            fill()
+            for future in done_queue:
+                task = pending.pop(future)
+                if future.status == "cancelled":
+                    raise WorkersLost("the Dask scheduler cancelled the runs; the finished "
+                                      "runs are kept, run the same command again to go on")
+                try:
+                    value = future.result()
+                except Exception as exc:   # KilledWorker: the run took its workers down
+                    yield task, None, exc
+                else:
+                    yield task, value, None
+                fill()
+        finally:
+            if pending:
+                self.client.cancel(list(pending))
+
+    def close(self, abort: bool = False) -> None:
+        if self._owns_client:
+            self.client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+            self._cluster = None
+
+
+def import_distributed(what: str) -> Any:
+    """``dask.distributed``, or a one-line error saying how to install it."""
+    try:
+        import distributed
+    except ImportError:
+        raise UsageError(f"--executor {what} needs Dask: {INSTALL_HINT}") from None
+    return distributed
+
+
+def make_executor(spec: str | Executor | None = None, workers: int | None = None) -> Executor:
+    """An executor from ``--executor`` text: ``processes`` (default), ``serial``,
+    ``dask-local`` or ``dask://HOST:PORT``. ``processes`` with one worker runs serially."""
+    if spec is not None and not isinstance(spec, str):
+        return spec
+    spec = spec or "processes"
+    if spec == "serial":
+        return SerialExecutor()
+    if spec == "processes":
+        if workers == 1:
+            return SerialExecutor()
+        return ProcessExecutor(workers)
+    if spec == "dask-local":
+        return DaskExecutor(None, workers)
+    if spec.startswith("dask://"):
+        rest = spec.removeprefix("dask://")
+        if not rest:
+            raise UsageError("--executor dask://HOST:PORT: give the scheduler's address")
+        address = rest if "://" in rest else f"tcp://{rest}"
+        return DaskExecutor(address)
+    raise UsageError(f"--executor {spec}: expected processes, serial, dask-local or "
+                     "dask://HOST:PORT")
+
+
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__

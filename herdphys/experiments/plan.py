@@ -1,0 +1,271 @@
+"""What a sweep will run: the grid, the seeds, and one validated world per combination.
+
+A grid is an ordered list of axes, each a world key and its values as YAML text, exactly as
+``--set KEY=VALUE`` reads them. The combinations are the axes' product, the first axis
+varying slowest. Every combination is loaded and validated (and its bodies placed once) before
+any run starts, so a bad key or value stops the sweep at once with one line naming it.
+
+Seeds. Run ``k`` of every combination uses the seed
+
+    SeedSequence(base, spawn_key=(k,)).generate_state(1, dtype=uint64)[0] >> 1
+
+(the ``k``-th child of ``SeedSequence(base).spawn(...)``, cut to 63 bits so that every CSV
+reader keeps it as an integer), ``base`` being ``--seed`` or the world's own seed. The seed does
+not depend on the combination, so the combinations are compared on the same seeds (paired
+runs), and it does not depend on how many seeds there are, so a sweep can be given more seeds
+later. Any run can be repeated alone with
+``python -m herdphys WORLD --set KEY=VALUE ... --seed SEED``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from herdphys.errors import UsageError, WorldError
+from herdphys.loading import SET_SOURCE, parse_world, read_world_file
+from herdphys.world import World
+
+GRID_SOURCE = "--grid"
+
+GridInput = Mapping[str, Sequence[Any]] | Sequence[tuple[str, Sequence[Any]]]
+"""A grid from code: ``{"controller.k_L": [1, 2, 3]}``; a str value is YAML text, as on the
+command line, any other value is written as YAML (``True`` -> ``true``)."""
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One grid key and its values (YAML text, in the order given)."""
+
+    key: str
+    values: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Combo:
+    """One combination of grid values; ``index`` is its place in the product."""
+
+    index: int
+    values: tuple[str, ...]
+    assignments: tuple[str, ...]
+    world: World = field(repr=False)
+
+    @property
+    def label(self) -> str:
+        """``c007``: the combination's name in run folder names."""
+        return f"c{self.index:03d}"
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run: a combination and a seed. Picklable, so it can travel to another process."""
+
+    combo: int
+    values: tuple[str, ...]
+    seed_index: int
+    seed: int
+    world: World = field(repr=False)
+    source: str = "<world>"
+    out: Path | None = None
+    """Run folder to write (``--keep-runs``), or None for metrics only."""
+
+    @property
+    def key(self) -> tuple[tuple[str, ...], int]:
+        return self.values, self.seed_index
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    """Everything a sweep runs, in the canonical order (combination, then seed index)."""
+
+    world_path: str
+    world_sha256: str
+    overrides: tuple[str, ...]
+    axes: tuple[Axis, ...]
+    base_seed: int
+    seeds: tuple[int, ...]
+    combos: tuple[Combo, ...]
+    metric_columns: tuple[str, ...] = ()
+    """The metric columns the runs will fill, in the order the runs report them."""
+
+    @property
+    def keys(self) -> tuple[str, ...]:
+        return tuple(axis.key for axis in self.axes)
+
+    @property
+    def size(self) -> int:
+        return len(self.combos) * len(self.seeds)
+
+    def runs(self, runs_dir: Path | None = None) -> list[RunSpec]:
+        """Every run; with ``runs_dir`` each writes its folder ``<combo>-seed<k>`` there."""
+        out: list[RunSpec] = []
+        for combo in self.combos:
+            for k, seed in enumerate(self.seeds):
+                folder = runs_dir / f"{combo.label}-seed{k}" if runs_dir is not None else None
+                out.append(RunSpec(combo.index, combo.values, k, seed,
+                                   combo.world.model_copy(update={"seed": seed}),
+                                   self.world_path, folder))
+        return out
+
+    def command(self, run: RunSpec) -> str:
+        """The command line that repeats one run on its own."""
+        sets = [*self.overrides, *self.combos[run.combo].assignments]
+        parts = ["python -m herdphys", self.world_path, *(f"--set {s}" for s in sets),
+                 f"--seed {run.seed}", "--headless"]
+        return " ".join(parts)
+
+
+def derive_seed(base: int, index: int) -> int:
+    """The seed of run ``index`` (documented in the module docstring)."""
+    state = np.random.SeedSequence(base, spawn_key=(index,)).generate_state(1, dtype=np.uint64)
+    return int(state[0]) >> 1
+
+
+def parse_grid_option(text: str) -> Axis:
+    """``KEY=V1,V2,...`` from the command line; commas inside [] {} or quotes do not split."""
+    key, sep, values = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise UsageError(f"--grid {text}: expected KEY=VALUE1,VALUE2,...")
+    return make_axis(key, split_values(values, key))
+
+
+def split_values(text: str, key: str) -> list[str]:
+    items: list[str] = []
+    depth = 0
+    quote = ""
+    current = ""
+    for ch in text:
+        if quote:
+            quote = "" if ch == quote else quote
+        elif ch in "'\"":
+            quote = ch
+        elif ch in "[{":
+            depth += 1
+        elif ch in "]}":
+            depth -= 1
+        elif ch == "," and depth == 0:
+            items.append(current)
+            current = ""
+            continue
+        current += ch
+    items.append(current)
+    return items
+
+
+def make_axis(key: str, values: Iterable[Any]) -> Axis:
+    texts = [_as_yaml_text(v) for v in values]
+    if not texts:
+        raise UsageError(f"--grid {key}: needs at least one value")
+    for text in texts:
+        if not text:
+            raise UsageError(f"--grid {key}: empty value (values are separated by commas)")
+    seen: set[str] = set()
+    for text in texts:
+        if text in seen:
+            raise UsageError(f"--grid {key}: value {text} is given twice")
+        seen.add(text)
+    return Axis(key, tuple(texts))
+
+
+def normalize_grid(grid: GridInput | Sequence[Axis]) -> tuple[Axis, ...]:
+    """Axes from a mapping, a list of (key, values) pairs, or Axis objects; keys checked."""
+    items: Iterable[Any] = grid.items() if isinstance(grid, Mapping) else grid
+    axes = tuple(item if isinstance(item, Axis) else make_axis(item[0], item[1])
+                 for item in items)
+    seen: set[str] = set()
+    for axis in axes:
+        if axis.key in seen:
+            raise UsageError(f"--grid {axis.key}: key is given twice")
+        if axis.key == "seed":
+            raise UsageError("--grid seed: seeds come from --seeds (how many) and --seed (base)")
+        seen.add(axis.key)
+    return axes
+
+
+def plan_sweep(world_path: str | Path, grid: GridInput | Sequence[Axis] = (), seeds: int = 1,
+               overrides: Sequence[str] = (), base_seed: int | None = None) -> SweepPlan:
+    """Expand and validate a sweep: raises WorldError or UsageError before anything runs."""
+    axes = normalize_grid(grid)
+    if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
+        raise UsageError(f"--seeds {seeds}: must be a whole number >= 1")
+    if base_seed is not None and base_seed < 0:
+        raise UsageError(f"--seed {base_seed}: must be >= 0")
+    set_keys = {text.partition("=")[0].strip() for text in overrides}
+    for axis in axes:
+        if axis.key in set_keys:
+            raise UsageError(f"--grid {axis.key}: the key is also given with --set")
+    source = str(world_path)
+    raw = read_world_file(world_path)
+    digest = hashlib.sha256(Path(world_path).read_bytes()).hexdigest()
+    base = parse_world(raw, source, overrides)
+    base_seed = base.seed if base_seed is None else base_seed
+    seed_list = tuple(derive_seed(base_seed, k) for k in range(seeds))
+    combos: list[Combo] = []
+    columns: list[str] = []
+    for index, values in enumerate(itertools.product(*(axis.values for axis in axes))):
+        assignments = tuple(f"{axis.key}={value}" for axis, value in zip(axes, values,
+                                                                          strict=True))
+        try:
+            world = parse_world(raw, source, [*overrides, *assignments], seed_list[0])
+            _merge_in_order(columns, _probe(world, source))
+        except WorldError as exc:
+            raise _grid_error(exc, axes, values) from None
+        combos.append(Combo(index, tuple(values), assignments, world))
+    return SweepPlan(source, digest, tuple(overrides), axes, base_seed, seed_list,
+                     tuple(combos), tuple(columns))
+
+
+def _merge_in_order(merged: list[str], names: Sequence[str]) -> None:
+    """Add the names ``merged`` lacks, each right after the name it follows in ``names``
+    (contact mode's ``danger.D1.touches`` goes next to ``danger.D1.closest_approach``)."""
+    at = 0
+    for name in names:
+        if name in merged:
+            at = merged.index(name) + 1
+        else:
+            merged.insert(at, name)
+            at += 1
+
+
+def _probe(world: World, source: str) -> list[str]:
+    """Run one step: placing the herd can still reject a world (a crowded start), and the
+    metrics a run reports (hence the columns of ``results.csv``) depend only on the world."""
+    from herdphys.errors import SimulationError
+    from herdphys.experiments.results import metric_columns
+    from herdphys.run import run_world
+
+    one_step = world.model_copy(update={
+        "time": world.time.model_copy(update={"duration": world.time.dt})})
+    try:
+        return metric_columns(run_world(one_step, source, record=False).metrics)
+    except SimulationError:
+        return []   # a fault is the run's outcome, recorded as a failed row, not bad input
+
+
+def _grid_error(exc: WorldError, axes: Sequence[Axis], values: Sequence[str]) -> WorldError:
+    """Say which grid key and value a problem comes from, in one line."""
+    if not axes:
+        return exc
+    key = exc.key or ""
+    for axis, value in zip(axes, values, strict=True):
+        related = (key == axis.key or key.startswith((axis.key + ".", axis.key + "["))
+                   or axis.key.startswith((key + ".", key + "[")))
+        if exc.source == SET_SOURCE and related:
+            return WorldError(GRID_SOURCE, key, f"{exc.message} (value {value})")
+    combination = ", ".join(f"{a.key}={v}" for a, v in zip(axes, values, strict=True))
+    return WorldError(exc.source, exc.key, f"{exc.message} (with --grid {combination})")
+
+
+def _as_yaml_text(value: Any) -> str:
+    if isinstance(value, str):
+        return value.strip()
+    text = yaml.safe_dump(value, default_flow_style=True, width=10_000).strip()
+    return text.removesuffix("...").strip()
