@@ -24,8 +24,9 @@ from pydantic import (
 )
 
 
-def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> Any:
-    """A strict float restricted to an interval, with the interval in the error message."""
+def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
+              ) -> AfterValidator:
+    """A check that a number lies in an interval, with the interval in the error message."""
     left = "(" if lo_open else "["
     right = ")" if hi_open else "]"
     if lo is not None and hi is not None:
@@ -43,29 +44,20 @@ def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) 
             raise ValueError(text)
         return value
 
-    return Annotated[float, Strict(), AfterValidator(check)]
+    return AfterValidator(check)
 
 
 def _num(x: float) -> str:
     return str(int(x)) if float(x).is_integer() else str(x)
 
 
-def _int_at_least(lo: int) -> Any:
-    def check(value: int) -> int:
-        if value < lo:
-            raise ValueError(f"must be >= {lo}")
-        return value
-
-    return Annotated[int, Strict(), AfterValidator(check)]
-
-
 Number = Annotated[float, Strict()]
-Positive = _interval(0, None, True, False)
-NonNegative = _interval(0, None, False, False)
-Fraction = _interval(0, 1, False, False)
-Damping = _interval(0, 1, True, False)
-Count = _int_at_least(1)
-CountOrZero = _int_at_least(0)
+Positive = Annotated[float, Strict(), _interval(0, None, True, False)]
+NonNegative = Annotated[float, Strict(), _interval(0, None, False, False)]
+Fraction = Annotated[float, Strict(), _interval(0, 1, False, False)]
+Damping = Annotated[float, Strict(), _interval(0, 1, True, False)]
+Count = Annotated[int, Strict(), _interval(1, None, False, False)]
+CountOrZero = Annotated[int, Strict(), _interval(0, None, False, False)]
 Vec2 = tuple[Number, Number]
 Name = Annotated[str, Strict(), Field(min_length=1)]
 

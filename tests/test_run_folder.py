@@ -114,3 +114,32 @@ def test_metrics_do_not_depend_on_how_often_the_trajectory_is_recorded(record_ev
     for key in ("max_path_deviation", "fraction_outside_bounds", "mean_lead_distance",
                 "danger", "min_cow_distance", "mean_gain"):
         assert a[key] == b[key]
+
+
+def test_ctrl_c_ends_a_cli_run_with_exit_130_and_an_incomplete_folder(tmp_path):
+    """A real SIGINT, sent while the run is under way."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "run"
+    env = {**os.environ}
+    env.pop("DISPLAY", None)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "herdphys", str(PAPER_WORLD), "--headless", "--out", str(out),
+         "--set", "goal=null", "--set", "time.duration=100000000"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.monotonic() + 60
+    while not (out / "world.yaml").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert "Traceback" not in stderr and "interrupted" in stderr
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["complete"] is False and metrics["end_reason"] == "interrupted"
+    assert metrics["steps"] > 0
+    assert len(np.load(out / "trajectory.npz")["t"]) > 1
