@@ -1,0 +1,270 @@
+"""Method 3's potential field (section VI of the paper): danger regions repel, the goal attracts.
+
+The field acts on the herd centre ``p``. Each danger region ``i`` (centre ``c_i``, influence
+radius ``r_i``, constant ``k_i``) repels with the paper's
+
+    U_rep,i(p) = 1/2 k_i (1/d_i - 1/r_i)^2              d_i = |p - c_i|
+    F_rep,i(p) = -grad U_rep,i = k_i (1/d_i - 1/r_i) (p - c_i) / d_i^3
+
+and the goal ``g`` attracts. Two places where the paper is loose are explicit options:
+
+* ``attraction``: the paper calls the goal field conical and writes ``U_att = k_goal |p - g|``,
+  but then gives ``F_att = -k_goal (p - g)``, the gradient of the quadratic bowl
+  ``1/2 k_goal |p - g|^2``. ``conical`` (the default, the potential as named and written) pulls
+  with the constant magnitude ``k_goal``, so the balance between attraction and repulsion is the
+  same everywhere on the map; ``quadratic`` uses the written force, whose pull grows with the
+  distance to the goal (far from the goal the regions then deflect the herd less).
+* ``repulsion``: ``(1/d - 1/r)`` changes sign at ``d = r``, so as written a region *attracts*
+  everything beyond its influence radius (weakly, tending to 0 far away). ``cutoff`` (the
+  default, the usual rule) sets ``U_rep = F_rep = 0`` for ``d >= r``; both are continuous there.
+  ``as_written`` applies the formula everywhere.
+
+``d_i`` is measured from the region's centre, as in the paper (for a polygon, its vertex
+centroid), so the influence radius ``r_i`` (``danger[].influence`` in a world file) must exceed
+the region's own size for the herd to be repelled before it reaches the region.
+
+Only the direction of the total force steers the herd (the controller normalises it), so for
+the conical goal field only the ratios ``k_i / k_goal`` matter.
+
+Use::
+
+    from herdphys.fields import Field, grid
+    field = Field.from_world(world)            # parameters from a potential_field controller
+    field.force([[100.0, 80.0]])               # (1, 2) total force at one point
+    g = grid(field, (0, 600, 0, 400), nx=121, ny=81)   # g.potential (81, 121), g.force (81, 121, 2)
+
+The potential is ``+inf`` at a region's centre and the force there (and at the goal, for the
+conical field) is taken as zero: both are singular points.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+from numba import njit
+
+if TYPE_CHECKING:
+    from herdphys.world import World
+
+Attraction = Literal["conical", "quadratic"]
+Repulsion = Literal["cutoff", "as_written"]
+
+K_GOAL = 1.0
+"""Default goal constant (the unit: only ratios to it matter for the conical field)."""
+K_OBST = 2.0e5
+"""Default repulsion constant (m^3 per unit of k_goal): at 15 m outside a 30 m region with a
+70 m influence radius it balances the conical goal pull of 1 (see docs/methods.md)."""
+ATTRACTION: Attraction = "conical"
+REPULSION: Repulsion = "cutoff"
+
+
+@njit(cache=True)
+def _at(x: float, y: float, gx: float, gy: float, k_goal: float, conical: bool,
+        centers: np.ndarray, influence: np.ndarray, k_obst: np.ndarray,
+        cutoff: bool) -> tuple[float, float, float]:
+    """(U, Fx, Fy) of the total field at (x, y)."""
+    dx = x - gx
+    dy = y - gy
+    dist = math.sqrt(dx * dx + dy * dy)
+    if conical:
+        u = k_goal * dist
+        if dist > 0.0:
+            fx = -k_goal * dx / dist
+            fy = -k_goal * dy / dist
+        else:
+            fx = 0.0
+            fy = 0.0
+    else:
+        u = 0.5 * k_goal * dist * dist
+        fx = -k_goal * dx
+        fy = -k_goal * dy
+    for i in range(centers.shape[0]):
+        ox = x - centers[i, 0]
+        oy = y - centers[i, 1]
+        d = math.sqrt(ox * ox + oy * oy)
+        r = influence[i]
+        if cutoff and d >= r:
+            continue
+        if d == 0.0:
+            u = math.inf
+            continue
+        gap = 1.0 / d - 1.0 / r
+        u += 0.5 * k_obst[i] * gap * gap
+        scale = k_obst[i] * gap / (d * d * d)
+        fx += scale * ox
+        fy += scale * oy
+    return u, fx, fy
+
+
+@njit(cache=True)
+def _evaluate(xy: np.ndarray, gx: float, gy: float, k_goal: float, conical: bool,
+              centers: np.ndarray, influence: np.ndarray, k_obst: np.ndarray, cutoff: bool,
+              u_out: np.ndarray, f_out: np.ndarray) -> None:
+    for j in range(xy.shape[0]):
+        u, fx, fy = _at(xy[j, 0], xy[j, 1], gx, gy, k_goal, conical, centers, influence,
+                        k_obst, cutoff)
+        u_out[j] = u
+        f_out[j, 0] = fx
+        f_out[j, 1] = fy
+
+
+@dataclass(frozen=True)
+class Field:
+    """The parameters of one total field: the goal and one repelling circle per danger region."""
+
+    goal: tuple[float, float]
+    centers: np.ndarray
+    """(k, 2) region centres."""
+    influence: np.ndarray
+    """(k,) influence radii r_i (m), measured from the centres."""
+    k_obst: np.ndarray
+    """(k,) repulsion constants k_obst,i."""
+    names: tuple[str, ...] = ()
+    k_goal: float = K_GOAL
+    attraction: Attraction = ATTRACTION
+    repulsion: Repulsion = REPULSION
+
+    def __post_init__(self) -> None:
+        if self.attraction not in ("conical", "quadratic"):
+            raise ValueError(f"attraction must be conical or quadratic, not {self.attraction!r}")
+        if self.repulsion not in ("cutoff", "as_written"):
+            raise ValueError(f"repulsion must be cutoff or as_written, not {self.repulsion!r}")
+        k = len(self.influence)
+        centers = np.ascontiguousarray(self.centers, dtype=np.float64).reshape(k, 2)
+        object.__setattr__(self, "centers", centers)
+        object.__setattr__(self, "influence",
+                           np.ascontiguousarray(self.influence, dtype=np.float64))
+        object.__setattr__(self, "k_obst", np.ascontiguousarray(self.k_obst, dtype=np.float64))
+        if len(self.k_obst) != k:
+            raise ValueError("centers, influence and k_obst need one entry per region")
+        if not self.names:
+            object.__setattr__(self, "names", tuple(f"region {i}" for i in range(k)))
+
+    @classmethod
+    def from_world(cls, world: World) -> Field:
+        """The field of a world: its goal and danger regions.
+
+        The constants and options come from the world's controller when it is
+        ``potential_field``, else the defaults of this module. A region's ``influence`` and
+        ``k_obst`` default to its size and the controller's ``k_obst``.
+        """
+        from herdphys.geometry import Regions
+
+        if world.goal is None:
+            raise ValueError(f"world {world.name!r} has no goal, so it has no potential field")
+        spec = world.controller
+        own = spec.method == "potential_field"
+        k_goal = float(getattr(spec, "k_goal", K_GOAL)) if own else K_GOAL
+        k_default = float(getattr(spec, "k_obst", K_OBST)) if own else K_OBST
+        attraction = getattr(spec, "attraction", ATTRACTION) if own else ATTRACTION
+        repulsion = getattr(spec, "repulsion", REPULSION) if own else REPULSION
+        regions = Regions.build([
+            (d.name, (*d.circle.center, d.circle.radius) if d.circle else None, d.polygon)
+            for d in world.danger
+        ])
+        influence = [d.influence if d.influence is not None else float(regions.circles[i, 2])
+                     for i, d in enumerate(world.danger)]
+        k_obst = [d.k_obst if d.k_obst is not None else k_default for d in world.danger]
+        return cls(
+            goal=(float(world.goal.center[0]), float(world.goal.center[1])),
+            centers=regions.centers.copy(),
+            influence=np.array(influence, dtype=float),
+            k_obst=np.array(k_obst, dtype=float),
+            names=regions.names,
+            k_goal=k_goal,
+            attraction=attraction,
+            repulsion=repulsion,
+        )
+
+    def _args(self) -> tuple[float, float, float, bool, np.ndarray, np.ndarray, np.ndarray,
+                             bool]:
+        return (self.goal[0], self.goal[1], self.k_goal, self.attraction == "conical",
+                self.centers, self.influence, self.k_obst, self.repulsion == "cutoff")
+
+    def evaluate(self, xy: np.ndarray | Sequence[Sequence[float]]
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """(potential (...), force (..., 2)) at points ``xy`` of shape (..., 2)."""
+        pts = np.asarray(xy, dtype=np.float64)
+        if pts.shape[-1:] != (2,):
+            raise ValueError(f"points must have shape (..., 2), got {pts.shape}")
+        flat = np.ascontiguousarray(pts.reshape(-1, 2))
+        u = np.empty(len(flat))
+        f = np.empty((len(flat), 2))
+        _evaluate(flat, *self._args(), u, f)
+        return u.reshape(pts.shape[:-1]), f.reshape(pts.shape)
+
+    def potential(self, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
+        """U_tot at points of shape (..., 2): shape (...)."""
+        return self.evaluate(xy)[0]
+
+    def force(self, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
+        """F_tot = -grad U_tot at points of shape (..., 2): shape (..., 2)."""
+        return self.evaluate(xy)[1]
+
+    def direction(self, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
+        """The unit direction of F_tot (the controller's ``n``); zero where the force is zero."""
+        f = self.force(xy)
+        norm = np.linalg.norm(f, axis=-1, keepdims=True)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(norm > 0.0, f / norm, 0.0)
+
+    def force_at(self, x: float, y: float) -> tuple[float, float]:
+        """F_tot at one point, without array overhead (the controller calls this every step)."""
+        _, fx, fy = _at(float(x), float(y), *self._args())
+        return fx, fy
+
+
+@dataclass(frozen=True)
+class FieldGrid:
+    """The field sampled on a regular grid, ready for ``contourf`` / ``quiver`` / ``streamplot``."""
+
+    x: np.ndarray
+    """(nx,) x coordinates."""
+    y: np.ndarray
+    """(ny,) y coordinates."""
+    potential: np.ndarray
+    """(ny, nx) U_tot; +inf at region centres that fall on the grid."""
+    force: np.ndarray
+    """(ny, nx, 2) F_tot."""
+
+    @property
+    def direction(self) -> np.ndarray:
+        """(ny, nx, 2) unit direction of F_tot (zero where it vanishes)."""
+        norm = np.linalg.norm(self.force, axis=-1, keepdims=True)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(norm > 0.0, self.force / norm, 0.0)
+
+
+def potential(field: Field, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
+    """U_tot at points of shape (..., 2)."""
+    return field.potential(xy)
+
+
+def force(field: Field, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
+    """F_tot at points of shape (..., 2)."""
+    return field.force(xy)
+
+
+def direction(field: Field, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
+    """Unit direction of F_tot at points of shape (..., 2)."""
+    return field.direction(xy)
+
+
+def grid(field: Field, extent: tuple[float, float, float, float], nx: int = 121,
+         ny: int = 81) -> FieldGrid:
+    """Sample the field on ``nx`` x ``ny`` points covering ``extent = (x0, x1, y0, y1)``.
+
+    Rows are y (matplotlib's ``imshow(origin="lower")`` / ``contourf(x, y, U)`` layout).
+    """
+    if nx < 2 or ny < 2:
+        raise ValueError("a grid needs nx >= 2 and ny >= 2")
+    x0, x1, y0, y1 = extent
+    x = np.linspace(x0, x1, nx)
+    y = np.linspace(y0, y1, ny)
+    xx, yy = np.meshgrid(x, y)
+    u, f = field.evaluate(np.stack([xx, yy], axis=-1))
+    return FieldGrid(x, y, u, f)
