@@ -55,9 +55,10 @@ Repulsion = Literal["cutoff", "as_written"]
 
 K_GOAL = 1.0
 """Default goal constant (the unit: only ratios to it matter for the conical field)."""
-K_OBST = 2.0e5
-"""Default repulsion constant (m^3 per unit of k_goal): at 15 m outside a 30 m region with a
-70 m influence radius it balances the conical goal pull of 1 (see docs/methods.md)."""
+K_OBST = 3.0e6
+"""Default repulsion constant (m^3 per unit of k_goal). For a 30 m region with a 90 m influence
+radius it balances the conical goal pull of 1 about 76.5 m from the centre, 47 m outside the edge:
+a herd centre kept that far off keeps its stragglers (up to ~30 m out) out of the region."""
 ATTRACTION: Attraction = "conical"
 REPULSION: Repulsion = "cutoff"
 

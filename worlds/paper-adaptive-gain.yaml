@@ -1,3 +1,18 @@
+# The paper's scenario (section III, Fig. 2) led by Method 2, the adaptive-gain controller
+# (section V): the leader's gain is alpha * s_min / d, s_min the margin between the herd's
+# predicted trajectory and the bounds, so it scouts far ahead on the straights and slows at the
+# turns until the herd has come round (the paper's Fig. 10).
+#
+#   python -m herdphys worlds/paper-adaptive-gain.yaml --headless
+#   python -m herdphys worlds/paper-adaptive-gain.yaml --headless --set physics.collisions=true
+#   python -m herdphys worlds/paper-adaptive-gain.yaml --headless \
+#       --set controller.prediction=runs/calibration/calibration.json   # a recalibrated v_n
+#
+# The map is worlds/paper-fixed-gain.yaml's, coordinate for coordinate (see its comments for the
+# layout), so the two methods compare on the same ground: compare this world with
+# paper-fixed-gain.yaml at --set controller.k_L=10, which lets the herd out at the turns.
+# alpha = 10 is that gain; `horizon: auto` follows the predicted herd for d / v_n seconds
+# (966 s here), and `prediction` is the paper's fit v_n = 0.0102 n - 0.0013 (n = 5 robots).
 name: paper-adaptive-gain
 seed: 0
 map: {width: 600, height: 400}
