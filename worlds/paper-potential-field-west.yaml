@@ -2,13 +2,14 @@
 # edge at A' = (50, 280), in the map's upper left, instead of A = (50, 50).
 #
 #   python -m herdphys worlds/paper-potential-field-west.yaml --headless
-#   python -m herdphys worlds/paper-potential-field-west.yaml --headless --set physics.collisions=true
+#   python -m herdphys worlds/paper-potential-field-west.yaml --headless \
+#       --set physics.collisions=true
 #
 # Why here: the straight line from A' to B = (550, 340) passes 8.5 m south of D3's centre,
-# through the region, so the field must turn the herd away from it. A start farther north would put the
-# line north of D3's centre and the field would push the herd round D3's north side, off the top
-# of the map; a start closer to y = 300 puts the line nearly through D3's centre, where the
-# field's push is almost straight back (a near-balance the noise has to break).
+# through the region, so the field must turn the herd away from it. From a start farther north
+# the line passes north of D3's centre and the field pushes the herd round D3's north side, off
+# the top of the map; from y = 300 the line passes almost through D3's centre, where the push is
+# nearly straight back (a near-balance that only the noise breaks).
 # Everything else is worlds/paper-potential-field.yaml's (same map, regions, field and gain). A
 # path is not needed by Method 3 and none would run near this start, so there is none: the path
 # metrics of this world are empty.
