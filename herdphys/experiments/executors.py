@@ -20,6 +20,7 @@ change its numbers.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import multiprocessing
 import os
 import signal
@@ -155,6 +156,20 @@ class ProcessExecutor:
             pool.shutdown(wait=True)
 
 
+@contextlib.contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """Ignore Ctrl-C while starting worker processes (only the main thread may do this)."""
+    try:
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:   # not the main thread: leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _herdphys_version() -> str:
     """Run on each Dask worker: which herdphys it imports."""
     import herdphys
@@ -177,9 +192,10 @@ class DaskExecutor:
             import logging
 
             n = workers or available_cores()
-            self._cluster = distributed.LocalCluster(
-                n_workers=n, threads_per_worker=1, processes=processes,
-                dashboard_address=None, silence_logs=logging.ERROR)
+            with _sigint_ignored():   # inherited by the worker processes: Ctrl-C is ours
+                self._cluster = distributed.LocalCluster(
+                    n_workers=n, threads_per_worker=1, processes=processes,
+                    dashboard_address=None, silence_logs=logging.ERROR)
             self.client = distributed.Client(self._cluster)
             kind = "processes" if processes else "threads"
             self.description = f"Dask LocalCluster ({n} worker {kind})"
