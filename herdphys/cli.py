@@ -20,6 +20,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "check": ("herdphys.commands.check", "validate world files without running them"),
     "schema": ("herdphys.commands.schema", "print the world file schema (JSON Schema)"),
     "sweep": ("herdphys.commands.sweep", "run a grid of world values times seeds, one table"),
+    "calibrate": ("herdphys.commands.calibrate", "refit the herd prediction model v_n (paper V.A)"),
 }
 
 
