@@ -56,6 +56,29 @@ class PotentialFieldSpec(ControllerSpec):
     needs_goal: ClassVar[bool] = True
     needs_robots: ClassVar[bool] = True
 
+    def world_warnings(self, world: World) -> list[str]:
+        """Regions whose influence radius does not reach beyond their own edge."""
+        out = []
+        field = Field.from_world(world)
+        for i, region in enumerate(world.danger):
+            size = _size(region.circle.radius if region.circle else None, region.polygon)
+            if field.influence[i] <= size:
+                out.append(
+                    f"danger[{i}] ({region.name}): influence {field.influence[i]:g} m does not "
+                    f"exceed the region's size {size:g} m, so Method 3 repels the herd only once "
+                    f"it is inside; set danger[{i}].influence (e.g. {size + 60:g})")
+        return out
+
+
+def _size(radius: float | None, polygon: list[tuple[float, float]] | None) -> float:
+    """A circle's radius, or a polygon's largest centroid-to-vertex distance."""
+    if radius is not None:
+        return float(radius)
+    assert polygon is not None
+    cx = sum(p[0] for p in polygon) / len(polygon)
+    cy = sum(p[1] for p in polygon) / len(polygon)
+    return max(math.hypot(p[0] - cx, p[1] - cy) for p in polygon)
+
 
 class PotentialField(Controller):
     """Keeps the leader ahead of the herd centre along the field's unit direction."""
