@@ -135,7 +135,7 @@ def test_each_row_is_a_run_that_can_be_repeated_alone(tmp_path):
     row = result.text_rows[3]
     assert (row["controller.k_L"], row["seed_index"], row["status"]) == ("5", "1", "ok")
     run = result.plan.runs()[3]
-    command = shlex.split(result.plan.command(run))[3:] + ["--quiet", "--out", tmp_path / "one"]
+    command = [*shlex.split(result.plan.command(run))[3:], "--quiet", "--out", tmp_path / "one"]
     assert run_cli(*command).returncode == 0
     alone = json.loads((tmp_path / "one" / "metrics.json").read_text())
     assert alone["seed"] == int(row["seed"])
@@ -247,7 +247,7 @@ def test_a_sweep_folder_takes_more_seeds_but_refuses_other_arguments(tmp_path):
 
 def test_a_folder_that_is_not_a_sweep_is_left_alone(tmp_path):
     (tmp_path / "notes.txt").write_text("mine")
-    with pytest.raises(UsageError, match="holds no sweep.json"):
+    with pytest.raises(UsageError, match=r"holds no sweep\.json"):
         run_sweep(PAPER_WORLD, seeds=1, overrides=SHORT, out=tmp_path)
 
 

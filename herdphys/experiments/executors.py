@@ -111,7 +111,7 @@ class ProcessExecutor:
         pool = self._get_pool()
         todo = iter(tasks)
         pending: dict[cf.Future[Any], Any] = {}
-        window = 2 * self.workers
+        window = 4 * self.workers
 
         def fill() -> None:
             for task in todo:
@@ -195,7 +195,7 @@ class DaskExecutor:
             with _sigint_ignored():   # inherited by the worker processes: Ctrl-C is ours
                 self._cluster = distributed.LocalCluster(
                     n_workers=n, threads_per_worker=1, processes=processes,
-                    dashboard_address=None, silence_logs=logging.ERROR)
+                    dashboard_address=None, silence_logs=logging.CRITICAL)
             self.client = distributed.Client(self._cluster)
             kind = "processes" if processes else "threads"
             self.description = f"Dask LocalCluster ({n} worker {kind})"
@@ -235,8 +235,9 @@ class DaskExecutor:
         pending: dict[Any, Any] = {}
         done_queue = distributed.as_completed()
 
+        window = max(64, 4 * self.slots)   # asks the scheduler: once, not per run
+
         def fill() -> None:
-            window = max(64, 4 * self.slots)
             for task in todo:
                 future = self.client.submit(fn, task, pure=False)
                 pending[future] = task

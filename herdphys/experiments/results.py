@@ -23,6 +23,7 @@ import csv
 import io
 import os
 import re
+import time
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -39,6 +40,8 @@ OWN_METRICS = {"seed": None, "error": None, "wall_time_s": TIMING[0],
                "steps_per_second": TIMING[1]}
 """Metrics a run reports that the row has elsewhere: dropped, or renamed to a timing column."""
 TEXT_COLUMNS = {"status", "error", "world", "method", "mode", "end_reason", "herdphys_version"}
+SYNC_EVERY_S = 1.0
+"""Rows are flushed at once and synced to disk at most this often (a sync costs ~1 ms)."""
 STATS = ("n", "mean", "std", "ci95_low", "ci95_high")
 
 Row = dict[str, str]
@@ -124,6 +127,7 @@ class ResultsFile:
         self._index = {(combo.values, k): (combo.index, k, seed)
                        for combo in plan.combos for k, seed in enumerate(plan.seeds)}
         self._handle: io.TextIOWrapper | None = None
+        self._synced = 0.0
         if path is not None and path.exists():
             self._load(path, retry_failed)
 
@@ -194,8 +198,11 @@ class ResultsFile:
             return
         if self._handle is not None:
             self._handle.write(_csv_line([row.get(name, "") for name in self.header]))
-            self._handle.flush()
-            os.fsync(self._handle.fileno())
+            self._handle.flush()   # a crash of this process loses nothing written
+            now = time.monotonic()
+            if now - self._synced > SYNC_EVERY_S:   # and a crash of the machine, little
+                os.fsync(self._handle.fileno())
+                self._synced = now
 
     def close(self) -> None:
         """Rewrite the file sorted by (combination, seed index)."""

@@ -1,0 +1,108 @@
+"""Throughput of a sweep on each executor: this process, 1 and 2 pool workers, Dask LocalCluster.
+
+    python tools/bench_sweep.py [--world worlds/paper-fixed-gain.yaml] [--runs 40]
+                                [--workers 2] [--set KEY=VALUE ...] [--short-runs 200]
+
+Every executor runs the same sweep (one combination, ``--runs`` seeds) in this process, one
+after the other, so the numbers compare. ``wall`` is the whole ``run_sweep`` call: starting the
+pool or cluster, the runs, writing results.csv, stopping the workers. ``startup`` is what the
+executor costs before its first run (a pool spawning its processes, a LocalCluster starting
+scheduler and workers), measured on its own with a run that takes no time. ``runs/s`` is
+runs / (wall - startup), the steady rate. The second table does the same with very short
+runs (``time.duration=20``) to show each executor's cost per run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from herdphys.experiments.executors import DaskExecutor, ProcessExecutor, SerialExecutor
+from herdphys.experiments.plan import RunSpec, SweepPlan, plan_sweep
+from herdphys.experiments.sweep import RunOutcome, run_sweep
+
+ROOT = Path(__file__).resolve().parent.parent
+EXECUTORS = ("serial", "processes-1", "processes-2", "dask-local-2")
+
+
+def nothing(run: RunSpec) -> RunOutcome:
+    """A run that takes no time: what is left is the executor's own cost."""
+    return RunOutcome({"seed": run.seed}, None)
+
+
+def make(name: str, workers: int) -> SerialExecutor | ProcessExecutor | DaskExecutor:
+    if name == "serial":
+        return SerialExecutor()
+    kind, n = name.rsplit("-", 1)
+    n_workers = workers if n == "2" else int(n)
+    return ProcessExecutor(n_workers) if kind == "processes" else DaskExecutor(None, n_workers)
+
+
+def startup_seconds(name: str, workers: int) -> float:
+    """Start the executor, run one empty task per worker, stop it."""
+    start = time.perf_counter()
+    ex = make(name, workers)
+    try:
+        plan = plan_sweep(ROOT / "worlds" / "paper-fixed-gain.yaml", seeds=max(1, workers),
+                          overrides=["time.duration=1"])
+        for _ in ex.map_unordered(nothing, plan.runs()):
+            pass
+    finally:
+        ex.close()
+    return time.perf_counter() - start
+
+
+def timed_sweep(plan: SweepPlan, name: str, workers: int) -> float:
+    with tempfile.TemporaryDirectory() as tmp:
+        ex = None
+        start = time.perf_counter()
+        try:
+            ex = make(name, workers)
+            run_sweep(plan.world_path, plan=plan, out=Path(tmp) / "sweep", executor=ex)
+        finally:
+            if ex is not None:
+                ex.close()
+        return time.perf_counter() - start
+
+
+def table(plan: SweepPlan, workers: int, names: Sequence[str], title: str) -> None:
+    print(f"\n{title}: {plan.size} runs")
+    print(f"{'executor':<16}{'wall s':>9}{'startup s':>11}{'runs/s':>9}{'vs 1 worker':>13}")
+    base: float | None = None
+    for name in names:
+        startup = startup_seconds(name, workers)
+        wall = timed_sweep(plan, name, workers)
+        rate = plan.size / max(wall - startup, 1e-9)
+        if name == "processes-1":
+            base = rate
+        ratio = f"{rate / base:.2f}x" if base else "-"
+        label = name.replace("-2", f"-{workers}")
+        print(f"{label:<16}{wall:>9.2f}{startup:>11.2f}{rate:>9.2f}{ratio:>13}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--world", type=Path, default=ROOT / "worlds" / "paper-fixed-gain.yaml")
+    parser.add_argument("--runs", type=int, default=40, help="0: skip the whole runs")
+    parser.add_argument("--short-runs", type=int, default=200, help="0: skip the short runs")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--set", action="append", default=[], dest="overrides")
+    parser.add_argument("--executors", nargs="+", default=list(EXECUTORS), choices=EXECUTORS)
+    args = parser.parse_args()
+    world = plan_sweep(args.world, seeds=1, overrides=args.overrides).combos[0].world
+    print(f"world {args.world.name}: {world.mode} mode, {world.herd.size} cows, "
+          f"up to {world.max_steps} steps a run")
+    if args.runs:
+        full = plan_sweep(args.world, seeds=args.runs, overrides=args.overrides)
+        table(full, args.workers, args.executors, "whole runs")
+    if args.short_runs:
+        short = plan_sweep(args.world, seeds=args.short_runs,
+                           overrides=[*args.overrides, "time.duration=20"])
+        table(short, args.workers, args.executors, "20-step runs (executor cost per run)")
+
+
+if __name__ == "__main__":
+    main()
