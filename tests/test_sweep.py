@@ -115,11 +115,12 @@ def test_grid_values_are_yaml_split_at_commas_outside_brackets():
     ("controller.k_L=1,1", "--grid controller.k_L: value 1 is given twice"),
     ("seed=1,2", "--grid seed: seeds come from --seeds"),
     ("herd.start.radius=25,2", "herd.start.radius: cannot place 30 cows"),
+    ("controller.k_L=1 --executor dask:/host", "--executor dask:/host: expected processes"),
 ], ids=["unknown key", "bad value", "bad bool", "no values", "empty value", "twice", "seed",
-        "crowded start"])
-def test_bad_grid_input_stops_the_sweep_before_any_run(tmp_path, capsys, grid, message):
+        "crowded start", "bad executor"])
+def test_bad_input_stops_the_sweep_before_any_run(tmp_path, capsys, grid, message):
     out = tmp_path / "sweep"
-    code = cli_main(["sweep", str(PAPER_WORLD), "--grid", grid, "--seeds", "2",
+    code = cli_main(["sweep", str(PAPER_WORLD), "--grid", *grid.split(" "), "--seeds", "2",
                      "--set", "time.duration=200", "--out", str(out)])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2

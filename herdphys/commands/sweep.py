@@ -47,9 +47,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     from herdphys.commands.common import world_warnings
+    from herdphys.experiments.executors import check_executor_spec
     from herdphys.experiments.plan import parse_grid_option, plan_sweep
     from herdphys.experiments.sweep import SweepInterrupted, run_sweep
 
+    check_executor_spec(args.executor)
     axes = [parse_grid_option(text) for text in args.grid]
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers {args.workers}: must be >= 1")

@@ -181,8 +181,9 @@ class DaskExecutor:
     """Runs on a Dask distributed cluster: an existing scheduler, or a LocalCluster."""
 
     def __init__(self, address: str | None = None, workers: int | None = None,
-                 processes: bool = True, client: Any = None) -> None:
-        distributed = import_distributed("dask-local" if address is None else address)
+                 processes: bool = True, client: Any = None, label: str | None = None) -> None:
+        label = label or ("dask-local" if address is None else address)
+        distributed = import_distributed(label)
         self._cluster: Any = None
         self._owns_client = client is None
         if client is not None:
@@ -203,7 +204,7 @@ class DaskExecutor:
             try:
                 self.client = distributed.Client(address, timeout="10s")
             except (OSError, TimeoutError) as exc:
-                raise UsageError(f"--executor {address}: cannot reach the Dask scheduler "
+                raise UsageError(f"--executor {label}: cannot reach the Dask scheduler "
                                  f"({_one_line(exc)})") from None
             self.description = f"Dask scheduler {address}"
         self._distributed = distributed
@@ -280,12 +281,24 @@ def import_distributed(what: str) -> Any:
     return distributed
 
 
+def check_executor_spec(spec: str | None) -> None:
+    """Refuse ``--executor`` text that names no executor (before anything starts)."""
+    spec = spec or "processes"
+    if spec in ("serial", "processes", "dask-local"):
+        return
+    if spec.startswith("dask://") and spec.removeprefix("dask://"):
+        return
+    raise UsageError(f"--executor {spec}: expected processes, serial, dask-local or "
+                     "dask://HOST:PORT")
+
+
 def make_executor(spec: str | Executor | None = None, workers: int | None = None) -> Executor:
     """An executor from ``--executor`` text: ``processes`` (default), ``serial``,
     ``dask-local`` or ``dask://HOST:PORT``. ``processes`` with one worker runs serially."""
     if spec is not None and not isinstance(spec, str):
         return spec
     spec = spec or "processes"
+    check_executor_spec(spec)
     if spec == "serial":
         return SerialExecutor()
     if spec == "processes":
@@ -294,14 +307,8 @@ def make_executor(spec: str | Executor | None = None, workers: int | None = None
         return ProcessExecutor(workers)
     if spec == "dask-local":
         return DaskExecutor(None, workers)
-    if spec.startswith("dask://"):
-        rest = spec.removeprefix("dask://")
-        if not rest:
-            raise UsageError("--executor dask://HOST:PORT: give the scheduler's address")
-        address = rest if "://" in rest else f"tcp://{rest}"
-        return DaskExecutor(address)
-    raise UsageError(f"--executor {spec}: expected processes, serial, dask-local or "
-                     "dask://HOST:PORT")
+    rest = spec.removeprefix("dask://")
+    return DaskExecutor(rest if "://" in rest else f"tcp://{rest}", label=spec)
 
 
 def _one_line(exc: BaseException) -> str:

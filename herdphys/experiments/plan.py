@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import hashlib
 import itertools
+import shlex
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -117,9 +118,10 @@ class SweepPlan:
     def command(self, run: RunSpec) -> str:
         """The command line that repeats one run on its own."""
         sets = [*self.overrides, *self.combos[run.combo].assignments]
-        parts = ["python -m herdphys", self.world_path, *(f"--set {s}" for s in sets),
-                 f"--seed {run.seed}", "--headless"]
-        return " ".join(parts)
+        parts = ["python", "-m", "herdphys", self.world_path,
+                 *(part for s in sets for part in ("--set", s)),
+                 "--seed", str(run.seed), "--headless"]
+        return shlex.join(parts)
 
 
 def derive_seed(base: int, index: int) -> int:

@@ -112,11 +112,12 @@ def make_row(run: RunSpec, keys: Sequence[str], metrics: Mapping[str, Any] | Non
 class ResultsFile:
     """The rows of a sweep, kept in memory and mirrored to ``results.csv`` (if a path is given).
 
-    Opening an existing file keeps the rows of this plan's runs and drops the rest (a line cut
-    short by a crash, a row of a run this plan does not have), and says so in ``warnings``.
+    :meth:`load` takes the rows of this plan's runs from an existing file and drops the rest (a
+    line cut short by a crash, a row of a run this plan does not have), saying so in
+    ``warnings``.
     """
 
-    def __init__(self, path: Path | None, plan: SweepPlan, retry_failed: bool = False) -> None:
+    def __init__(self, path: Path | None, plan: SweepPlan) -> None:
         self.path = path
         self.plan = plan
         self.keys = plan.keys
@@ -128,11 +129,12 @@ class ResultsFile:
                        for combo in plan.combos for k, seed in enumerate(plan.seeds)}
         self._handle: io.TextIOWrapper | None = None
         self._synced = 0.0
-        if path is not None and path.exists():
-            self._load(path, retry_failed)
 
-    def _load(self, path: Path, retry_failed: bool) -> None:
-        text = path.read_text(encoding="utf-8")
+    def load(self, retry_failed: bool = False) -> None:
+        """Take the rows of an existing file (``retry_failed``: all but the failed ones)."""
+        if self.path is None or not self.path.exists():
+            return
+        text = self.path.read_text(encoding="utf-8")
         lines = text.splitlines(keepends=True)
         if lines and not lines[-1].endswith("\n"):
             lines.pop()

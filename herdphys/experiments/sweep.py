@@ -31,7 +31,7 @@ from typing import Any
 
 from herdphys import __version__
 from herdphys.errors import UsageError
-from herdphys.experiments.executors import Executor, make_executor
+from herdphys.experiments.executors import Executor, check_executor_spec, make_executor
 from herdphys.experiments.plan import Axis, GridInput, RunSpec, SweepPlan, plan_sweep
 from herdphys.experiments.results import (
     TEXT_COLUMNS,
@@ -148,20 +148,27 @@ def run_sweep(
     folder = Path(out) if out is not None else None
     if keep_runs and folder is None:
         raise UsageError("--keep-runs needs an --out folder to keep the runs in")
+    if isinstance(executor, str) or executor is None:
+        check_executor_spec(executor)
     if folder is not None:
-        prepare_sweep_folder(folder, plan, force)
-    results = ResultsFile(folder / RESULTS_FILE if folder else None, plan, retry_failed)
+        check_sweep_folder(folder, plan, force)
+    results = ResultsFile(folder / RESULTS_FILE if folder else None, plan)
+    if folder is not None and not force:
+        results.load(retry_failed)
     for warning in results.warnings:
         if log is not None:
             log(f"{folder}: {warning}")
     runs_dir = (folder / RUNS_DIR).resolve() if keep_runs and folder else None
     todo = [r for r in plan.runs(runs_dir) if r.key not in results]
     owned = executor is None or isinstance(executor, str)
+    # Start the workers before the folder changes: a cluster out of reach changes nothing.
     ex = make_executor(executor, workers) if todo else None
     description = ex.description if ex is not None else "-"
-    if todo and folder is not None:
-        (folder / SUMMARY_FILE).unlink(missing_ok=True)
-        if runs_dir is not None:
+    if folder is not None:
+        write_sweep_folder(folder, plan, force)
+        if todo:
+            (folder / SUMMARY_FILE).unlink(missing_ok=True)
+        if todo and runs_dir is not None:
             runs_dir.mkdir(parents=True, exist_ok=True)
     results.open()
     ran = 0
@@ -265,18 +272,15 @@ def sweep_arguments(plan: SweepPlan) -> dict[str, Any]:
 IDENTITY = ("world_sha256", "set", "grid", "seed")
 
 
-def prepare_sweep_folder(folder: Path, plan: SweepPlan, force: bool) -> None:
-    """Create the folder or check it holds this sweep; ``force`` discards what it holds."""
+def check_sweep_folder(folder: Path, plan: SweepPlan, force: bool) -> None:
+    """Refuse a folder that holds another sweep (or is not a sweep folder) unless ``force``."""
     if folder.exists() and not folder.is_dir():
         raise UsageError(f"--out {folder}: exists and is not a folder")
+    if force:
+        return
     meta = folder / SWEEP_FILE
     args = sweep_arguments(plan)
-    if force:
-        for name in (RESULTS_FILE, SUMMARY_FILE, SWEEP_FILE):
-            (folder / name).unlink(missing_ok=True)
-        if (folder / RUNS_DIR).is_dir():
-            shutil.rmtree(folder / RUNS_DIR)
-    elif meta.exists():
+    if meta.exists():
         try:
             old = json.loads(meta.read_text(encoding="utf-8"))
         except (OSError, ValueError) as exc:
@@ -297,11 +301,20 @@ def prepare_sweep_folder(folder: Path, plan: SweepPlan, force: bool) -> None:
     elif folder.is_dir() and any(folder.iterdir()):
         raise UsageError(f"--out {folder}: folder is not empty and holds no {SWEEP_FILE} "
                          "(use --force to write into it)")
+
+
+def write_sweep_folder(folder: Path, plan: SweepPlan, force: bool) -> None:
+    """Create the folder and write ``sweep.json``; ``force`` first discards the old sweep."""
+    if force:
+        for name in (RESULTS_FILE, SUMMARY_FILE, SWEEP_FILE):
+            (folder / name).unlink(missing_ok=True)
+        if (folder / RUNS_DIR).is_dir():
+            shutil.rmtree(folder / RUNS_DIR)
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise UsageError(f"--out {folder}: cannot create folder: {exc.strerror}") from None
-    write_json(meta, args)
+    write_json(folder / SWEEP_FILE, sweep_arguments(plan))
 
 
 def load_results(folder: str | Path) -> list[dict[str, str]]:
