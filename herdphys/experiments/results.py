@@ -129,6 +129,7 @@ class ResultsFile:
                        for combo in plan.combos for k, seed in enumerate(plan.seeds)}
         self._handle: io.TextIOWrapper | None = None
         self._synced = 0.0
+        self._opened = False
 
     def load(self, retry_failed: bool = False) -> None:
         """Take the rows of an existing file (``retry_failed``: all but the failed ones)."""
@@ -185,6 +186,7 @@ class ResultsFile:
 
     def open(self) -> None:
         """Write the kept rows in canonical order and get ready to append."""
+        self._opened = True
         self._write_all()
         if self.path is not None:
             self._handle = open(self.path, "a", encoding="utf-8", newline="")  # noqa: SIM115
@@ -207,7 +209,9 @@ class ResultsFile:
                 self._synced = now
 
     def close(self) -> None:
-        """Rewrite the file sorted by (combination, seed index)."""
+        """Rewrite the file sorted by (combination, seed index) (if it was opened)."""
+        if not self._opened:
+            return
         if self._handle is not None:
             self._handle.close()
             self._handle = None

@@ -161,25 +161,28 @@ def run_sweep(
     runs_dir = (folder / RUNS_DIR).resolve() if keep_runs and folder else None
     todo = [r for r in plan.runs(runs_dir) if r.key not in results]
     owned = executor is None or isinstance(executor, str)
+    start = time.perf_counter()   # runs/s counts the workers' start-up too
     # Start the workers before the folder changes: a cluster out of reach changes nothing.
     ex = make_executor(executor, workers) if todo else None
     description = ex.description if ex is not None else "-"
-    if folder is not None:
-        write_sweep_folder(folder, plan, force)
-        if todo:
-            (folder / SUMMARY_FILE).unlink(missing_ok=True)
-        if todo and runs_dir is not None:
-            runs_dir.mkdir(parents=True, exist_ok=True)
-    results.open()
+    bar = None
     ran = 0
-    bar = _RunBar(plan.size, plan.size - len(todo), results.failed) if progress else None
-    start = time.perf_counter()
     try:
+        if folder is not None:
+            write_sweep_folder(folder, plan, force)
+            if todo:
+                (folder / SUMMARY_FILE).unlink(missing_ok=True)
+            if todo and runs_dir is not None:
+                runs_dir.mkdir(parents=True, exist_ok=True)
+        results.open()
+        bar = _RunBar(plan.size, plan.size - len(todo), results.failed) if progress else None
         if ex is not None:
             for task, value, error in ex.map_unordered(run, todo):
                 if error is not None:
                     value = RunOutcome(None, error_text(error))
-                assert isinstance(value, RunOutcome)
+                if not isinstance(value, RunOutcome):
+                    raise TypeError(f"the run function returned {type(value).__name__}, "
+                                    "not a RunOutcome")
                 row = make_row(task, plan.keys, value.metrics, value.error)
                 results.add(row)
                 ran += 1
