@@ -240,7 +240,6 @@ def _merge_in_order(merged: list[str], names: Sequence[str]) -> None:
 def _probe(world: World, source: str) -> list[str]:
     """Run one step: placing the herd can still reject a world (a crowded start), and the
     metrics a run reports (hence the columns of ``results.csv``) depend only on the world."""
-    from herdphys.errors import SimulationError
     from herdphys.experiments.results import metric_columns
     from herdphys.run import run_world
 
@@ -248,8 +247,10 @@ def _probe(world: World, source: str) -> list[str]:
         "time": world.time.model_copy(update={"duration": world.time.dt})})
     try:
         return metric_columns(run_world(one_step, source, record=False).metrics)
-    except SimulationError:
-        return []   # a fault is the run's outcome, recorded as a failed row, not bad input
+    except WorldError:
+        raise
+    except Exception:
+        return []   # a fault is the runs' outcome, recorded as failed rows, not bad input
 
 
 def _grid_error(exc: WorldError, axes: Sequence[Axis], values: Sequence[str]) -> WorldError:
