@@ -1,0 +1,116 @@
+"""The herd-prediction calibration (section V.A): approach speed against number of leaders."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from herdphys.cli import main as cli
+from herdphys.experiments.calibration import calibrate, fit_line, fit_speed
+from herdphys.loading import load_world
+from herdphys.prediction import PAPER_SLOPE
+from tests.conftest import WORLDS
+
+CALIBRATION = WORLDS / "calibration.yaml"
+
+
+def worlds(leaders, mode="paper"):
+    collisions = "true" if mode == "contact" else "false"
+    return {n: load_world(CALIBRATION, [f"robots.count={n}", f"physics.collisions={collisions}"])
+            for n in leaders}
+
+
+def test_in_paper_mode_the_fit_lands_within_ten_percent_of_the_papers_slope():
+    """The command's own protocol (n = 1..8, 5 seeds each): cheap enough to run in full."""
+    result = calibrate(worlds(range(1, 9)), runs=5, workers=2)
+    slope, intercept, r2 = result.fit()
+    assert slope == pytest.approx(PAPER_SLOPE, rel=0.10)
+    assert r2 > 0.98
+    assert abs(intercept) < 0.005
+    assert all(c.reached_stop for c in result.curves)
+
+
+def test_the_results_do_not_depend_on_the_number_of_workers():
+    one = calibrate(worlds([4, 8]), runs=2, workers=1)
+    two = calibrate(worlds([4, 8]), runs=2, workers=2)
+    assert [(c.n, c.seed) for c in one.curves] == [(c.n, c.seed) for c in two.curves]
+    for a, b in zip(one.curves, two.curves, strict=True):
+        np.testing.assert_array_equal(a.separation, b.separation)
+    assert one.to_json()["per_n"] == two.to_json()["per_n"]
+
+
+def test_every_number_of_leaders_gets_the_same_seeds():
+    result = calibrate(worlds([6, 8]), runs=2, workers=1)
+    rows = result.per_n()
+    assert rows[0]["seeds"] == rows[1]["seeds"] == list(result.seeds)
+    assert len(set(result.seeds)) == 2
+
+
+def test_a_contact_mode_calibration_runs_the_colliding_herd():
+    result = calibrate(worlds([6, 8], mode="contact"), runs=1, workers=1)
+    assert result.mode == "contact"
+    assert all(0.03 < c.speed < 0.12 for c in result.curves)
+
+
+def test_line_fit_and_speed_fit_by_hand():
+    assert fit_line([1, 2, 3], [3, 5, 7]) == pytest.approx((2.0, 1.0, 1.0))
+    slope, intercept, r2 = fit_line([0, 1, 2, 3], [0, 1, 1, 2])
+    assert (slope, intercept) == pytest.approx((0.6, 0.1))
+    assert r2 == pytest.approx(0.9)
+    t = np.arange(0.0, 500.0, 10.0)
+    separation = np.where(t < 70, 100.0, 100.0 - 0.05 * (t - 70))   # at rest, then walking
+    speed, points = fit_speed(t, separation, warmup=70.0)
+    assert speed == pytest.approx(0.05)
+    assert points == np.count_nonzero(t >= 70)
+
+
+def calibrate_cli(capsys, *args):
+    """Run ``herdphys calibrate ARGS`` in this process: (exit code, stdout, stderr)."""
+    code = cli(["calibrate", "--workers", "1", *map(str, args)])
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def test_the_command_writes_the_fit_the_curves_and_the_figures(tmp_path, capsys):
+    out = tmp_path / "cal"
+    code, stdout, stderr = calibrate_cli(capsys, "--leaders", "6", "8", "--runs", "2",
+                                         "--out", out)
+    assert code == 0, stderr
+    assert "fit:   v_n =" in stdout
+    data = json.loads((out / "calibration.json").read_text())
+    assert {"slope", "intercept", "r2", "per_n", "seeds", "mode"} <= set(data)
+    assert [row["n"] for row in data["per_n"]] == [6, 8]
+    assert all(len(row["speeds"]) == 2 and row["speed_std"] >= 0 for row in data["per_n"])
+    assert data["mode"] == "paper"
+    csv = (out / "separation.csv").read_text().splitlines()
+    assert csv[0] == "n,seed_index,seed,t,separation"
+    assert {line.split(",")[0] for line in csv[1:]} == {"6", "8"}
+    for name in ("fig5_separation.png", "fig6_mean_separation.png",
+                 "fig7_speed_vs_leaders.png"):
+        assert (out / name).read_bytes()[:4] == b"\x89PNG"
+
+    # Method 2 takes its v_n from the file.
+    world = load_world(WORLDS / "paper-adaptive-gain.yaml",
+                       [f"controller.prediction={out / 'calibration.json'}"])
+    assert world.controller.prediction.slope == pytest.approx(data["slope"])
+    assert world.controller.prediction.calibration == str(out / "calibration.json")
+
+
+@pytest.mark.parametrize("args", [
+    ["--leaders", "4"], ["--runs", "0"], ["--leaders", "0", "3"], ["--mode", "solid"],
+    ["--world", "no-such.yaml"], ["--set", "herd.start.center=[195, 200]"],
+], ids=["one n", "no runs", "zero leaders", "bad mode", "no world", "herd at the leaders"])
+def test_the_command_refuses_bad_input_in_one_line_and_writes_nothing(tmp_path, capsys, args):
+    out = tmp_path / "cal"
+    code, _, stderr = calibrate_cli(capsys, *args, "--out", out)
+    assert code == 2
+    assert stderr.startswith("error: ") and len(stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_the_command_refuses_a_folder_that_holds_something_else(tmp_path, capsys):
+    (tmp_path / "old.txt").write_text("x")
+    code, _, stderr = calibrate_cli(capsys, "--out", tmp_path)
+    assert code == 2 and "not empty" in stderr
