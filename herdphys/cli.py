@@ -21,6 +21,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "schema": ("herdphys.commands.schema", "print the world file schema (JSON Schema)"),
     "sweep": ("herdphys.commands.sweep", "run a grid of world values times seeds, one table"),
     "calibrate": ("herdphys.commands.calibrate", "refit the herd prediction model v_n (paper V.A)"),
+    "render": ("herdphys.commands.render", "render a saved run folder to video or PNG frames"),
+    "plot": ("herdphys.commands.plot", "the paper's figures for a run folder (PNG and SVG)"),
 }
 
 

@@ -11,6 +11,7 @@ from typing import Any
 
 from herdphys.commands.common import add_world_arguments, load_from_args, world_warnings
 from herdphys.errors import UsageError
+from herdphys.render.options import add_render_arguments, render_observers
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -19,9 +20,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="no window: simulate as fast as possible and write the numbers")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR",
                         help="run folder (default runs/<name>-<UTC time>/)")
-    parser.add_argument("--force", action="store_true", help="write into a non-empty --out")
+    parser.add_argument("--force", action="store_true",
+                        help="write into a non-empty --out; replace --video and --frames")
     parser.add_argument("--quiet", action="store_true",
                         help="print nothing on success (no summary, no progress bar)")
+    add_render_arguments(parser)
 
 
 def main(args: argparse.Namespace) -> int:
@@ -34,11 +37,7 @@ def main(args: argparse.Namespace) -> int:
 
     from herdphys.run import run_world
 
-    observers: list[Any] = []
-    if not args.headless:
-        from herdphys.render.live import LiveWindow
-
-        observers.append(LiveWindow(world))
+    observers: list[Any] = render_observers(world, args)
     with progress_bar(world.max_steps, enabled=sys.stdout.isatty() and not args.quiet) as bar:
         result = run_world(world, args.world, out, force=args.force, observers=observers,
                            progress=bar)

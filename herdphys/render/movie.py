@@ -1,0 +1,142 @@
+"""Videos and frame folders of runs, during a run (an observer) or from a saved run folder.
+
+Both ways feed recorded rows, in order, through the same :class:`~herdphys.render.timeline.
+Timeline` and :class:`~herdphys.render.scene.Scene`, so they give the same pictures bit for bit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from pathlib import Path
+from typing import Any
+
+from herdphys.errors import HerdphysError, UsageError
+from herdphys.render import style
+from herdphys.render.options import RenderOptions
+from herdphys.render.scene import Scene
+from herdphys.render.timeline import Frame, Row, Timeline, rows_of
+from herdphys.render.video import FrameSink, PngFrames, open_video
+from herdphys.render.view import frame_size, world_extent
+from herdphys.world import World
+
+RESERVED_COLOURS = [style.COW_IN_DANGER, style.COW, style.LEADER, style.ROBOT,
+                    style.HERD_CENTER, style.LEADER_TRAIL, style.DANGER, style.TEXT,
+                    style.FIELD_ARROW, (255, 255, 255)]
+"""Colours a GIF's palette keeps even if its first frame does not show them."""
+
+
+class Movie:
+    """Renders rows into a video and/or a frame folder. Call it with each row, then
+    :meth:`close`; as a run observer it never stops the run.
+
+    An encoder failure (disk full, say) does not stop the simulation either: rendering stops,
+    partial files are removed, and :meth:`close` raises the error once the run folder is safe.
+    """
+
+    def __init__(self, world: World, video: Path | None = None, frames: Path | None = None,
+                 options: RenderOptions | None = None, force: bool = False,
+                 announce: bool = False) -> None:
+        if video is None and frames is None:
+            raise UsageError("nothing to render: give --video FILE and/or --frames DIR")
+        options = options or RenderOptions()
+        self.size = frame_size(world_extent(world), options.size_request(video))
+        self.fps = options.fps_for(video)
+        self.speed = options.speed
+        self.sinks: list[FrameSink] = []
+        if video is not None:
+            self.sinks.append(open_video(video, self.size, self.fps, force, RESERVED_COLOURS))
+        if frames is not None:
+            self.sinks.append(PngFrames(frames, force))
+        self.timeline = Timeline(self.fps, self.speed)
+        self.scene = Scene(world, self.size, speed=self.speed)
+        self.frames = 0
+        self.on_frame: Callable[[Frame], None] | None = None
+        self._error: str | None = None
+        self.announce = announce
+        """Print :meth:`report` on stdout when closed."""
+
+    def __call__(self, row: Row, sim: Any = None) -> None:
+        if self._error is None:
+            self._emit(self.timeline.push(row))
+
+    def _emit(self, frames: Iterable[Frame]) -> None:
+        try:
+            for frame in frames:
+                surface = self.scene.draw(frame)
+                for sink in self.sinks:
+                    sink.write(surface)
+                self.frames += 1
+                if self.on_frame is not None:
+                    self.on_frame(frame)
+        except (OSError, RuntimeError) as exc:
+            self._error = str(exc).strip().splitlines()[0] if str(exc).strip() else repr(exc)
+            self.abort()
+        except BaseException:
+            self.abort()
+            raise
+
+    def close(self) -> None:
+        """Render the last frame, finish every file; raises if writing failed on the way."""
+        if self._error is None:
+            self._emit(self.timeline.finish())
+        if self._error is None:
+            try:
+                for sink in self.sinks:
+                    sink.close()
+            except (OSError, RuntimeError) as exc:
+                self._error = str(exc).strip().splitlines()[0]
+                self.abort()
+        if self._error is not None:
+            names = ", ".join(str(s.path) for s in self.sinks)
+            raise HerdphysError(f"could not write {names}: {self._error}")
+        if self.announce:
+            print(self.report())
+
+    def abort(self) -> None:
+        for sink in self.sinks:
+            sink.abort()
+
+    def report(self) -> str:
+        """One line per output, for the terminal."""
+        w, h = self.size
+        seconds = self.frames / self.fps
+        return "\n".join(
+            f"{'frames' if isinstance(s, PngFrames) else 'video':<6}  {s.path}  "
+            f"({self.frames} frames, {w}x{h}, {self.fps:g} fps, {seconds:.1f} s at "
+            f"{self.speed:g}x)" for s in self.sinks)
+
+
+def render_run(run_dir: Path, video: Path | None, frames: Path | None,
+               options: RenderOptions, force: bool = False,
+               progress: Callable[[int, int], None] | None = None) -> Movie:
+    """Render a saved run folder (its ``world.yaml`` and ``trajectory.npz``) without
+    simulating. ``progress`` gets (rows done, rows in all)."""
+    from herdphys.loading import load_world
+    from herdphys.record import load_trajectory
+
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise UsageError(f"{run_dir}: no such run folder")
+    for name in ("world.yaml", "trajectory.npz"):
+        if not (run_dir / name).is_file():
+            raise UsageError(f"{run_dir}: not a run folder (no {name})")
+    world = load_world(run_dir / "world.yaml")
+    try:
+        trajectory = load_trajectory(run_dir)
+    except (OSError, ValueError) as exc:
+        raise UsageError(f"{run_dir / 'trajectory.npz'}: cannot read: {exc}") from None
+    if len(trajectory.get("t", ())) == 0:
+        raise UsageError(f"{run_dir}: the run recorded nothing")
+    movie = Movie(world, video, frames, options, force)
+    total = len(trajectory["t"])
+    try:
+        for i, row in enumerate(rows_of(trajectory)):
+            movie(row)
+            if progress is not None:
+                progress(i + 1, total)
+    except BaseException:
+        movie.abort()
+        raise
+    movie.close()
+    return movie
+

@@ -1,0 +1,629 @@
+"""One frame of a run, drawn with pygame from recorded arrays and the resolved world.
+
+What stays put (map, grid, path bounds, danger regions, fences, goal, labels) is drawn once, at
+twice the size and scaled down for smooth edges. Trails are added to a copy of that layer as
+rows come in, so a frame costs one blit plus the moving things: cows (red when inside a danger
+region), robots with the overall leader in orange, the herd centre, and the heads-up panel.
+
+Cows and robots are drawn to scale but never smaller than a few pixels: on the paper's 600 m
+map a 0.75 m cow would otherwise be one and a half pixels wide. The map itself is to scale
+(see the scale bar).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import re
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from herdphys.geometry import CIRCLE, Regions
+from herdphys.render import style
+from herdphys.render._pygame import pygame
+from herdphys.render.timeline import Frame, History
+from herdphys.render.view import View, world_extent
+from herdphys.world import World
+
+SUPERSAMPLE = 2
+ROW_KEYS = frozenset({"step", "t", "cows", "cow_velocities", "robots", "robot_velocities",
+                      "herd_center", "path_deviation", "lead_distance", "danger_counts",
+                      "contacts"})
+"""What every recorded row holds; any other key is a controller's telemetry."""
+TELEMETRY_LABELS = {"separation": "separation"}
+TELEMETRY_UNITS = {"s_min": " m", "separation": " m"}
+FieldDirection = Callable[[float, float], tuple[float, float] | None]
+"""Unit direction of Method 3's field at a point (None where it is undefined)."""
+
+
+def nice_step(target: float) -> float:
+    """The 1-2-5 number nearest below ``target`` (scale bars, grid lines)."""
+    exp = 10.0 ** math.floor(math.log10(target))
+    for k in (5.0, 2.0, 1.0):
+        if k * exp <= target:
+            return k * exp
+    return exp
+
+
+def format_time(t: float) -> str:
+    """``3:28:23  (12503 s)``: clock time for reading, seconds for the record."""
+    whole = int(t)
+    h, rest = divmod(whole, 3600)
+    m, s = divmod(rest, 60)
+    clock = f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
+    secs = f"{t:.0f}" if float(t).is_integer() else f"{t:.1f}"
+    return f"{clock}  ({secs} s)"
+
+
+def _num(value: float, unit: str = "", digits: int = 1) -> str:
+    if value is None or not math.isfinite(float(value)):
+        return "–"
+    return f"{float(value):.{digits}f}{unit}"
+
+
+def field_direction_for(world: World) -> FieldDirection | None:
+    """Method 3's field direction at a point, when the world's leader navigates by the field."""
+    if world.controller.method != "potential_field" or world.goal is None:
+        return None
+    from herdphys.fields import Field
+
+    field = Field.from_world(world)
+
+    def direction(x: float, y: float) -> tuple[float, float] | None:
+        fx, fy = field.force_at(x, y)
+        norm = math.hypot(fx, fy)
+        if not math.isfinite(norm) or norm == 0.0:
+            return None
+        return fx / norm, fy / norm
+
+    return direction
+
+
+class Fonts:
+    """The frame's typefaces at one size, with a cache of rendered strings."""
+
+    def __init__(self, size: int) -> None:
+        if not pygame.font.get_init():
+            pygame.font.init()
+        regular, bold = style.font_file(False), style.font_file(True)
+        self.size = size
+        self.regular = pygame.font.Font(regular, size)
+        self.bold = pygame.font.Font(bold, size)
+        self.small = pygame.font.Font(regular, max(8, round(size * 0.72)))
+        self._cache: dict[tuple[str, tuple[int, int, int], bool], pygame.Surface] = {}
+
+    def text(self, text: str, color: tuple[int, int, int], bold: bool = False
+             ) -> pygame.Surface:
+        """``text`` with ``_x`` / ``_{xy}`` written as subscripts (``k_L(s_min)``)."""
+        key = (text, color, bold)
+        surf = self._cache.get(key)
+        if surf is None:
+            if len(self._cache) > 4096:
+                self._cache.clear()
+            surf = self._render(text, color, bold)
+            self._cache[key] = surf
+        return surf
+
+    def _render(self, text: str, color: tuple[int, int, int], bold: bool) -> pygame.Surface:
+        font = self.bold if bold else self.regular
+        parts: list[tuple[str, bool]] = []
+        pos = 0
+        for match in re.finditer(r"_\{([^}]*)\}|_([A-Za-z0-9]+)", text):
+            parts.append((text[pos:match.start()], False))
+            parts.append((match.group(1) or match.group(2), True))
+            pos = match.end()
+        parts.append((text[pos:], False))
+        pieces = [(self.small if sub else font).render(s, True, color) for s, sub in parts if s]
+        if not pieces:
+            return font.render("", True, color)
+        height = font.get_height()
+        drop = round(height * 0.28)
+        out = pygame.Surface((sum(p.get_width() for p in pieces), height + drop),
+                             pygame.SRCALPHA)
+        x = 0
+        for piece, (_, sub) in zip(pieces, [p for p in parts if p[0]], strict=True):
+            out.blit(piece, (x, height - piece.get_height() + drop if sub else 0))
+            x += piece.get_width()
+        return out
+
+
+def _disc(radius: float, fill: tuple[int, int, int], edge: tuple[int, int, int] | None = None,
+          edge_width: float = 0.0) -> tuple[pygame.Surface, float]:
+    """A smooth disc sprite (drawn 4x larger, scaled down) and its centre offset."""
+    k = 4
+    half = math.ceil(radius + edge_width + 1)
+    big = pygame.Surface((2 * half * k, 2 * half * k), pygame.SRCALPHA)
+    c = half * k
+    if edge is not None and edge_width > 0:
+        pygame.draw.circle(big, edge, (c, c), round((radius + edge_width) * k))
+    pygame.draw.circle(big, fill, (c, c), round(radius * k))
+    return pygame.transform.smoothscale(big, (2 * half, 2 * half)), float(half)
+
+
+def _thick_polyline(surface: pygame.Surface, color: tuple[int, ...], pts: np.ndarray,
+                    half_width: float, closed: bool = False) -> None:
+    """A polyline ``2 * half_width`` wide with round joins: the union of discs and strips."""
+    pts = np.asarray(pts, dtype=float)
+    if closed:
+        pts = np.vstack([pts, pts[:1]])
+    for a, b in itertools.pairwise(pts):
+        d = b - a
+        length = math.hypot(*d)
+        if length == 0:
+            continue
+        nx, ny = -d[1] / length * half_width, d[0] / length * half_width
+        pygame.draw.polygon(surface, color, [(a[0] + nx, a[1] + ny), (b[0] + nx, b[1] + ny),
+                                             (b[0] - nx, b[1] - ny), (a[0] - nx, a[1] - ny)])
+    for p in pts:
+        pygame.draw.circle(surface, color, (p[0], p[1]), half_width)
+
+
+def _dashes(pts: np.ndarray, dash: float, gap: float) -> list[np.ndarray]:
+    """Dashes along a polyline (pixel units) as point runs; the pattern continues round corners.
+
+    Dash k covers arc length [k (dash + gap), k (dash + gap) + dash].
+    """
+    cum = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+    total = float(cum[-1])
+    period = dash + gap
+    out: list[np.ndarray] = []
+    for k in range(math.ceil(total / period) if total > 0 else 0):
+        lo, hi = k * period, min(k * period + dash, total)
+        inner = (cum > lo) & (cum < hi)
+        s = np.concatenate([[lo], cum[inner], [hi]])
+        out.append(np.column_stack([np.interp(s, cum, pts[:, 0]), np.interp(s, cum, pts[:, 1])]))
+    return out
+
+
+def _inside_any(regions: Regions, pts: np.ndarray) -> np.ndarray:
+    """Which points lie inside any danger region (the core's rule: even-odd for polygons)."""
+    inside = np.zeros(len(pts), dtype=bool)
+    x, y = pts[:, 0], pts[:, 1]
+    for k in range(len(regions)):
+        if regions.kinds[k] == CIRCLE:
+            cx, cy, r = regions.circles[k]
+            inside |= (x - cx) ** 2 + (y - cy) ** 2 < r * r
+            continue
+        verts = regions.verts[regions.offsets[k]:regions.offsets[k + 1]]
+        odd = np.zeros(len(pts), dtype=bool)
+        xj, yj = verts[-1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            for xi, yi in verts:
+                crosses = (yi > y) != (yj > y)
+                odd ^= crosses & (x < (xj - xi) * (y - yi) / (yj - yi) + xi)
+                xj, yj = xi, yi
+        inside |= odd
+    return inside
+
+
+@dataclass(frozen=True)
+class _Panel:
+    """The heads-up panel's place and what it holds."""
+
+    rect: pygame.Rect
+    background: pygame.Surface
+    rows: tuple[tuple[str, str], ...]
+    label_x: int
+    value_x: int
+    top: int
+    line: int
+
+
+class Scene:
+    """Draws frames of one world at one size. :meth:`draw` returns the same surface each time
+    (overwritten by the next call)."""
+
+    def __init__(self, world: World, size: tuple[int, int], speed: float | None = None
+                 ) -> None:
+        self.world = world
+        self.view = View.fit(world_extent(world), size)
+        self.size = size
+        self.speed = speed
+        self.status: str | None = None
+        """An extra line for the panel (the live window: paused, speed)."""
+        self.field_direction = field_direction_for(world)
+        self.regions = Regions.build([
+            (d.name, (*d.circle.center, d.circle.radius) if d.circle else None, d.polygon)
+            for d in world.danger
+        ])
+        w, h = size
+        self.unit = max(1.0, w / 640)
+        """One 'pixel' of line width at 640 px wide; lines scale with the frame."""
+        self.fonts = Fonts(max(10, round(min(w, 1.5 * h) / 80)))
+        self.surface = pygame.Surface(size, 0, 32)
+        self._make_sprites()
+        self._static = self._draw_static()
+        self._panel: _Panel | None = None  # laid out at the first frame, from its row's keys
+        self._scale_bar: pygame.Surface | None = None
+        self._scale_bar_pos = (0, 0)
+        self._canvas = self._static.copy()
+        self._drawn = 0
+        self._trail_width = max(1, round(self.unit * 1.2))
+
+    # -- what never moves -------------------------------------------------------------------
+
+    def _make_sprites(self) -> None:
+        s = self.view.scale
+        min_r = max(2.0, self.size[0] / 480)
+        world = self.world
+        cow_r = max(world.herd.radius * s, min_r)
+        self._cow = _disc(cow_r, style.COW)
+        self._cow_danger = _disc(cow_r, style.COW_IN_DANGER)
+        robot_r = max(world.robots.radius * s, min_r * 1.25)
+        self._robot = _disc(robot_r, style.ROBOT, (255, 255, 255), max(0.8, 0.35 * self.unit))
+        self._leader = _disc(robot_r * 1.45, style.LEADER, (60, 40, 20),
+                             max(1.0, 0.5 * self.unit))
+
+    def _draw_static(self) -> pygame.Surface:
+        ss = SUPERSAMPLE
+        view = self.view.scaled(ss)
+        world = self.world
+        u = self.unit * ss
+        big = pygame.Surface((view.width, view.height), 0, 32)
+        big.fill(style.BACKDROP)
+        x0, y1 = view.point(0.0, world.map.height)
+        x1, y0 = view.point(world.map.width, 0.0)
+        map_rect = pygame.Rect(round(x0), round(y1), round(x1 - x0), round(y0 - y1))
+        big.fill(style.MAP_FILL, map_rect)
+        step = nice_step(max(world.map.width, world.map.height) / 8)
+        for gx in np.arange(step, world.map.width, step):
+            px = view.point(gx, 0.0)[0]
+            pygame.draw.line(big, style.GRID, (px, map_rect.top), (px, map_rect.bottom),
+                             max(1, round(u * 0.5)))
+        for gy in np.arange(step, world.map.height, step):
+            py = view.point(0.0, gy)[1]
+            pygame.draw.line(big, style.GRID, (map_rect.left, py), (map_rect.right, py),
+                             max(1, round(u * 0.5)))
+        pygame.draw.rect(big, style.MAP_EDGE, map_rect, max(1, round(u * 0.6)))
+
+        if world.path is not None:
+            pts = view.px(np.asarray(world.path.waypoints))
+            r = world.path.bound * view.scale
+            _thick_polyline(big, style.BOUND_EDGE, pts, r + 0.8 * u)
+            _thick_polyline(big, style.BOUND_FILL, pts, r)
+
+        if world.danger:
+            layer = pygame.Surface(big.get_size(), pygame.SRCALPHA)
+            fill = (*style.DANGER, style.DANGER_FILL_ALPHA)
+            edge_w = max(1, round(1.0 * u))
+            for d in world.danger:
+                if d.circle is not None:
+                    c = view.point(*d.circle.center)
+                    r = d.circle.radius * view.scale
+                    pygame.draw.circle(layer, fill, c, r)
+                    pygame.draw.circle(layer, style.DANGER, c, r, edge_w)
+                else:
+                    poly = [tuple(p) for p in view.px(np.asarray(d.polygon))]
+                    pygame.draw.polygon(layer, fill, poly)
+                    pygame.draw.polygon(layer, style.DANGER, poly, edge_w)
+            big.blit(layer, (0, 0))
+
+        if world.path is not None:
+            pts = view.px(np.asarray(world.path.waypoints))
+            width = max(1, round(0.9 * u))
+            for run in _dashes(pts, 7 * u, 5 * u):
+                pygame.draw.lines(big, style.PATH, False, run.tolist(), width)
+
+        for f in world.fences:
+            half = max(0.9 * u, f.thickness * view.scale / 2)
+            _thick_polyline(big, style.FENCE, view.px(np.asarray(f.points)), half)
+
+        if world.goal is not None:
+            layer = pygame.Surface(big.get_size(), pygame.SRCALPHA)
+            c = view.point(*world.goal.center)
+            r = world.goal.radius * view.scale
+            pygame.draw.circle(layer, (*style.GOAL, 45), c, r)
+            pygame.draw.circle(layer, style.GOAL, c, r, max(1, round(1.2 * u)))
+            big.blit(layer, (0, 0))
+
+        static = pygame.transform.smoothscale(big, self.size)
+        self._busy = self._busy_mask(static)
+        self._draw_labels(static)
+        return static
+
+    def _busy_mask(self, static: pygame.Surface) -> np.ndarray:
+        """Pixels showing something (not plain field or grid): where panels should not go."""
+        rgb = pygame.surfarray.array3d(static).astype(np.int16)
+        busy = np.ones(rgb.shape[:2], dtype=bool)
+        for plain in (style.MAP_FILL, style.GRID, style.BACKDROP):
+            busy &= np.abs(rgb - np.array(plain)).sum(axis=2) > 12
+        return busy
+
+    def _start_point(self) -> tuple[float, float] | None:
+        world = self.world
+        if world.path is not None:
+            return world.path.waypoints[0]
+        if world.herd.start is not None:
+            return world.herd.start.center
+        return None
+
+    def _draw_labels(self, static: pygame.Surface) -> None:
+        view, world, fonts = self.view, self.world, self.fonts
+        for k, d in enumerate(world.danger):
+            cx, cy = self.regions.centers[k]
+            label = fonts.text(d.name, style.DANGER, bold=True)
+            px, py = view.point(cx, cy)
+            static.blit(label, label.get_rect(center=(round(px), round(py))))
+        start = self._start_point()
+        marks = [("A", start, 0.0)] if start is not None else []
+        if world.goal is not None:
+            marks.append(("B", world.goal.center, world.goal.radius * view.scale))
+        for text, point, radius in marks:
+            label = fonts.text(text, style.TEXT, bold=True)
+            px, py = view.point(*point)
+            off = max(0.9 * label.get_height(), radius * 0.71 + 0.6 * label.get_height())
+            static.blit(label, label.get_rect(center=(round(px - off), round(py + off))))
+
+    def _corner_rects(self, w: int, h: int) -> dict[str, pygame.Rect]:
+        pad = max(4, round(self.view.ox + 4 * self.unit)), max(4, round(self.view.oy
+                                                                        + 4 * self.unit))
+        W, H = self.size
+        return {
+            "top-left": pygame.Rect(pad[0], pad[1], w, h),
+            "top-right": pygame.Rect(W - pad[0] - w, pad[1], w, h),
+            "bottom-left": pygame.Rect(pad[0], H - pad[1] - h, w, h),
+            "bottom-right": pygame.Rect(W - pad[0] - w, H - pad[1] - h, w, h),
+        }
+
+    def _quietest(self, rects: dict[str, pygame.Rect], avoid: Sequence[str] = ()) -> str:
+        def score(rect: pygame.Rect) -> int:
+            r = rect.clip(pygame.Rect((0, 0), self.size))
+            return int(self._busy[r.left:r.right, r.top:r.bottom].sum())
+
+        names = [n for n in rects if n not in avoid]
+        return min(names, key=lambda n: score(rects[n]))
+
+    def _panel_rows(self, keys: Iterable[str]) -> tuple[tuple[str, str], ...]:
+        """(what, label) of each panel row, given the keys of a recorded row."""
+        world = self.world
+        keys = set(keys)
+        rows = [("time", "time")]
+        if world.controller.method != "hold":
+            if "gain" in keys:
+                rows.append(("gain", "k_L(s_min)" if "s_min" in keys else "k_L"))
+            elif getattr(world.controller, "k_L", None) is not None:
+                rows.append(("k_L", "k_L"))
+            if "s_min" in keys:
+                rows.append(("s_min", "s_min"))
+            for name in sorted(keys - ROW_KEYS - {"gain", "s_min"}):
+                rows.append((name, TELEMETRY_LABELS.get(name, name.replace("_", " "))))
+        if world.path is not None:
+            rows.append(("path_deviation", "deviation"))
+            if world.robots.size:
+                rows.append(("lead_distance", "lead"))
+        if world.danger:
+            rows.append(("danger_counts", "in danger"))
+        if world.physics.collisions:
+            rows.append(("contacts", "contacts"))
+        return tuple(rows)
+
+    def _make_panel(self, keys: Iterable[str]) -> _Panel:
+        fonts, world, u = self.fonts, self.world, self.unit
+        rows = self._panel_rows(keys)
+        label_w = max(fonts.text(label, style.TEXT).get_width() for _, label in rows)
+        value_w = max(fonts.text(t, style.TEXT).get_width() for t in (
+            "10:00:00  (36000 s)", "123.4 m  (d 48 m)", "30 cows  (D1 12, D2 12)"))
+        line = round(fonts.regular.get_linesize() * 1.08)
+        gap = round(0.8 * fonts.size)
+        padx, pady = round(0.7 * fonts.size), round(0.5 * fonts.size)
+        title_h = line * 2
+        legend = self._legend_items()
+        legend_w = sum(item.get_width() for item, _ in legend) + 0.6 * fonts.size * len(legend)
+        width = round(padx * 2 + max(label_w + gap + value_w, legend_w))
+        height = pady * 2 + title_h + line * (len(rows) + 3)  # + footer, status, legend
+        rects = self._corner_rects(width, height)
+        rect = rects[self._quietest(rects)]
+
+        bg = pygame.Surface(rect.size, pygame.SRCALPHA)
+        bg.fill((*style.PANEL, style.PANEL_ALPHA))
+        pygame.draw.rect(bg, (*style.MAP_EDGE, 255), bg.get_rect(), max(1, round(0.5 * u)))
+        bg.blit(fonts.text(world.name, style.TEXT, bold=True), (padx, pady))
+        bg.blit(fonts.text(style.method_label(world.controller.method), style.TEXT_DIM),
+                (padx, pady + line))
+        top = pady + title_h
+        for i, (_, label) in enumerate(rows):
+            bg.blit(fonts.text(label, style.TEXT_DIM), (padx, top + i * line))
+        y = top + line * (len(rows) + 2) + line // 2
+        x = float(padx)
+        for item, mid in legend:
+            bg.blit(item, (round(x), round(y - mid)))
+            x += item.get_width() + 0.6 * fonts.size
+        return _Panel(rect, bg, rows, padx, padx + label_w + gap, top, line)
+
+    def _legend_items(self) -> list[tuple[pygame.Surface, float]]:
+        """Symbol-and-name pictures for the legend line, each with its vertical middle."""
+        fonts, world = self.fonts, self.world
+        entries: list[tuple[pygame.Surface | None, float, str]] = [(*self._cow, "cow")]
+        if world.robots.size:
+            entries.append((*self._leader, "leader"))
+            if world.robots.size > 1:
+                entries.append((*self._robot, "robot"))
+        entries.append((None, max(3.0, 3.6 * self.unit) + 1, "herd centre"))
+        items = []
+        for sprite, half, name in entries:
+            label = fonts.text(name, style.TEXT_DIM)
+            gap = round(0.3 * fonts.size)
+            w = round(2 * half) + gap + label.get_width()
+            h = max(round(2 * half), label.get_height())
+            item = pygame.Surface((w, h), pygame.SRCALPHA)
+            if sprite is None:
+                self._draw_center_mark(item, (half, h / 2), 1.0)
+            else:
+                item.blit(sprite, (0, round(h / 2 - half)))
+            item.blit(label, (round(2 * half) + gap, round((h - label.get_height()) / 2)))
+            items.append((item, h / 2))
+        return items
+
+    def _make_scale_bar(self, panel: _Panel) -> tuple[pygame.Surface, tuple[int, int]]:
+        fonts, u, view = self.fonts, self.unit, self.view
+        length_m = nice_step(0.18 * (view.x1 - view.x0))
+        length = length_m * view.scale
+        label = fonts.text(f"{length_m:g} m", style.TEXT)
+        bar_h = max(4, round(2.6 * u))
+        pad = round(0.4 * fonts.size)
+        w = round(length) + 2 * pad
+        h = label.get_height() + bar_h + 3 * pad
+        surf = pygame.Surface((w, h), pygame.SRCALPHA)
+        surf.fill((*style.PANEL, 170))
+        surf.blit(label, label.get_rect(midtop=(w // 2, pad)))
+        y = pad * 2 + label.get_height()
+        half = round(length / 2)
+        pygame.draw.rect(surf, style.TEXT, (pad, y, round(length), bar_h))
+        pygame.draw.rect(surf, (255, 255, 255), (pad + half, y + 1, round(length) - half - 1,
+                                                 bar_h - 2))
+        for tick in (0, half, round(length) - 1):
+            pygame.draw.line(surf, style.TEXT, (pad + tick, y - pad // 2), (pad + tick, y))
+        rects = self._corner_rects(w, h)
+        corners = [c for c in rects if c.startswith("bottom")]
+        avoid = [c for c in rects if c not in corners]
+        panel_corner = [c for c, r in rects.items() if r.colliderect(panel.rect)]
+        where = self._quietest(rects, avoid=avoid + [c for c in panel_corner
+                                                     if c in corners][:1])
+        return surf, rects[where].topleft
+
+    # -- what moves ------------------------------------------------------------------------
+
+    def _extend_trails(self, history: History, upto: int) -> None:
+        """Add the trail segments up to row ``upto - 1`` to the canvas (once each)."""
+        if upto < self._drawn:  # a new run in the same scene: start over
+            self._canvas = self._static.copy()
+            self._drawn = 0
+        if upto - self._drawn < 1:
+            return
+        lo = max(0, self._drawn - 1)
+        width = self._trail_width
+        if self.world.robots.size:
+            self._polyline(self._canvas, style.LEADER_TRAIL,
+                           self.view.px(history.leaders[lo:upto]), width)
+        self._polyline(self._canvas, style.HERD_CENTER,
+                       self.view.px(history.centers[lo:upto]), width)
+        self._drawn = upto
+
+    @staticmethod
+    def _polyline(surface: pygame.Surface, color: tuple[int, int, int], pts: np.ndarray,
+                  width: int) -> None:
+        if len(pts) >= 2:
+            pygame.draw.lines(surface, color, False, pts.tolist(), width)
+
+    def _draw_center_mark(self, surface: pygame.Surface, p: tuple[float, float],
+                          scale: float) -> None:
+        r = max(3.0, 3.6 * self.unit) * scale
+        w = max(1, round(1.0 * self.unit * scale))
+        x, y = p
+        for color, extra in (((255, 255, 255), w + 1), (style.HERD_CENTER, 0)):
+            pygame.draw.line(surface, color, (x - r, y), (x + r, y), w + extra)
+            pygame.draw.line(surface, color, (x, y - r), (x, y + r), w + extra)
+
+    def draw(self, frame: Frame) -> pygame.Surface:
+        """The picture of ``frame``: valid until the next call."""
+        view = self.view
+        self._extend_trails(frame.history, frame.trail)
+        surf = self.surface
+        surf.blit(self._canvas, (0, 0))
+        if frame.trail > 0:
+            width = self._trail_width
+            if len(frame.robots):
+                a = view.px(frame.history.leaders[frame.trail - 1])
+                pygame.draw.line(surf, style.LEADER_TRAIL, a, view.px(frame.robots[0]), width)
+            a = view.px(frame.history.centers[frame.trail - 1])
+            pygame.draw.line(surf, style.HERD_CENTER, a, view.px(frame.herd_center), width)
+
+        cows = view.px(frame.cows)
+        danger = _inside_any(self.regions, frame.cows) if len(self.regions) else None
+        sprite, half = self._cow
+        red, _ = self._cow_danger
+        corners = np.rint(cows - half).astype(int).tolist()
+        if danger is None or not danger.any():
+            surf.fblits([(sprite, c) for c in corners])
+        else:
+            surf.fblits([(red if bad else sprite, c)
+                         for c, bad in zip(corners, danger.tolist(), strict=True)])
+        if len(frame.robots):
+            robots = view.px(frame.robots)
+            sprite, half = self._robot
+            surf.fblits([(sprite, c) for c in np.rint(robots[1:] - half).astype(int).tolist()])
+            sprite, half = self._leader
+            surf.blit(sprite, np.rint(robots[0] - half).astype(int).tolist())
+        center = view.point(*frame.herd_center)
+        self._draw_field_arrow(surf, frame.herd_center, center)
+        self._draw_center_mark(surf, center, 1.0)
+        self._draw_panel(surf, frame)
+        assert self._scale_bar is not None
+        surf.blit(self._scale_bar, self._scale_bar_pos)
+        return surf
+
+    def _draw_field_arrow(self, surf: pygame.Surface, at: np.ndarray,
+                          p: tuple[float, float]) -> None:
+        if self.field_direction is None:
+            return
+        d = self.field_direction(float(at[0]), float(at[1]))
+        if d is None:
+            return
+        length = 14 * self.unit
+        ux, uy = d[0], -d[1]
+        tip = (p[0] + ux * length, p[1] + uy * length)
+        w = max(1, round(0.9 * self.unit))
+        pygame.draw.line(surf, style.FIELD_ARROW, p, tip, w)
+        head = 4 * self.unit
+        left = (tip[0] - head * (ux - 0.5 * uy), tip[1] - head * (uy + 0.5 * ux))
+        right = (tip[0] - head * (ux + 0.5 * uy), tip[1] - head * (uy - 0.5 * ux))
+        pygame.draw.polygon(surf, style.FIELD_ARROW, [tip, left, right])
+
+    def _panel_values(self, panel: _Panel, frame: Frame) -> list[tuple[str, bool]]:
+        """(value, alarm) for each panel row."""
+        row, world = frame.row, self.world
+        out: list[tuple[str, bool]] = []
+        for what, _ in panel.rows:
+            if what == "time":
+                out.append((format_time(frame.t), False))
+            elif what == "gain":
+                out.append((_num(row["gain"], digits=2), False))
+            elif what == "k_L":
+                out.append((_num(world.controller.k_L, digits=2), False))  # type: ignore[attr-defined]
+            elif what == "path_deviation":
+                dev = float(row["path_deviation"])
+                assert world.path is not None
+                out.append((f"{_num(dev, ' m')}  (d {world.path.bound:g} m)",
+                            math.isfinite(dev) and dev > world.path.bound))
+            elif what == "danger_counts":
+                counts = [int(c) for c in np.asarray(row["danger_counts"]).reshape(-1)]
+                total = sum(counts)
+                text = f"{total} cow" + ("" if total == 1 else "s")
+                named = [f"{n.name} {c}" for n, c in zip(world.danger, counts, strict=True)
+                         if c][:3]
+                if named:
+                    text += "  (" + ", ".join(named) + ")"
+                out.append((text, total > 0))
+            elif what == "lead_distance":
+                out.append((_num(row["lead_distance"], " m"), False))
+            elif what == "contacts":
+                out.append((f"{int(row['contacts'])}", False))
+            else:
+                value = float(row[what])
+                unit = TELEMETRY_UNITS.get(what)
+                out.append((_num(value, unit) if unit is not None else
+                            (f"{value:.3g}" if math.isfinite(value) else "–"), False))
+        return out
+
+    def _draw_panel(self, surf: pygame.Surface, frame: Frame) -> None:
+        if self._panel is None:
+            self._panel = self._make_panel(frame.row.keys())
+            self._scale_bar, self._scale_bar_pos = self._make_scale_bar(self._panel)
+        panel, fonts = self._panel, self.fonts
+        x, y = panel.rect.topleft
+        surf.blit(panel.background, (x, y))
+        for i, (value, alarm) in enumerate(self._panel_values(panel, frame)):
+            ty = y + panel.top + i * panel.line
+            surf.blit(fonts.text(value, style.DANGER if alarm else style.TEXT, bold=alarm),
+                      (x + panel.value_x, ty))
+        world = self.world
+        footer = f"{world.mode} mode · seed {world.seed}"
+        if self.speed is not None:
+            footer += f" · {self.speed:g}× speed"
+        ty = y + panel.top + len(panel.rows) * panel.line
+        surf.blit(fonts.text(footer, style.TEXT_DIM), (x + panel.label_x, ty))
+        if self.status:
+            surf.blit(fonts.text(self.status, style.TEXT, bold=True),
+                      (x + panel.label_x, ty + panel.line))

@@ -1,0 +1,139 @@
+"""From recorded rows to video frames: frame k shows sim time ``t0 + k * speed / fps``.
+
+Rows arrive in time order, one at a time, whether from a running simulation (its observers) or
+from a saved ``trajectory.npz``; both go through :class:`Timeline`, which is why rendering a
+saved run gives the same frames as rendering while it ran. Positions between two recorded rows
+are interpolated linearly, so a video can be smoother than the recording; the heads-up values
+(gain, counts) are those of the latest row at or before the frame's time. The last frame always
+shows the last row, so a video ends on the run's final state.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+Row = Mapping[str, Any]
+
+
+class History:
+    """The herd centre and the leader at every recorded row so far (for the trails)."""
+
+    def __init__(self) -> None:
+        self._centers = np.zeros((256, 2))
+        self._leaders = np.zeros((256, 2))
+        self.count = 0
+
+    def append(self, row: Row) -> None:
+        if self.count == len(self._centers):
+            self._centers = np.concatenate([self._centers, np.zeros_like(self._centers)])
+            self._leaders = np.concatenate([self._leaders, np.zeros_like(self._leaders)])
+        self._centers[self.count] = row["herd_center"]
+        robots = np.asarray(row["robots"])
+        if len(robots):
+            self._leaders[self.count] = robots[0]
+        self.count += 1
+
+    @property
+    def centers(self) -> np.ndarray:
+        return self._centers[: self.count]
+
+    @property
+    def leaders(self) -> np.ndarray:
+        return self._leaders[: self.count]
+
+
+@dataclass(frozen=True)
+class Frame:
+    """What one picture shows. Trails run through ``history`` rows ``[0, trail)`` to the head
+    (this frame's herd centre and leader)."""
+
+    index: int
+    t: float
+    cows: np.ndarray
+    robots: np.ndarray
+    herd_center: np.ndarray
+    row: Row
+    history: History
+    trail: int
+
+
+class Timeline:
+    """Turns rows into frames at a fixed rate: :meth:`push` each row, then :meth:`finish`."""
+
+    def __init__(self, fps: float, speed: float) -> None:
+        self.frame_dt = speed / fps
+        self.history = History()
+        self._prev: Row | None = None
+        self._t0 = 0.0
+        self._next = 0
+        self._last_shown = -np.inf
+
+    def push(self, row: Row) -> Iterator[Frame]:
+        """The frames whose time falls after the previous row, up to and including this one."""
+        t = float(row["t"])
+        prev = self._prev
+        if prev is not None and t <= float(prev["t"]):
+            return
+        if prev is None:
+            self._t0 = t
+        i = self.history.count
+        self.history.append(row)
+        self._prev = row
+        while (tau := self._t0 + self._next * self.frame_dt) <= t:
+            if prev is None or tau == t:
+                yield self._exact(row, tau, i)
+            else:
+                yield self._between(prev, row, tau, i)
+            self._next += 1
+            self._last_shown = tau
+
+    def finish(self) -> Iterator[Frame]:
+        """A last frame at the last row's time, unless the frame rate landed on it."""
+        row = self._prev
+        if row is not None and self._last_shown < float(row["t"]):
+            yield self._exact(row, float(row["t"]), self.history.count - 1)
+            self._next += 1
+            self._last_shown = float(row["t"])
+
+    def _exact(self, row: Row, tau: float, i: int) -> Frame:
+        return Frame(self._next, tau, np.asarray(row["cows"]), np.asarray(row["robots"]),
+                     np.asarray(row["herd_center"]), row, self.history, i)
+
+    def _between(self, prev: Row, row: Row, tau: float, i: int) -> Frame:
+        t0, t1 = float(prev["t"]), float(row["t"])
+        alpha = (tau - t0) / (t1 - t0)
+
+        def lerp(key: str) -> np.ndarray:
+            a = np.asarray(prev[key])
+            return a + alpha * (np.asarray(row[key]) - a)
+
+        return Frame(self._next, tau, lerp("cows"), lerp("robots"), lerp("herd_center"), prev,
+                     self.history, i)
+
+
+def frame_from_row(row: Row, history: History) -> Frame:
+    """The frame of one recorded row as it arrives (the live window): ``history`` gains it."""
+    i = history.count
+    history.append(row)
+    return Frame(i, float(row["t"]), np.asarray(row["cows"]), np.asarray(row["robots"]),
+                 np.asarray(row["herd_center"]), row, history, i)
+
+
+def rows_of(trajectory: Mapping[str, np.ndarray]) -> Iterator[dict[str, Any]]:
+    """A saved trajectory as the rows the run handed its observers."""
+    keys = [k for k, v in trajectory.items() if k != "danger_names" and v.ndim >= 1]
+    for i in range(len(trajectory["t"])):
+        yield {k: trajectory[k][i] for k in keys}
+
+
+def frame_count(t0: float, t_end: float, fps: float, speed: float) -> int:
+    """How many frames a run from ``t0`` to ``t_end`` renders to (see :class:`Timeline`)."""
+    frame_dt = speed / fps
+    k = 0
+    while t0 + k * frame_dt <= t_end:
+        k += 1
+    return k + (0 if t0 + (k - 1) * frame_dt == t_end else 1)
