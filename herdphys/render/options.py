@@ -52,8 +52,8 @@ class RenderOptions:
 
 
 def round16(x: float) -> int:
-    """Nearest multiple of 16, at least 16."""
-    return max(16, round(x / 16.0) * 16)
+    """Nearest multiple of 16 (halves round up), at least 16."""
+    return max(16, math.floor(x / 16.0 + 0.5) * 16)
 
 
 def parse_size(text: str) -> tuple[int, int | None]:

@@ -1,0 +1,151 @@
+"""Videos and frames of runs: what files come out, their size and length, and that a saved run
+renders to exactly the frames the running simulation drew."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import imageio_ffmpeg
+import numpy as np
+import pytest
+from PIL import Image
+
+from tests.conftest import PAPER_WORLD, run_cli
+
+SHORT = ("--set", "time.duration=200")
+# 200 s at 20 sim s per video second and 10 fps: a frame every 2 s, t = 0, 2, ..., 200.
+TIMING = ("--fps", "10", "--speed", "20")
+FRAMES = 101
+SMALL = ("--size", "480")  # 480x320 for the paper map: quick to encode and compare
+
+
+def frames_in(folder: Path) -> list[Path]:
+    return sorted(folder.glob("frame_*.png"))
+
+
+def pixels(path: Path) -> np.ndarray:
+    with Image.open(path) as im:
+        return np.asarray(im.convert("RGB"))
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """One short run of the paper world with an MP4 and PNG frames drawn while it ran."""
+    base = tmp_path_factory.mktemp("recorded")
+    done = run_cli(PAPER_WORLD, "--headless", "--quiet", "--out", base / "run", *SHORT,
+                   "--video", base / "run.mp4", "--frames", base / "live", *TIMING, *SMALL)
+    assert done.returncode == 0, done.stderr
+    return base
+
+
+def test_an_mp4_holds_one_frame_per_frame_time_at_the_asked_size(recorded):
+    count, seconds = imageio_ffmpeg.count_frames_and_secs(str(recorded / "run.mp4"))
+    reader = imageio_ffmpeg.read_frames(str(recorded / "run.mp4"))
+    meta = next(reader)
+    reader.close()
+    assert count == FRAMES
+    assert seconds == pytest.approx(FRAMES / 10, abs=0.15)
+    assert tuple(meta["size"]) == (480, 320)
+
+
+def test_png_frames_are_written_and_change_as_the_herd_moves(recorded):
+    frames = frames_in(recorded / "live")
+    assert len(frames) == FRAMES
+    first, middle, last = (pixels(frames[i]) for i in (0, FRAMES // 2, -1))
+    assert first.shape == (320, 480, 3)
+    assert (first != middle).any(axis=2).sum() > 100
+    assert (middle != last).any(axis=2).sum() > 100
+
+
+def test_rendering_the_saved_run_gives_the_same_frames_bit_for_bit(recorded):
+    out = recorded / "again"
+    done = run_cli("render", recorded / "run", "--frames", out, *TIMING, *SMALL, "--quiet")
+    assert done.returncode == 0, done.stderr
+    live, saved = frames_in(recorded / "live"), frames_in(out)
+    assert [p.name for p in saved] == [p.name for p in live]
+    for a, b in zip(live, saved, strict=True):
+        assert a.read_bytes() == b.read_bytes(), f"{a.name} differs"
+
+
+def test_a_gif_has_the_expected_frames_and_its_smaller_default_size(tmp_path, recorded):
+    gif = tmp_path / "run.gif"
+    done = run_cli("render", recorded / "run", "--video", gif, "--frames", tmp_path / "f",
+                   *TIMING)
+    assert done.returncode == 0, done.stderr
+    assert f"{FRAMES} frames, 640x432, 10 fps" in done.stdout
+    pngs = frames_in(tmp_path / "f")
+    with Image.open(gif) as im:
+        assert im.n_frames == FRAMES
+        assert im.size == (640, 432)
+        assert im.info["loop"] == 0
+        # Each GIF frame stores only what changed; put together, it is the picture again,
+        # up to the 256-colour palette.
+        for k in (1, FRAMES // 2, FRAMES - 1):
+            im.seek(k)
+            shown = np.asarray(im.convert("RGB")).astype(int)
+            drawn = pixels(pngs[k]).astype(int)
+            assert np.abs(shown - drawn).mean() < 2.0, f"GIF frame {k}"
+
+
+def test_frame_sizes_are_kept_to_multiples_of_16(tmp_path, recorded):
+    done = run_cli("render", recorded / "run", "--frames", tmp_path / "f", "--size", "1000x700",
+                   "--fps", "1", "--speed", "100", "--quiet")
+    assert done.returncode == 0, done.stderr
+    frames = frames_in(tmp_path / "f")
+    assert len(frames) == 3  # t = 0, 100, 200
+    assert pixels(frames[0]).shape == (704, 1008, 3)
+
+    done = run_cli("render", recorded / "run", "--frames", tmp_path / "g", "--size", "500",
+                   "--fps", "1", "--speed", "200", "--quiet")
+    assert done.returncode == 0, done.stderr
+    height, width, _ = pixels(frames_in(tmp_path / "g")[0]).shape
+    assert (width, height) == (496, 336)
+
+
+def test_a_slow_playback_interpolates_between_recorded_rows(tmp_path, recorded):
+    # Rows are 10 s apart; at 5 sim s per video second and 10 fps a frame is 0.5 s of sim
+    # time, so 19 frames fall between two rows, and the cows move in each of them.
+    done = run_cli("render", recorded / "run", "--frames", tmp_path / "f", "--fps", "10",
+                   "--speed", "5", "--size", "320", "--quiet")
+    assert done.returncode == 0, done.stderr
+    frames = frames_in(tmp_path / "f")
+    assert len(frames) == 401
+    a, b = pixels(frames[201]), pixels(frames[202])  # t = 100.5 s, 101 s: between rows
+    assert (a != b).any()
+
+
+def test_unsupported_video_formats_are_refused_before_simulating(tmp_path):
+    done = run_cli(PAPER_WORLD, "--headless", "--out", tmp_path / "run", *SHORT,
+                   "--video", tmp_path / "run.avi")
+    assert done.returncode == 2
+    assert done.stderr.strip().count("\n") == 0 and ".mp4 or .gif" in done.stderr
+    assert not (tmp_path / "run").exists()
+
+
+def test_an_existing_video_is_replaced_only_with_force(tmp_path, recorded):
+    video = tmp_path / "v.mp4"
+    video.write_bytes(b"keep me")
+    done = run_cli("render", recorded / "run", "--video", video, *TIMING)
+    assert done.returncode == 2 and "--force" in done.stderr
+    assert video.read_bytes() == b"keep me"
+    done = run_cli("render", recorded / "run", "--video", video, *TIMING, *SMALL, "--force",
+                   "--quiet")
+    assert done.returncode == 0, done.stderr
+    assert imageio_ffmpeg.count_frames_and_secs(str(video))[0] == FRAMES
+    assert not list(tmp_path.glob(".*partial*")), "no temporary file is left behind"
+
+
+def test_render_needs_a_run_folder(tmp_path):
+    done = run_cli("render", tmp_path)
+    assert done.returncode == 2
+    assert "not a run folder" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_render_without_outputs_writes_the_video_into_the_run_folder(tmp_path, recorded):
+    run = tmp_path / "run"
+    run.mkdir()
+    for name in ("world.yaml", "trajectory.npz"):
+        (run / name).write_bytes((recorded / "run" / name).read_bytes())
+    done = run_cli("render", run, "--fps", "5", "--speed", "200", "--quiet")
+    assert done.returncode == 0, done.stderr
+    assert imageio_ffmpeg.count_frames_and_secs(str(run / "video.mp4"))[0] == 6
