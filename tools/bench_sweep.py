@@ -2,6 +2,7 @@
 
     python tools/bench_sweep.py [--world worlds/paper-fixed-gain.yaml] [--runs 40]
                                 [--workers 2] [--set KEY=VALUE ...] [--short-runs 200]
+                                [--repeat 3]
 
 Every executor runs the same sweep (one combination, ``--runs`` seeds) in this process, one
 after the other, so the numbers compare. ``wall`` is the whole ``run_sweep`` call: starting the
@@ -43,12 +44,12 @@ def make(name: str, workers: int) -> SerialExecutor | ProcessExecutor | DaskExec
 
 def startup_seconds(name: str, workers: int) -> float:
     """Start the executor, run one empty task per worker, stop it."""
+    runs = plan_sweep(ROOT / "worlds" / "paper-fixed-gain.yaml", seeds=max(1, workers),
+                      overrides=["time.duration=1"]).runs()
     start = time.perf_counter()
     ex = make(name, workers)
     try:
-        plan = plan_sweep(ROOT / "worlds" / "paper-fixed-gain.yaml", seeds=max(1, workers),
-                          overrides=["time.duration=1"])
-        for _ in ex.map_unordered(nothing, plan.runs()):
+        for _ in ex.map_unordered(nothing, runs):
             pass
     finally:
         ex.close()
@@ -68,13 +69,20 @@ def timed_sweep(plan: SweepPlan, name: str, workers: int) -> float:
         return time.perf_counter() - start
 
 
-def table(plan: SweepPlan, workers: int, names: Sequence[str], title: str) -> None:
-    print(f"\n{title}: {plan.size} runs")
+def table(plan: SweepPlan, workers: int, names: Sequence[str], title: str, repeat: int
+          ) -> None:
+    """Each executor measured ``repeat`` times, interleaved; the best of each is shown."""
+    walls: dict[str, list[float]] = {name: [] for name in names}
+    startups: dict[str, list[float]] = {name: [] for name in names}
+    for _ in range(repeat):
+        for name in names:
+            startups[name].append(startup_seconds(name, workers))
+            walls[name].append(timed_sweep(plan, name, workers))
+    print(f"\n{title}: {plan.size} runs, best of {repeat}")
     print(f"{'executor':<16}{'wall s':>9}{'startup s':>11}{'runs/s':>9}{'vs 1 worker':>13}")
     base: float | None = None
     for name in names:
-        startup = startup_seconds(name, workers)
-        wall = timed_sweep(plan, name, workers)
+        startup, wall = min(startups[name]), min(walls[name])
         rate = plan.size / max(wall - startup, 1e-9)
         if name == "processes-1":
             base = rate
@@ -89,6 +97,9 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=40, help="0: skip the whole runs")
     parser.add_argument("--short-runs", type=int, default=200, help="0: skip the short runs")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="measure each executor this many times and keep the best (other "
+                             "programs on the machine only ever slow a measurement down)")
     parser.add_argument("--set", action="append", default=[], dest="overrides")
     parser.add_argument("--executors", nargs="+", default=list(EXECUTORS), choices=EXECUTORS)
     args = parser.parse_args()
@@ -97,11 +108,12 @@ def main() -> None:
           f"up to {world.max_steps} steps a run")
     if args.runs:
         full = plan_sweep(args.world, seeds=args.runs, overrides=args.overrides)
-        table(full, args.workers, args.executors, "whole runs")
+        table(full, args.workers, args.executors, "whole runs", args.repeat)
     if args.short_runs:
         short = plan_sweep(args.world, seeds=args.short_runs,
                            overrides=[*args.overrides, "time.duration=20"])
-        table(short, args.workers, args.executors, "20-step runs (executor cost per run)")
+        table(short, args.workers, args.executors, "20-step runs (executor cost per run)",
+              args.repeat)
 
 
 if __name__ == "__main__":
