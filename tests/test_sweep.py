@@ -163,6 +163,19 @@ def test_a_run_that_faults_is_a_failed_row_and_the_sweep_goes_on(tmp_path):
     assert summary[1]["max_path_deviation.mean"] is None
 
 
+def test_failed_runs_count_as_done_unless_retried(tmp_path):
+    args = {"grid": {"herd.model.theta2": ["0.0732", "1.0e+308"]}, "seeds": 2,
+            "overrides": SHORT, "out": tmp_path, "executor": "serial"}
+    run_sweep(PAPER_WORLD, **args)
+    before = stripped(tmp_path / "results.csv")
+    assert run_sweep(PAPER_WORLD, **args).ran == 0
+    again = Counting()
+    retried = run_sweep(PAPER_WORLD, retry_failed=True, run=again, **args)
+    assert again.keys == [(("1.0e+308",), 0), (("1.0e+308",), 1)]
+    assert retried.failed == 2
+    assert stripped(tmp_path / "results.csv") == before
+
+
 def test_any_exception_in_a_run_is_a_failed_row(tmp_path):
     result = run_sweep(PAPER_WORLD, seeds=3, overrides=SHORT, out=tmp_path, executor="serial",
                        run=explode_on_second_seed)
