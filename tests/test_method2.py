@@ -75,7 +75,8 @@ def test_the_leader_slows_down_at_the_turns_to_wait_for_the_herd():
     # bisection stops within 0.1% of alpha of the fixed point, from below).
     excess = ALPHA * got["s_min"] / 48.0 - got["gain"]
     assert excess.min() >= 0.0 and excess.max() < 0.01 * ALPHA
-    assert got["gain"].min() == 0.0 and got["gain"].max() > 0.9 * ALPHA
+    gain = got["gain"][1:]                  # row 0 is the start, before any command
+    assert gain.min() < 0.5 * np.median(gain) and gain.max() > 0.9 * ALPHA
 
 
 def test_it_runs_in_contact_mode_from_the_same_world():
