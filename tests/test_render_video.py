@@ -149,3 +149,35 @@ def test_render_without_outputs_writes_the_video_into_the_run_folder(tmp_path, r
     done = run_cli("render", run, "--fps", "5", "--speed", "200", "--quiet")
     assert done.returncode == 0, done.stderr
     assert imageio_ffmpeg.count_frames_and_secs(str(run / "video.mp4"))[0] == 6
+
+
+def test_ctrl_c_during_a_run_still_finishes_the_video_with_the_last_recorded_row(tmp_path):
+    """A real Ctrl-C goes to the whole foreground process group: herdphys and its encoder."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from herdphys.record import load_trajectory
+    from herdphys.render.timeline import frame_count
+
+    out, video = tmp_path / "run", tmp_path / "run.mp4"
+    env = {**os.environ, "SDL_VIDEODRIVER": "dummy"}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "herdphys", str(PAPER_WORLD), "--headless", "--quiet",
+         "--out", str(out), "--set", "goal=null", "--set", "time.duration=100000000",
+         "--video", str(video), "--size", "320", "--fps", "30", "--speed", "3000"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+        start_new_session=True)
+    deadline = time.monotonic() + 60
+    while not list(tmp_path.glob(".run.partial-*.mp4")) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(1.0)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    t = load_trajectory(out)["t"]
+    count, _ = imageio_ffmpeg.count_frames_and_secs(str(video))
+    assert count == frame_count(float(t[0]), float(t[-1]), 30, 3000) > 10
+    assert not list(tmp_path.glob(".*partial*"))

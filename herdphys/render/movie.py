@@ -6,7 +6,10 @@ Timeline` and :class:`~herdphys.render.scene.Scene`, so they give the same pictu
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+import contextlib
+import signal
+import threading
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -61,17 +64,18 @@ class Movie:
 
     def _emit(self, frames: Iterable[Frame]) -> None:
         try:
-            for frame in frames:
-                surface = self.scene.draw(frame)
-                for sink in self.sinks:
-                    sink.write(surface)
-                self.frames += 1
-                if self.on_frame is not None:
-                    self.on_frame(frame)
+            with _interrupt_between_frames():
+                for frame in frames:
+                    surface = self.scene.draw(frame)
+                    for sink in self.sinks:
+                        sink.write(surface)
+                    self.frames += 1
+                    if self.on_frame is not None:
+                        self.on_frame(frame)
         except (OSError, RuntimeError) as exc:
             self._error = str(exc).strip().splitlines()[0] if str(exc).strip() else repr(exc)
             self.abort()
-        except BaseException:
+        except Exception:
             self.abort()
             raise
 
@@ -104,6 +108,27 @@ class Movie:
             f"{'frames' if isinstance(s, PngFrames) else 'video':<6}  {s.path}  "
             f"({self.frames} frames, {w}x{h}, {self.fps:g} fps, {seconds:.1f} s at "
             f"{self.speed:g}x)" for s in self.sinks)
+
+
+@contextlib.contextmanager
+def _interrupt_between_frames() -> Iterator[None]:
+    """Hold a Ctrl-C until the frames being written are whole, then raise it.
+
+    A run that is interrupted still writes its folder, and its video then ends with the last
+    recorded row; a frame cut off half-way down the encoder's pipe would garble the rest.
+    """
+    if (threading.current_thread() is not threading.main_thread()
+            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
+        yield
+        return
+    caught: list[int] = []
+    signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    if caught:
+        raise KeyboardInterrupt
 
 
 def render_run(run_dir: Path, video: Path | None, frames: Path | None,

@@ -12,8 +12,11 @@ from __future__ import annotations
 
 import atexit
 import contextlib
+import fcntl
 import os
+import subprocess
 import sys
+import tempfile
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -22,7 +25,7 @@ import numpy as np
 from herdphys.errors import UsageError
 from herdphys.render._pygame import pygame
 
-MP4_PRESET = "veryfast"
+MP4_PRESET = "ultrafast"
 MP4_CRF = 20
 """x264 quality (lower is better); the flat colours of a map compress well at this setting."""
 PNG_COMPRESSION = 1
@@ -40,18 +43,27 @@ class FrameSink(Protocol):
     def abort(self) -> None: ...
 
 
-def surface_bytes(surface: pygame.Surface) -> tuple[bytes, str]:
-    """The pixels and their ffmpeg pixel format, copied out of ``surface`` as cheaply as can be.
+def surface_buffer(surface: pygame.Surface) -> tuple[Any, str]:
+    """The pixels and their ffmpeg pixel format, with as little copying as can be.
 
     A 32-bit surface with SDL's usual masks is, in memory, B G R x on a little-endian machine:
-    one copy of the raw buffer. Anything else goes through ``tobytes`` as RGB.
+    its raw buffer is handed over as it is (drop the view before drawing again: it locks the
+    surface). Anything else is copied out as RGB.
     """
     w = surface.get_width()
     masks = surface.get_masks()[:3]
     if (surface.get_bitsize() == 32 and masks == (0xFF0000, 0xFF00, 0xFF)
             and sys.byteorder == "little" and surface.get_pitch() == 4 * w):
-        return bytes(surface.get_view("0")), "bgr0"
+        return surface.get_view("0"), "bgr0"
     return pygame.image.tobytes(surface, "RGB"), "rgb24"
+
+
+def surface_bytes(surface: pygame.Surface) -> tuple[bytes, str]:
+    """Like :func:`surface_buffer`, as a copy."""
+    view, pix_fmt = surface_buffer(surface)
+    data = bytes(view)
+    del view
+    return data, pix_fmt
 
 
 def check_output_file(path: Path, force: bool, flag: str = "--video") -> None:
@@ -95,7 +107,13 @@ class _FileSink:
 
 
 class Mp4Sink(_FileSink):
-    """H.264 in MP4 (yuv420p, so every player plays it)."""
+    """H.264 in MP4 (yuv420p, so every player plays it), by the ffmpeg in imageio-ffmpeg.
+
+    ffmpeg runs as its own process (the encoding overlaps the drawing) in its own session, so
+    a Ctrl-C meant for the run does not kill it before the frames so far are written. Its pipe
+    is widened to 1 MiB where Linux allows: a 1280x864 frame is 4.4 MB, and at the default
+    64 KiB the pipe alone costs more than drawing the frame.
+    """
 
     def __init__(self, path: Path, size: tuple[int, int], fps: float, force: bool) -> None:
         super().__init__(path, force)
@@ -103,40 +121,79 @@ class Mp4Sink(_FileSink):
             raise UsageError(f"frame size {size[0]}x{size[1]}: must be multiples of 16")
         self.size = size
         self.fps = fps
-        self._gen: Any = None
+        self._proc: subprocess.Popen[bytes] | None = None
+        self._log: Any = None
 
     def _start(self, pix_fmt: str) -> None:
         import imageio_ffmpeg
 
-        self._gen = imageio_ffmpeg.write_frames(
-            str(self.tmp), self.size, pix_fmt_in=pix_fmt, pix_fmt_out="yuv420p", fps=self.fps,
-            codec="libx264", quality=None, macro_block_size=16, ffmpeg_log_level="error",
-            output_params=["-preset", MP4_PRESET, "-crf", str(MP4_CRF),
-                           "-movflags", "+faststart"],
-        )
-        self._gen.send(None)
+        w, h = self.size
+        cmd = [imageio_ffmpeg.get_ffmpeg_exe(), "-nostdin", "-y", "-loglevel", "error",
+               "-f", "rawvideo", "-pix_fmt", pix_fmt, "-s", f"{w}x{h}", "-r", f"{self.fps:g}",
+               "-i", "pipe:0", "-an", "-c:v", "libx264", "-preset", MP4_PRESET,
+               "-crf", str(MP4_CRF), "-pix_fmt", "yuv420p", "-movflags", "+faststart",
+               "-f", "mp4", str(self.tmp)]
+        self._log = tempfile.TemporaryFile()  # noqa: SIM115  (ffmpeg's messages, kept to the end)
+        self._proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                                      stderr=self._log, start_new_session=True)
         self._open = True
+        assert self._proc.stdin is not None
+        with contextlib.suppress(AttributeError, OSError):
+            fcntl.fcntl(self._proc.stdin.fileno(), fcntl.F_SETPIPE_SZ, 1 << 20)
 
     def write(self, surface: pygame.Surface) -> None:
-        data, pix_fmt = surface_bytes(surface)
-        if self._gen is None:
+        view, pix_fmt = surface_buffer(surface)
+        if self._proc is None:
             self._start(pix_fmt)
-        self._gen.send(data)
+        assert self._proc is not None and self._proc.stdin is not None
+        try:
+            self._proc.stdin.write(view)
+        except BrokenPipeError:
+            raise RuntimeError(f"ffmpeg stopped: {self._ffmpeg_says()}") from None
+        finally:
+            del view  # the surface stays locked while a view of it lives
         self.frames += 1
 
+    def _ffmpeg_says(self) -> str:
+        """ffmpeg's last line of complaint (it runs with ``-loglevel error``)."""
+        if self._proc is not None:
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                self._proc.wait(timeout=10)
+        if self._log is None:
+            return "no message"
+        self._log.seek(0)
+        text = self._log.read().decode("utf-8", "replace").strip()
+        return text.splitlines()[-1] if text else "no message"
+
     def close(self) -> None:
-        if self._gen is None:
+        proc = self._proc
+        if proc is None:
             return
-        self._gen.close()
-        self._gen = None
+        assert proc.stdin is not None
+        with contextlib.suppress(BrokenPipeError):
+            proc.stdin.close()
+        code = proc.wait()
+        if code != 0:
+            message = self._ffmpeg_says()
+            self.abort()
+            raise RuntimeError(f"ffmpeg failed: {message}")
+        self._proc = None
         self._open = False
+        self._log.close()
         self._finish()
 
     def abort(self) -> None:
-        gen, self._gen = self._gen, None
-        if gen is not None:
-            with contextlib.suppress(Exception):  # the encoder may be what failed
-                gen.close()
+        proc, self._proc = self._proc, None
+        if proc is not None:
+            with contextlib.suppress(Exception):
+                if proc.stdin is not None:
+                    proc.stdin.close()
+            with contextlib.suppress(Exception):
+                proc.kill()
+                proc.wait(timeout=10)
+        if self._log is not None:
+            self._log.close()
+            self._log = None
         super().abort()
 
 
