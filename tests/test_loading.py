@@ -89,3 +89,8 @@ def test_a_danger_polygon_that_crosses_itself_is_refused():
     bowtie = [[110, 80], [140, 120], [140, 80], [110, 120]]
     with pytest.raises(WorldError, match=r"danger\[0\].polygon: edges 0 and 2 cross"):
         parse_world(minimal_world(danger=[{"name": "x", "polygon": bowtie}]), "w")
+
+
+def test_exponent_numbers_without_a_dot_are_numbers_as_in_yaml_1_2():
+    world = load_world(PAPER_WORLD, ["controller.k_L=1e1", "herd.model.noise_var=1.22E-2"])
+    assert world.controller.k_L == 10.0 and world.herd.model.noise_var == 0.0122

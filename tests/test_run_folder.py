@@ -143,3 +143,15 @@ def test_ctrl_c_ends_a_cli_run_with_exit_130_and_an_incomplete_folder(tmp_path):
     assert metrics["complete"] is False and metrics["end_reason"] == "interrupted"
     assert metrics["steps"] > 0
     assert len(np.load(out / "trajectory.npz")["t"]) > 1
+
+
+def test_run_files_get_the_usual_permissions(tmp_path):
+    import os
+    import stat
+
+    run_world(load_world(PAPER_WORLD, ["time.duration=3"]), out=tmp_path / "run")
+    mask = os.umask(0)
+    os.umask(mask)
+    for name in ("world.yaml", "metrics.json", "trajectory.npz"):
+        mode = stat.S_IMODE((tmp_path / "run" / name).stat().st_mode)
+        assert mode == 0o666 & ~mask
