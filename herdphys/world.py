@@ -278,6 +278,10 @@ class ControllerSpec(Section):
     needs_robots: ClassVar[bool] = False
     needs_goal: ClassVar[bool] = False
 
+    def world_warnings(self, world: World) -> list[str]:
+        """Things about this world that run but are probably not what the user meant."""
+        return []
+
 
 class World(Section):
     """A whole world file, validated. Build a simulation from it with ``Simulation(world)``."""

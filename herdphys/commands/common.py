@@ -26,5 +26,5 @@ def world_warnings(world: World, source: str) -> Iterator[str]:
     if world.fences and not world.physics.collisions:
         yield (f"{source}: fences are not enforced in paper mode (physics.collisions: false); "
                "cows and robots pass through them")
-    for text in getattr(world.controller, "world_warnings", lambda w: ())(world):
+    for text in world.controller.world_warnings(world):
         yield f"{source}: {text}"
