@@ -55,3 +55,21 @@ def test_plot_of_something_that_is_not_a_run_is_one_line(tmp_path):
     done = run_cli("plot", tmp_path)
     assert done.returncode == 2 and "not a run folder" in done.stderr
     assert "Traceback" not in done.stderr
+
+
+def test_several_runs_get_a_stacked_comparison_and_an_overlay_on_their_shared_map(tmp_path):
+    runs = []
+    for k_L in (3, 8):
+        run = tmp_path / f"k{k_L}"
+        done = run_cli(WORLDS / "paper-fixed-gain.yaml", "--headless", "--quiet", "--out", run,
+                       "--set", "time.duration=200", "--set", f"controller.k_L={k_L}")
+        assert done.returncode == 0, done.stderr
+        runs.append(run)
+    done = run_cli("plot", *runs, "--out", tmp_path / "figs", "--format", "png")
+    assert done.returncode == 0, done.stderr
+    figs = tmp_path / "figs"
+    assert (figs / "comparison.png").is_file() and (figs / "overlay.png").is_file()
+    for run in runs:  # each run's own figures, apart
+        assert (figs / run.name / "trajectory.png").is_file()
+    with Image.open(figs / "comparison.png") as two, Image.open(figs / "overlay.png") as one:
+        assert two.size[1] > 1.6 * one.size[1]  # one map per run, stacked

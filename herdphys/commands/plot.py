@@ -1,9 +1,11 @@
-"""``herdphys plot RUN_DIR``: the paper's kinds of figure for a run (or a world file), PNG and SVG.
+"""``herdphys plot RUN_DIR [RUN_DIR ...]``: the paper's kinds of figure, as PNG and SVG.
 
-Writes ``trajectory``, ``timeseries``, ``pair_force`` and ``field`` into ``RUN_DIR/plots/``
-(or ``--out``); for a world file (no run yet) the map, the pair force and the field go to
-``plots/<world name>/``. A figure that does not apply (the field of a world without a goal) is
-skipped with a one-line note.
+For one run: ``trajectory``, ``timeseries``, ``pair_force`` and ``field`` in ``RUN_DIR/plots/``
+(or ``--out``). For a world file (no run yet): the map, the pair force and the field, in
+``plots/<world name>/``. For several runs: each run's figures in its own ``plots/`` folder (or
+``--out/<run folder name>/``), and ``comparison`` (one map per run, stacked, as the paper sets
+low against high gains) and ``overlay`` (every herd path on one map, as its two starts) in
+``--out`` (default ``plots/``). A figure that does not apply is skipped with a one-line note.
 """
 
 from __future__ import annotations
@@ -11,14 +13,18 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from herdphys.errors import UsageError
 
+if TYPE_CHECKING:
+    from herdphys.render.plots import Run, Written
+    from herdphys.world import World
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("source", type=Path, metavar="RUN_DIR",
-                        help="a run folder (or a world file, for the figures without a run)")
+    parser.add_argument("sources", type=Path, nargs="+", metavar="RUN_DIR",
+                        help="run folders (or one world file, for the figures without a run)")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR",
                         help="where the figures go (default RUN_DIR/plots/)")
     parser.add_argument("--format", nargs="+", choices=["png", "svg"], default=["png", "svg"],
@@ -26,42 +32,71 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="print nothing on success")
 
 
+def load_run(folder: Path) -> tuple[World, dict[str, Any] | None, dict[str, Any] | None]:
+    """A run folder's world, trajectory (None if it has none) and metrics (None likewise)."""
+    from herdphys.loading import load_world
+    from herdphys.record import load_trajectory
+
+    if not folder.is_dir():
+        raise UsageError(f"{folder}: no such run folder")
+    if not (folder / "world.yaml").is_file():
+        raise UsageError(f"{folder}: not a run folder (no world.yaml)")
+    world = load_world(folder / "world.yaml")
+    traj = None
+    if (folder / "trajectory.npz").is_file():
+        try:
+            traj = load_trajectory(folder)
+        except (OSError, ValueError) as exc:
+            raise UsageError(f"{folder / 'trajectory.npz'}: cannot read: {exc}") from None
+    metrics = None
+    if (folder / "metrics.json").is_file():
+        try:
+            metrics = json.loads((folder / "metrics.json").read_text())
+        except (OSError, ValueError):
+            metrics = None
+    return world, traj, metrics
+
+
 def main(args: argparse.Namespace) -> int:
     from herdphys.loading import load_world
 
-    source: Path = args.source
-    traj: dict[str, Any] | None = None
-    metrics: dict[str, Any] | None = None
-    if source.is_dir():
-        if not (source / "world.yaml").is_file():
-            raise UsageError(f"{source}: not a run folder (no world.yaml)")
-        world = load_world(source / "world.yaml")
-        if (source / "trajectory.npz").is_file():
-            from herdphys.record import load_trajectory
+    sources: list[Path] = args.sources
+    if args.out is not None and args.out.exists() and not args.out.is_dir():
+        raise UsageError(f"--out {args.out}: exists and is not a folder")
 
-            try:
-                traj = load_trajectory(source)
-            except (OSError, ValueError) as exc:
-                raise UsageError(f"{source / 'trajectory.npz'}: cannot read: {exc}") from None
-        if (source / "metrics.json").is_file():
-            try:
-                metrics = json.loads((source / "metrics.json").read_text())
-            except (OSError, ValueError):
-                metrics = None
-        out = args.out if args.out is not None else source / "plots"
-    else:
-        world = load_world(source)
+    from herdphys.render.plots import Run, plot_all, plot_comparison
+
+    if len(sources) == 1 and not sources[0].is_dir():
+        world = load_world(sources[0])
         out = args.out if args.out is not None else Path("plots") / world.name
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out}: exists and is not a folder")
-
-    from herdphys.render.plots import plot_all
-
-    for written in plot_all(world, traj, out, args.formats, metrics):
-        if args.quiet:
-            continue
-        if written.skipped:
-            print(f"{written.name:<11} skipped: {written.skipped}")
+        report(plot_all(world, None, out, args.formats), args.quiet)
+        return 0
+    for source in sources:
+        if not source.is_dir():
+            raise UsageError(f"{source}: several sources must all be run folders")
+    runs: list[Run] = []
+    for source in sources:
+        world, traj, metrics = load_run(source)
+        if args.out is None:
+            out = source / "plots"
         else:
-            print(f"{written.name:<11} " + "  ".join(str(p) for p in written.paths))
+            out = args.out if len(sources) == 1 else args.out / source.resolve().name
+        report(plot_all(world, traj, out, args.formats, metrics), args.quiet)
+        if traj is not None:
+            runs.append(Run(source.resolve().name, world, traj, metrics))
+    if len(sources) > 1:
+        if len(runs) < 2:
+            raise UsageError("a comparison needs at least two run folders with a trajectory")
+        out = args.out if args.out is not None else Path("plots")
+        report(plot_comparison(runs, out, args.formats), args.quiet)
     return 0
+
+
+def report(written: list[Written], quiet: bool) -> None:
+    if quiet:
+        return
+    for w in written:
+        if w.skipped:
+            print(f"{w.name:<11} skipped: {w.skipped}")
+        else:
+            print(f"{w.name:<11} " + "  ".join(str(p) for p in w.paths))

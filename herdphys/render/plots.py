@@ -86,7 +86,7 @@ def draw_map(ax: Axes, world: World, labels: bool = True) -> None:
                                    edgecolor=style.mpl(style.MAP_EDGE), lw=0.8, zorder=0))
     if world.path is not None:
         pts = np.asarray(world.path.waypoints, dtype=float)
-        n = 900
+        n = 600
         xs = np.linspace(x0, x1, n)
         ys = np.linspace(y0, y1, max(2, round(n * (y1 - y0) / (x1 - x0))))
         xx, yy = np.meshgrid(xs, ys)
@@ -113,7 +113,9 @@ def draw_map(ax: Axes, world: World, labels: bool = True) -> None:
         ax.add_patch(shape)
         if labels:
             ax.annotate(d.name, centre, ha="center", va="center", color=style.mpl(style.DANGER),
-                        fontweight="bold", fontsize=9, zorder=6)
+                        fontweight="bold", fontsize=9, zorder=6,
+                        bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
+                              "alpha": 0.75})
     for f in world.fences:
         pts = np.asarray(f.points, dtype=float)
         ax.plot(pts[:, 0], pts[:, 1], color=style.mpl(style.FENCE), lw=2.0, zorder=4,
@@ -147,34 +149,109 @@ def _describe(world: World) -> str:
     return ", ".join(bits)
 
 
-def trajectory_figure(world: World, traj: Mapping[str, np.ndarray] | None,
-                      metrics: Mapping[str, object] | None = None) -> Figure:
-    x0, y0, x1, y1 = world_extent(world)
-    width = 7.5
-    fig = _figure(width, max(3.0, width * (y1 - y0) / (x1 - x0) + 0.9))
-    ax = fig.add_subplot()
-    draw_map(ax, world)
-    if traj is not None and len(traj["t"]):
-        center = traj["herd_center"]
-        robots = traj["robots"]
-        if robots.shape[1]:
-            ax.plot(robots[:, 0, 0], robots[:, 0, 1], color=style.mpl(style.LEADER), lw=1.1,
-                    zorder=5, label="leader $p_L$")
-        ax.plot(center[:, 0], center[:, 1], color=style.mpl(style.HERD_CENTER), lw=1.6,
-                zorder=5, label="herd centre $p_f$")
-        cows = traj["cows"]
-        ax.scatter(cows[0, :, 0], cows[0, :, 1], s=3, color=style.mpl(style.TEXT_DIM),
-                   zorder=5, label="cows at start")
-        ax.scatter(cows[-1, :, 0], cows[-1, :, 1], s=3, color=style.mpl(style.COW), zorder=5,
+def _draw_run(ax: Axes, traj: Mapping[str, np.ndarray], cows: bool = True,
+              color: tuple[float, ...] | None = None, label: str | None = None) -> None:
+    """A run's herd centre (green unless ``color``) and leader paths, and its cows."""
+    if not len(traj["t"]):
+        return
+    center = traj["herd_center"]
+    robots = traj["robots"]
+    if robots.shape[1]:
+        ax.plot(robots[:, 0, 0], robots[:, 0, 1], color=color or style.mpl(style.LEADER),
+                lw=1.1 if color is None else 0.7, ls="-" if color is None else (0, (4, 2)),
+                zorder=5, label=None if label else "leader $p_L$")
+    ax.plot(center[:, 0], center[:, 1], color=color or style.mpl(style.HERD_CENTER), lw=1.6,
+            zorder=5, label=label or "herd centre $p_f$")
+    if cows:
+        c = traj["cows"]
+        ax.scatter(c[0, :, 0], c[0, :, 1], s=3, color=style.mpl(style.TEXT_DIM), zorder=5,
+                   label="cows at start")
+        ax.scatter(c[-1, :, 0], c[-1, :, 1], s=3, color=style.mpl(style.COW), zorder=5,
                    label=f"cows at t = {float(traj['t'][-1]):.0f} s")
+
+
+def _title(world: World, metrics: Mapping[str, object] | None) -> str:
     title = f"{world.name}: {_describe(world)}"
     if metrics:
         reached = metrics.get("time_to_goal")
         title += (f"\ngoal reached at t = {reached:.0f} s" if isinstance(reached, float | int)
                   else f"\nended: {metrics.get('end_reason')}")
-    ax.set_title(title, fontsize=9)
+    return title
+
+
+def _map_figure(world: World, panels: int = 1) -> tuple[Figure, list[Axes]]:
+    x0, y0, x1, y1 = world_extent(world)
+    width = 7.5
+    panel_h = max(2.5, (width - 0.8) * (y1 - y0) / (x1 - x0) + 0.6)
+    fig = _figure(width, panel_h * panels + 0.3)
+    axes = fig.subplots(panels, 1, squeeze=False)[:, 0]
+    return fig, list(axes)
+
+
+def trajectory_figure(world: World, traj: Mapping[str, np.ndarray] | None,
+                      metrics: Mapping[str, object] | None = None) -> Figure:
+    fig, (ax,) = _map_figure(world)
+    draw_map(ax, world)
+    if traj is not None:
+        _draw_run(ax, traj)
+    ax.set_title(_title(world, metrics), fontsize=9)
     ax.legend(loc="best", fontsize=7, framealpha=0.85)
     return fig
+
+
+@dataclass(frozen=True)
+class Run:
+    """A run folder's world, trajectory and metrics, for the comparison figures."""
+
+    name: str
+    world: World
+    traj: Mapping[str, np.ndarray]
+    metrics: Mapping[str, object] | None = None
+
+
+def comparison_figure(runs: Sequence[Run]) -> Figure:
+    """One map per run, stacked, as the paper sets low and high gains (Figs. 4 and 10)."""
+    fig, axes = _map_figure(runs[0].world, len(runs))
+    for ax, run in zip(axes, runs, strict=True):
+        draw_map(ax, run.world)
+        _draw_run(ax, run.traj, cows=False)
+        ax.set_title(_title(run.world, run.metrics), fontsize=8)
+    axes[0].legend(loc="best", fontsize=7, framealpha=0.85)
+    return fig
+
+
+def same_map(a: World, b: World) -> bool:
+    """Whether two worlds draw the same map (so their paths can share one)."""
+    keys = ("map", "path", "danger", "fences", "goal")
+    return all(getattr(a, k) == getattr(b, k) for k in keys)
+
+
+def overlay_figure(runs: Sequence[Run]) -> Figure:
+    """Every run's herd centre on one map, as the paper shows two starts (Fig. 13)."""
+    fig, (ax,) = _map_figure(runs[0].world)
+    draw_map(ax, runs[0].world)
+    palette = [(0.17, 0.63, 0.17), (0.12, 0.47, 0.71), (0.58, 0.40, 0.74), (0.84, 0.15, 0.16),
+               (0.55, 0.34, 0.29), (0.89, 0.47, 0.76), (0.50, 0.50, 0.50), (0.74, 0.74, 0.13)]
+    for k, run in enumerate(runs):
+        color = palette[k % len(palette)]
+        _draw_run(ax, run.traj, cows=False, color=color,
+                  label=f"{run.name}: {_describe(run.world)}")
+    ax.set_title("Herd centre paths (solid) and leader paths (dashed)", fontsize=9)
+    ax.legend(loc="best", fontsize=6, framealpha=0.85)
+    return fig
+
+
+def plot_comparison(runs: Sequence[Run], out_dir: Path,
+                    formats: Sequence[str] = FORMATS) -> list[Written]:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    results = [Written("comparison", _save(comparison_figure(runs), out_dir, "comparison",
+                                           formats))]
+    if all(same_map(runs[0].world, r.world) for r in runs[1:]):
+        results.append(Written("overlay", _save(overlay_figure(runs), out_dir, "overlay",
+                                                formats)))
+    else:
+        results.append(Written("overlay", skipped="the runs are on different maps"))
+    return results
 
 
 # -- over time ------------------------------------------------------------------------------
@@ -286,7 +363,7 @@ def field_figure(world: World) -> Figure:
 
     field = Field.from_world(world)
     x0, y0, x1, y1 = world_extent(world)
-    nx = 300
+    nx = 240
     ny = max(2, round(nx * (y1 - y0) / (x1 - x0)))
     g = grid(field, (x0, x1, y0, y1), nx=nx, ny=ny)
     u = np.where(np.isfinite(g.potential), g.potential, np.nan)
