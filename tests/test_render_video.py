@@ -181,3 +181,31 @@ def test_ctrl_c_during_a_run_still_finishes_the_video_with_the_last_recorded_row
     count, _ = imageio_ffmpeg.count_frames_and_secs(str(video))
     assert count == frame_count(float(t[0]), float(t[-1]), 30, 3000) > 10
     assert not list(tmp_path.glob(".*partial*"))
+
+
+def test_a_failing_encoder_lets_the_run_finish_and_leaves_no_video(tmp_path):
+    from herdphys.errors import HerdphysError
+    from herdphys.loading import load_world
+    from herdphys.render.movie import Movie
+    from herdphys.render.options import RenderOptions
+    from herdphys.run import run_world
+
+    world = load_world(PAPER_WORLD, ["time.duration=100"])
+    movie = Movie(world, tmp_path / "run.mp4", None, RenderOptions(size=(320, None)))
+    sink = movie.sinks[0]
+    real_write = sink.write
+    calls = []
+
+    def write(surface):
+        calls.append(1)
+        if len(calls) == 5:  # of 11 frames
+            raise OSError(28, "No space left on device")
+        real_write(surface)
+
+    sink.write = write  # type: ignore[method-assign]
+    result = run_world(world, out=tmp_path / "run", observers=[movie])
+    assert result.metrics["complete"] and (tmp_path / "run" / "metrics.json").is_file()
+    with pytest.raises(HerdphysError, match="No space left on device"):
+        movie.close()
+    assert not (tmp_path / "run.mp4").exists()
+    assert not list(tmp_path.glob(".*partial*"))

@@ -20,17 +20,22 @@ import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib import patches
 from matplotlib.axes import Axes
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from herdphys.herd import equilibrium_distance, pair_force_magnitude
 from herdphys.render import style
 from herdphys.render.view import world_extent
 from herdphys.world import World
+
+if TYPE_CHECKING:
+    from herdphys.fields import Field
 
 FORMATS = ("png", "svg")
 DPI = 150
@@ -300,7 +305,7 @@ def timeseries_figure(world: World, traj: Mapping[str, np.ndarray]) -> Figure:
                 ax.step(t, counts[:, k], where="post", lw=1.0, label=name)
             top = int(counts.max()) if counts.size else 0
             ax.set_ylim(-0.05 * max(1, top), max(1, top) * 1.25)
-            ax.yaxis.get_major_locator().set_params(integer=True)
+            ax.yaxis.set_major_locator(MaxNLocator(integer=True))
             ax.legend(loc="upper right", fontsize=7, ncols=min(4, len(names)))
 
         panels.append(("cows in danger", danger))
@@ -403,7 +408,7 @@ def field_figure(world: World) -> Figure:
     return fig
 
 
-def _field_outline(ax: Axes, world: World, field: object) -> None:
+def _field_outline(ax: Axes, world: World, field: Field) -> None:
     x0, y0, x1, y1 = world_extent(world)
     for k, d in enumerate(world.danger):
         if d.circle is not None:
@@ -412,8 +417,7 @@ def _field_outline(ax: Axes, world: World, field: object) -> None:
         else:
             ax.add_patch(patches.Polygon(np.asarray(d.polygon), closed=True, fill=False,
                                          edgecolor=style.mpl(style.DANGER), lw=1.0))
-        centre = field.centers[k]  # type: ignore[attr-defined]
-        ax.add_patch(patches.Circle(tuple(centre), float(field.influence[k]),  # type: ignore[attr-defined]
+        ax.add_patch(patches.Circle(tuple(field.centers[k]), float(field.influence[k]),
                                     fill=False, edgecolor=style.mpl(style.DANGER), lw=0.6,
                                     ls=":"))
     if world.goal is not None:

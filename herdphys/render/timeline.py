@@ -108,8 +108,9 @@ class Timeline:
         alpha = (tau - t0) / (t1 - t0)
 
         def lerp(key: str) -> np.ndarray:
-            a = np.asarray(prev[key])
-            return a + alpha * (np.asarray(row[key]) - a)
+            a = np.asarray(prev[key], dtype=float)
+            out: np.ndarray = a + alpha * (np.asarray(row[key], dtype=float) - a)
+            return out
 
         return Frame(self._next, tau, lerp("cows"), lerp("robots"), lerp("herd_center"), prev,
                      self.history, i)
