@@ -92,32 +92,34 @@ class Fonts:
         self.regular = pygame.font.Font(regular, size)
         self.bold = pygame.font.Font(bold, size)
         self.small = pygame.font.Font(regular, max(8, round(size * 0.72)))
-        self._cache: dict[tuple[str, tuple[int, int, int], bool], pygame.Surface] = {}
+        self._cache: dict[tuple[str, tuple[int, int, int], bool, bool], pygame.Surface] = {}
 
-    def text(self, text: str, color: tuple[int, int, int], bold: bool = False
-             ) -> pygame.Surface:
-        """``text`` with ``_x`` / ``_{xy}`` written as subscripts (``k_L(s_min)``)."""
-        key = (text, color, bold)
+    def text(self, text: str, color: tuple[int, int, int], bold: bool = False,
+             rich: bool = False) -> pygame.Surface:
+        """``text`` as a picture; with ``rich``, ``_x`` and ``_{xy}`` are subscripts
+        (``k_L(s_min)``), for labels of our own, never for names from a world file."""
+        key = (text, color, bold, rich)
         surf = self._cache.get(key)
         if surf is None:
             if len(self._cache) > 4096:
                 self._cache.clear()
-            surf = self._render(text, color, bold)
+            surf = self._render(text, color, bold, rich)
             self._cache[key] = surf
         return surf
 
-    def _render(self, text: str, color: tuple[int, int, int], bold: bool) -> pygame.Surface:
+    def _render(self, text: str, color: tuple[int, int, int], bold: bool, rich: bool
+                ) -> pygame.Surface:
         font = self.bold if bold else self.regular
         parts: list[tuple[str, bool]] = []
         pos = 0
-        for match in re.finditer(r"_\{([^}]*)\}|_([A-Za-z0-9]+)", text):
+        for match in re.finditer(r"_\{([^}]*)\}|_([A-Za-z0-9]+)", text) if rich else ():
             parts.append((text[pos:match.start()], False))
             parts.append((match.group(1) or match.group(2), True))
             pos = match.end()
         parts.append((text[pos:], False))
+        if not any(sub for _, sub in parts):
+            return font.render(text, True, color)
         pieces = [(self.small if sub else font).render(s, True, color) for s, sub in parts if s]
-        if not pieces:
-            return font.render("", True, color)
         height = font.get_height()
         drop = round(height * 0.28)
         out = pygame.Surface((sum(p.get_width() for p in pieces), height + drop),
@@ -402,7 +404,7 @@ class Scene:
     def _make_panel(self, keys: Iterable[str]) -> _Panel:
         fonts, world, u = self.fonts, self.world, self.unit
         rows = self._panel_rows(keys)
-        label_w = max(fonts.text(label, style.TEXT).get_width() for _, label in rows)
+        label_w = max(fonts.text(label, style.TEXT, rich=True).get_width() for _, label in rows)
         value_w = max(fonts.text(t, style.TEXT).get_width() for t in (
             "10:00:00  (36000 s)", "123.4 m  (d 48 m)", "30 cows  (D1 12, D2 12)"))
         line = round(fonts.regular.get_linesize() * 1.08)
@@ -424,7 +426,7 @@ class Scene:
                 (padx, pady + line))
         top = pady + title_h
         for i, (_, label) in enumerate(rows):
-            bg.blit(fonts.text(label, style.TEXT_DIM), (padx, top + i * line))
+            bg.blit(fonts.text(label, style.TEXT_DIM, rich=True), (padx, top + i * line))
         y = top + line * (len(rows) + 2) + line // 2
         x = float(padx)
         for item, mid in legend:
