@@ -104,3 +104,17 @@ def test_the_panel_names_the_controllers_gain_and_s_min_for_method_2():
             "danger_counts", "contacts", "gain", "s_min"]
     labels = [label for _, label in scene._panel_rows(keys)]
     assert labels == ["time", "k_L(s_min)", "s_min", "deviation", "lead", "in danger"]
+
+
+def test_a_part_of_a_run_starts_at_start_ends_at_end_and_keeps_the_earlier_trail():
+    timeline = Timeline(fps=1, speed=10, start=25, end=58)
+    frames = []
+    for row in rows(range(0, 100, 10)):
+        frames += list(timeline.push(row))
+        if timeline.done(row):
+            break
+    frames += list(timeline.finish())
+    assert [f.t for f in frames] == pytest.approx([25, 35, 45, 55, 58])
+    assert [f.index for f in frames] == [0, 1, 2, 3, 4]
+    assert frames[0].trail == 3  # the rows at 0, 10, 20 are already on the trail
+    assert frames[-1].cows[0, 0] == pytest.approx(58.0)  # between the rows at 50 and 60

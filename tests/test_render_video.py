@@ -209,3 +209,12 @@ def test_a_failing_encoder_lets_the_run_finish_and_leaves_no_video(tmp_path):
         movie.close()
     assert not (tmp_path / "run.mp4").exists()
     assert not list(tmp_path.glob(".*partial*"))
+
+
+def test_render_can_keep_to_a_part_of_the_run(tmp_path, recorded):
+    done = run_cli("render", recorded / "run", "--frames", tmp_path / "f", "--fps", "1",
+                   "--speed", "20", "--start", "50", "--end", "115", "--size", "320")
+    assert done.returncode == 0, done.stderr
+    assert len(frames_in(tmp_path / "f")) == 5  # t = 50, 70, 90, 110, 115
+    done = run_cli("render", recorded / "run", "--start", "80", "--end", "40")
+    assert done.returncode == 2 and "after --start" in done.stderr

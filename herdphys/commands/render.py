@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from herdphys.errors import UsageError
 from herdphys.render.options import add_output_arguments, add_view_arguments, options_from_args
 
 DEFAULT_VIDEO = "video.mp4"
@@ -21,6 +22,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a run folder (world.yaml, trajectory.npz)")
     add_output_arguments(parser)
     add_view_arguments(parser)
+    parser.add_argument("--start", type=float, default=None, metavar="T",
+                        help="first frame at sim time T seconds (trails still from the start)")
+    parser.add_argument("--end", type=float, default=None, metavar="T",
+                        help="last frame at or before sim time T seconds")
     parser.add_argument("--force", action="store_true",
                         help="replace an existing video or frames")
     parser.add_argument("--quiet", action="store_true",
@@ -56,13 +61,15 @@ def main(args: argparse.Namespace) -> int:
     if args.video is None and args.frames is None:
         args.video = args.run_dir / DEFAULT_VIDEO
     options = options_from_args(args)
+    if args.start is not None and args.end is not None and args.end <= args.start:
+        raise UsageError(f"--end {args.end:g}: must be after --start {args.start:g}")
 
     from herdphys.render.movie import render_run
 
     bar = _Bar(enabled=sys.stdout.isatty() and not args.quiet)
     try:
         movie = render_run(args.run_dir, args.video, args.frames, options, force=args.force,
-                           progress=bar)
+                           progress=bar, start=args.start, end=args.end)
     finally:
         bar.close()
     if not args.quiet:

@@ -38,7 +38,8 @@ class Movie:
 
     def __init__(self, world: World, video: Path | None = None, frames: Path | None = None,
                  options: RenderOptions | None = None, force: bool = False,
-                 announce: bool = False) -> None:
+                 announce: bool = False, start: float | None = None,
+                 end: float | None = None) -> None:
         if video is None and frames is None:
             raise UsageError("nothing to render: give --video FILE and/or --frames DIR")
         options = options or RenderOptions()
@@ -50,7 +51,7 @@ class Movie:
             self.sinks.append(open_video(video, self.size, self.fps, force, RESERVED_COLOURS))
         if frames is not None:
             self.sinks.append(PngFrames(frames, force))
-        self.timeline = Timeline(self.fps, self.speed)
+        self.timeline = Timeline(self.fps, self.speed, start, end)
         self.scene = Scene(world, self.size, speed=self.speed)
         self.frames = 0
         self.on_frame: Callable[[Frame], None] | None = None
@@ -133,9 +134,11 @@ def _interrupt_between_frames() -> Iterator[None]:
 
 def render_run(run_dir: Path, video: Path | None, frames: Path | None,
                options: RenderOptions, force: bool = False,
-               progress: Callable[[int, int], None] | None = None) -> Movie:
+               progress: Callable[[int, int], None] | None = None,
+               start: float | None = None, end: float | None = None) -> Movie:
     """Render a saved run folder (its ``world.yaml`` and ``trajectory.npz``) without
-    simulating. ``progress`` gets (rows done, rows in all)."""
+    simulating, optionally only sim times ``start`` to ``end``. ``progress`` gets (rows done,
+    rows in all)."""
     from herdphys.loading import load_world
     from herdphys.record import load_trajectory
 
@@ -152,13 +155,18 @@ def render_run(run_dir: Path, video: Path | None, frames: Path | None,
         raise UsageError(f"{run_dir / 'trajectory.npz'}: cannot read: {exc}") from None
     if len(trajectory.get("t", ())) == 0:
         raise UsageError(f"{run_dir}: the run recorded nothing")
-    movie = Movie(world, video, frames, options, force)
-    total = len(trajectory["t"])
+    t = trajectory["t"]
+    if start is not None and start > float(t[-1]):
+        raise UsageError(f"--start {start:g}: the run ends at t = {float(t[-1]):g} s")
+    movie = Movie(world, video, frames, options, force, start=start, end=end)
+    total = len(t)
     try:
         for i, row in enumerate(rows_of(trajectory)):
             movie(row)
             if progress is not None:
                 progress(i + 1, total)
+            if movie.timeline.done(row):
+                break
     except BaseException:
         movie.abort()
         raise

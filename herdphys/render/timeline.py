@@ -62,10 +62,17 @@ class Frame:
 
 
 class Timeline:
-    """Turns rows into frames at a fixed rate: :meth:`push` each row, then :meth:`finish`."""
+    """Turns rows into frames at a fixed rate: :meth:`push` each row, then :meth:`finish`.
 
-    def __init__(self, fps: float, speed: float) -> None:
+    ``start`` and ``end`` (sim seconds) keep the frames to a part of the run; the rows before
+    ``start`` still draw the trails.
+    """
+
+    def __init__(self, fps: float, speed: float, start: float | None = None,
+                 end: float | None = None) -> None:
         self.frame_dt = speed / fps
+        self.start = start
+        self.end = end
         self.history = History()
         self._prev: Row | None = None
         self._t0 = 0.0
@@ -79,31 +86,46 @@ class Timeline:
         if prev is not None and t <= float(prev["t"]):
             return
         if prev is None:
-            self._t0 = t
+            self._t0 = t if self.start is None else max(t, self.start)
         i = self.history.count
         self.history.append(row)
         self._prev = row
-        while (tau := self._t0 + self._next * self.frame_dt) <= t:
-            if prev is None or tau == t:
-                yield self._exact(row, tau, i)
-            else:
-                yield self._between(prev, row, tau, i)
+        end = t if self.end is None else min(t, self.end)
+        taus: list[float] = []
+        while (tau := self._t0 + self._next * self.frame_dt) <= end:
+            taus.append(tau)
             self._next += 1
+        if self.end is not None and t >= self.end and self._t0 <= self.end and (
+                not taus or taus[-1] < self.end) and self._last_shown < self.end:
+            taus.append(self.end)  # the last frame of a part is its end
+            self._next += 1
+        for k, tau in enumerate(taus, start=self._next - len(taus)):
+            if prev is None or tau == t:
+                yield self._exact(row, tau, i, k)
+            else:
+                yield self._between(prev, row, tau, i, k)
             self._last_shown = tau
 
+    def done(self, row: Row) -> bool:
+        """Whether rows from ``row`` on can no longer add a frame (it is past ``end``)."""
+        return self.end is not None and float(row["t"]) >= self.end
+
     def finish(self) -> Iterator[Frame]:
-        """A last frame at the last row's time, unless the frame rate landed on it."""
+        """A last frame at the last row's time, unless the frame rate landed on it (or the
+        frames stopped at ``end`` before it)."""
         row = self._prev
-        if row is not None and self._last_shown < float(row["t"]):
-            yield self._exact(row, float(row["t"]), self.history.count - 1)
+        if row is None or (self.end is not None and float(row["t"]) >= self.end):
+            return
+        if self._last_shown < float(row["t"]) and float(row["t"]) >= self._t0:
             self._next += 1
+            yield self._exact(row, float(row["t"]), self.history.count - 1, self._next - 1)
             self._last_shown = float(row["t"])
 
-    def _exact(self, row: Row, tau: float, i: int) -> Frame:
-        return Frame(self._next, tau, np.asarray(row["cows"]), np.asarray(row["robots"]),
+    def _exact(self, row: Row, tau: float, i: int, k: int) -> Frame:
+        return Frame(k, tau, np.asarray(row["cows"]), np.asarray(row["robots"]),
                      np.asarray(row["herd_center"]), row, self.history, i)
 
-    def _between(self, prev: Row, row: Row, tau: float, i: int) -> Frame:
+    def _between(self, prev: Row, row: Row, tau: float, i: int, k: int) -> Frame:
         t0, t1 = float(prev["t"]), float(row["t"])
         alpha = (tau - t0) / (t1 - t0)
 
@@ -112,7 +134,7 @@ class Timeline:
             out: np.ndarray = a + alpha * (np.asarray(row[key], dtype=float) - a)
             return out
 
-        return Frame(self._next, tau, lerp("cows"), lerp("robots"), lerp("herd_center"), prev,
+        return Frame(k, tau, lerp("cows"), lerp("robots"), lerp("herd_center"), prev,
                      self.history, i)
 
 
