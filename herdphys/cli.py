@@ -23,6 +23,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "calibrate": ("herdphys.commands.calibrate", "refit the herd prediction model v_n (paper V.A)"),
     "render": ("herdphys.commands.render", "render a saved run folder to video or PNG frames"),
     "plot": ("herdphys.commands.plot", "the paper's figures for a run folder (PNG and SVG)"),
+    "paper": ("herdphys.commands.paper", "regenerate the paper's figures and the collision study"),
 }
 
 

@@ -20,50 +20,27 @@ import argparse
 import math
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from herdphys.experiments.methods import METHODS, Setup, sweep_setups, with_mode
+
 ROOT = Path(__file__).resolve().parent.parent
 WORLDS = ROOT / "worlds"
-
-
-@dataclass(frozen=True)
-class Row:
-    label: str
-    world: str
-    overrides: tuple[str, ...] = ()
-
-
-METHODS = (
-    Row("Method 1, k_L = 3", "paper-fixed-gain.yaml"),
-    Row("Method 1, k_L = 10", "paper-fixed-gain.yaml", ("controller.k_L=10",)),
-    Row("Method 2, alpha = 10", "paper-adaptive-gain.yaml"),
-    Row("Method 3, from A", "paper-potential-field.yaml"),
-    Row("Method 3, from west", "paper-potential-field-west.yaml"),
-)
-SWEEP_GAINS = (3, 5, 8, 10, 15, 20)
+Row = Setup
+"""A row of a table: a labelled world file with overrides (shared with ``herdphys paper``)."""
 
 
 def sweep_rows() -> list[Row]:
-    rows = [Row(f"Method 1, k_L = {k}", "paper-fixed-gain.yaml", (f"controller.k_L={k}",))
-            for k in SWEEP_GAINS]
-    rows += [Row(f"Method 2, alpha = {a}", "paper-adaptive-gain.yaml",
-                 (f"controller.alpha={a}",)) for a in SWEEP_GAINS]
-    return rows
-
-
-def with_mode(row: Row, mode: str) -> Row:
-    collisions = "true" if mode == "contact" else "false"
-    return Row(f"{row.label} ({mode})", row.world,
-               (*row.overrides, f"physics.collisions={collisions}"))
+    return sweep_setups()
 
 
 def run_one(task: tuple[Row, int]) -> dict[str, Any]:
     """One run's numbers (a worker process calls this)."""
     from herdphys.experiments.plan import derive_seed
+    from herdphys.experiments.trajectory_metrics import mean_separation
     from herdphys.loading import load_world
     from herdphys.run import run_world
 
@@ -73,13 +50,13 @@ def run_one(task: tuple[Row, int]) -> dict[str, Any]:
     result = run_world(world, record=True)
     m = result.metrics
     arrays = result.recorder.arrays() if result.recorder is not None else {}
-    separation = np.hypot(*(arrays["robots"][:, 0] - arrays["herd_center"]).T)
+    separation = mean_separation(arrays)
     closest = {name: d["closest_approach"] for name, d in m["danger"].items()}
     return {
         "reached": float(m["reached_goal"]),
         "time_to_goal": m["time_to_goal"],
         "lead": m["mean_lead_distance"],
-        "separation": float(separation.mean()),
+        "separation": separation,
         "max_dev": m["max_path_deviation"],
         "outside": m["fraction_outside_bounds"],
         "entries": m["danger_entries"],

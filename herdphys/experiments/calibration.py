@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from herdphys.errors import UsageError
-from herdphys.experiments.executors import make_executor
+from herdphys.experiments.executors import Executor, make_executor
 from herdphys.experiments.plan import derive_seed
 from herdphys.prediction import PAPER_INTERCEPT, PAPER_SLOPE
 from herdphys.sim import Simulation
@@ -213,28 +213,34 @@ def plan_tasks(worlds: dict[int, World], runs: int, stop_distance: float) -> lis
 
 def calibrate(worlds: dict[int, World], runs: int = DEFAULT_RUNS,
               stop_distance: float = STOP_DISTANCE, workers: int | None = None,
-              progress: Callable[[Curve], None] | None = None) -> Calibration:
+              progress: Callable[[Curve], None] | None = None,
+              executor: Executor | None = None) -> Calibration:
     """Run every (n, seed) and collect the curves, in (n, seed) order whatever the workers.
 
     ``worlds`` maps each n to its calibration world (n robots, leaders held, mode set).
+    ``executor``: run on it (and leave it open) instead of a pool of ``workers`` processes,
+    so a caller running several experiments starts its workers once.
     """
     if not worlds:
         raise ValueError("no numbers of leaders to calibrate")
     first = next(iter(worlds.values()))
     tasks = plan_tasks(worlds, runs, stop_distance)
-    executor = make_executor("processes", workers)
+    owned = executor is None
+    ex = make_executor("processes", workers) if executor is None else executor
     curves: dict[tuple[int, int], Curve] = {}
     try:
-        for task, curve, error in executor.map_unordered(separation_curve, tasks):
+        for task, curve, error in ex.map_unordered(separation_curve, tasks):
             if error is not None:
                 raise error
             curves[(task.n, task.seed_index)] = curve
             if progress is not None:
                 progress(curve)
     except BaseException:
-        executor.close(abort=True)
+        if owned:
+            ex.close(abort=True)
         raise
-    executor.close()
+    if owned:
+        ex.close()
     ordered = [curves[(t.n, t.seed_index)] for t in tasks]
     return Calibration(
         world=first.name,

@@ -67,6 +67,13 @@ def _save(fig: Figure, out_dir: Path, name: str, formats: Sequence[str]) -> tupl
     return tuple(paths)
 
 
+def save_figure(fig: Figure, out_dir: Path, name: str,
+                formats: Sequence[str] = FORMATS) -> tuple[Path, ...]:
+    """``fig`` as ``out_dir/<name>.<format>``, whole files only: for reports that name figures."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    return _save(fig, out_dir, name, formats)
+
+
 def _figure(width: float, height: float) -> Figure:
     return Figure(figsize=(width, height), layout="constrained")
 

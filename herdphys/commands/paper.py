@@ -1,0 +1,109 @@
+"""``herdphys paper --out DIR [--quick]``: the paper's figures regenerated from simulation.
+
+Figs. 1, 4, 5-7, 10, 12 and 13 in paper mode (the controller figures also in contact mode),
+the numbers behind each beside the paper's claim in ``DIR/report.md`` (and ``report.json``),
+and the collision-aware study: every method over the seeds in both modes, with the gain sweeps
+of Methods 1 and 2. ``--quick`` is a reduced run (3 seeds, fewer gains) of about a minute on
+two cores; the full run (20 seeds) takes several. See ``docs/paper.md`` and
+:mod:`herdphys.experiments.paper`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from pathlib import Path
+
+from herdphys.errors import UsageError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR",
+                        help="output folder: report.md, report.json, figures/, calibration/, "
+                             "runs/, sweeps/")
+    parser.add_argument("--quick", action="store_true",
+                        help="a reduced run: 3 seeds, k_L 3 5 8 10, alpha 3 10 20, 5 "
+                             "calibration runs per n (about a minute on two cores)")
+    parser.add_argument("--seeds", type=int, default=None, metavar="N",
+                        help="seeds per combination (default 20; 3 with --quick)")
+    parser.add_argument("--seed", type=int, default=None, metavar="BASE",
+                        help="base seed the runs' seeds derive from (default the worlds' own)")
+    parser.add_argument("--worlds", type=Path, default=None, metavar="DIR",
+                        help="folder of the paper's world files (default the repository's "
+                             "worlds/)")
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help="local worker processes (default: all cores; 1 runs in this "
+                             "process); with dask-local, the LocalCluster's workers")
+    parser.add_argument("--executor", default="processes", metavar="WHERE",
+                        help="processes (default), serial, dask-local or dask://HOST:PORT, as "
+                             "for sweep")
+    parser.add_argument("--force", action="store_true",
+                        help="write into a non-empty --out (what an earlier run wrote there "
+                             "is replaced)")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress and no summary (warnings and errors still show)")
+
+
+def main(args: argparse.Namespace) -> int:
+    from herdphys.experiments.executors import check_executor_spec, make_executor
+    from herdphys.experiments.methods import worlds_folder
+    from herdphys.experiments.paper import PaperSettings, clear_report, run_paper, write_report
+
+    check_executor_spec(args.executor)
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers {args.workers}: must be >= 1")
+    settings = PaperSettings.choose(args.quick, args.seeds, args.seed)
+    worlds = worlds_folder(args.worlds)
+    out: Path = args.out
+    check_folder(out, args.force)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"--out {out}: cannot create folder: {exc.strerror}") from None
+    clear_report(out)
+
+    say = (lambda text: None) if args.quiet else (lambda text: print(text, flush=True))
+    progress = sys.stdout.isatty() and not args.quiet
+    executor = make_executor(args.executor, args.workers)
+    try:
+        report = run_paper(settings, out, worlds, executor, progress=progress, log=say)
+    except BaseException:
+        executor.close(abort=True)
+        raise
+    executor.close()
+    write_report(out, report, command_line(args))
+    if not args.quiet:
+        print(summary(report, out))
+    return 0
+
+
+def check_folder(path: Path, force: bool) -> None:
+    """Refuse a file, or a non-empty folder unless ``force``, before anything runs."""
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"--out {path}: exists and is not a folder")
+    if path.is_dir() and any(path.iterdir()) and not force:
+        raise UsageError(f"--out {path}: folder is not empty (use --force to overwrite)")
+
+
+def command_line(args: argparse.Namespace) -> str:
+    """The command that repeats this run (the options that change its numbers)."""
+    parts = ["python", "-m", "herdphys", "paper", "--out", str(args.out)]
+    if args.quick:
+        parts.append("--quick")
+    if args.seeds is not None:
+        parts += ["--seeds", str(args.seeds)]
+    if args.seed is not None:
+        parts += ["--seed", str(args.seed)]
+    if args.worlds is not None:
+        parts += ["--worlds", str(args.worlds)]
+    return shlex.join(parts)
+
+
+def summary(report: dict, out: Path) -> str:
+    """One line per figure: its verdict and number."""
+    lines = [f"paper: {report['elapsed_s']:.0f} s, {report['seeds']} seeds"]
+    for key, item in report["findings"].items():
+        lines.append(f"  {key:<12} {item['verdict']:<8} {item['measured']}")
+    lines.append(f"report: {out / 'report.md'} (numbers: {out / 'report.json'})")
+    return "\n".join(lines)
