@@ -1,6 +1,6 @@
 """Throughput of a sweep on each executor: this process, 1 and 2 pool workers, Dask LocalCluster.
 
-    python tools/bench_sweep.py [--world worlds/paper-fixed-gain.yaml] [--runs 40]
+    python tools/bench_sweep.py [--world worlds/paper-fixed-gain.yaml] [--runs 80]
                                 [--workers 2] [--set KEY=VALUE ...] [--short-runs 200]
                                 [--repeat 3]
 
@@ -8,9 +8,12 @@ Every executor runs the same sweep (one combination, ``--runs`` seeds) in this p
 after the other, so the numbers compare. ``wall`` is the whole ``run_sweep`` call: starting the
 pool or cluster, the runs, writing results.csv, stopping the workers. ``startup`` is what the
 executor costs before its first run (a pool spawning its processes, a LocalCluster starting
-scheduler and workers), measured on its own with a run that takes no time. ``runs/s`` is
-runs / (wall - startup), the steady rate. The second table does the same with very short
-runs (``time.duration=20``) to show each executor's cost per run.
+scheduler and workers, each worker importing herdphys and loading its compiled kernels),
+measured on its own with a few one-step runs. ``runs/s`` is runs / (wall - startup), the steady
+rate; ``x serial`` and ``x 1 worker`` compare it with this process and with a one-process
+pool. The second table does the same with very short runs (``time.duration=20``) to show each
+executor's cost per run. On a machine shared with other work, ``--repeat`` keeps the best of
+several interleaved measurements (other programs only ever slow one down).
 """
 
 from __future__ import annotations
@@ -22,16 +25,11 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from herdphys.experiments.executors import DaskExecutor, ProcessExecutor, SerialExecutor
-from herdphys.experiments.plan import RunSpec, SweepPlan, plan_sweep
-from herdphys.experiments.sweep import RunOutcome, run_sweep
+from herdphys.experiments.plan import SweepPlan, plan_sweep
+from herdphys.experiments.sweep import run_one, run_sweep
 
 ROOT = Path(__file__).resolve().parent.parent
 EXECUTORS = ("serial", "processes-1", "processes-2", "dask-local-2")
-
-
-def nothing(run: RunSpec) -> RunOutcome:
-    """A run that takes no time: what is left is the executor's own cost."""
-    return RunOutcome({"seed": run.seed}, None)
 
 
 def make(name: str, workers: int) -> SerialExecutor | ProcessExecutor | DaskExecutor:
@@ -43,13 +41,14 @@ def make(name: str, workers: int) -> SerialExecutor | ProcessExecutor | DaskExec
 
 
 def startup_seconds(name: str, workers: int) -> float:
-    """Start the executor, run one empty task per worker, stop it."""
-    runs = plan_sweep(ROOT / "worlds" / "paper-fixed-gain.yaml", seeds=max(1, workers),
+    """Start the executor, run a few one-step runs (so every worker has imported herdphys and
+    loaded its compiled kernels), stop it."""
+    runs = plan_sweep(ROOT / "worlds" / "paper-fixed-gain.yaml", seeds=4 * max(1, workers),
                       overrides=["time.duration=1"]).runs()
     start = time.perf_counter()
     ex = make(name, workers)
     try:
-        for _ in ex.map_unordered(nothing, runs):
+        for _ in ex.map_unordered(run_one, runs):
             pass
     finally:
         ex.close()
@@ -79,22 +78,25 @@ def table(plan: SweepPlan, workers: int, names: Sequence[str], title: str, repea
             startups[name].append(startup_seconds(name, workers))
             walls[name].append(timed_sweep(plan, name, workers))
     print(f"\n{title}: {plan.size} runs, best of {repeat}")
-    print(f"{'executor':<16}{'wall s':>9}{'startup s':>11}{'runs/s':>9}{'vs 1 worker':>13}")
-    base: float | None = None
+    print(f"{'executor':<16}{'wall s':>9}{'startup s':>11}{'runs/s':>9}{'x serial':>10}"
+          f"{'x 1 worker':>12}")
+    rates: dict[str, float] = {}
     for name in names:
         startup, wall = min(startups[name]), min(walls[name])
-        rate = plan.size / max(wall - startup, 1e-9)
-        if name == "processes-1":
-            base = rate
-        ratio = f"{rate / base:.2f}x" if base else "-"
+        rates[name] = rate = plan.size / max(wall - startup, 1e-9)
+
+        def ratio(base: str, rate: float = rate) -> str:
+            return f"{rate / rates[base]:.2f}x" if base in rates else "-"
+
         label = name.replace("-2", f"-{workers}")
-        print(f"{label:<16}{wall:>9.2f}{startup:>11.2f}{rate:>9.2f}{ratio:>13}")
+        print(f"{label:<16}{wall:>9.2f}{startup:>11.2f}{rate:>9.2f}{ratio('serial'):>10}"
+              f"{ratio('processes-1'):>12}")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--world", type=Path, default=ROOT / "worlds" / "paper-fixed-gain.yaml")
-    parser.add_argument("--runs", type=int, default=40, help="0: skip the whole runs")
+    parser.add_argument("--runs", type=int, default=80, help="0: skip the whole runs")
     parser.add_argument("--short-runs", type=int, default=200, help="0: skip the short runs")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--repeat", type=int, default=3,
