@@ -48,26 +48,34 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def main(args: argparse.Namespace) -> int:
     from herdphys.experiments.executors import check_executor_spec, make_executor
     from herdphys.experiments.methods import worlds_folder
-    from herdphys.experiments.paper import PaperSettings, clear_report, run_paper, write_report
+    from herdphys.experiments.paper import (
+        PaperSettings,
+        clear_report,
+        plan_paper,
+        run_paper,
+        write_report,
+    )
 
     check_executor_spec(args.executor)
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers {args.workers}: must be >= 1")
-    settings = PaperSettings.choose(args.quick, args.seeds, args.seed)
-    worlds = worlds_folder(args.worlds)
     out: Path = args.out
     check_folder(out, args.force)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"--out {out}: cannot create folder: {exc.strerror}") from None
-    clear_report(out)
-
-    say = (lambda text: None) if args.quiet else (lambda text: print(text, flush=True))
-    progress = sys.stdout.isatty() and not args.quiet
+    settings = PaperSettings.choose(args.quick, args.seeds, args.seed)
+    plan = plan_paper(settings, worlds_folder(args.worlds))
+    # The workers start before the folder changes: a cluster out of reach changes nothing.
     executor = make_executor(args.executor, args.workers)
     try:
-        report = run_paper(settings, out, worlds, executor, progress=progress, log=say)
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UsageError(f"--out {out}: cannot create folder: {exc.strerror}") from None
+        clear_report(out)
+        say = (lambda text: None) if args.quiet else (lambda text: print(text, flush=True))
+        say(f"paper: {plan.size} runs ({'quick' if settings.quick else 'full'}, "
+            f"{settings.seeds} seeds) on {executor.description} -> {out}")
+        progress = sys.stdout.isatty() and not args.quiet
+        report = run_paper(plan, out, executor, progress=progress, log=say)
     except BaseException:
         executor.close(abort=True)
         raise

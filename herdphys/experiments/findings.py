@@ -170,9 +170,19 @@ def fig4(study: Study, world: World, low: float, high: float) -> dict[str, Any]:
                 f"{'none' if hi is None else f'{hi:g}'}"
                 + (f" (first out: {lo:g})" if lo is not None else " (no tested gain let it out)"))
 
-    construction = (f"the bound d = {bound:g} m was chosen so that k_L <= 5 keeps the herd in "
-                    "(worlds/paper-fixed-gain.yaml): the agreement is by construction of d; "
-                    "what is measured is that it holds over the seeds, in both modes")
+    hi, lo = paper["highest_within"], paper["lowest_outside"]
+    first_out = next((i for i in paper["per_gain"] if i["runs_outside"]), None)
+    choice = (f"d = {bound:g} m was chosen to put the split near the caption's 5 "
+              "(worlds/paper-fixed-gain.yaml), so where it falls is by construction of d, not a "
+              "finding")
+    agrees = (f"the split is at 5 as in the caption over all {seeds} seeds, in both modes; "
+              f"{choice}")
+    differs = ("the shape agrees (low gains keep the herd in, high gains let it out at the "
+               f"turns) but the split is not at 5: the herd stays in up to k_L = "
+               f"{'none' if hi is None else f'{hi:g}'} in every seed"
+               + (f" and first leaves at {lo:g} ({first_out['runs_outside']} of {seeds} seeds)"
+                  if first_out is not None and lo is not None else "")
+               + f"; {choice}")
     return {
         "section": "IV.C",
         "claim": "at low gains (k_L <= 5) the herd stays within the bounds but the leader is "
@@ -186,8 +196,7 @@ def fig4(study: Study, world: World, low: float, high: float) -> dict[str, Any]:
                     f"{limit_text(modes['contact'])}; lead along the path "
                     f"{lead[low]['mean']:.0f} m at k_L = {low:g}, {lead[high]['mean']:.0f} m "
                     f"at k_L = {high:g}",
-        **_verdict(ok, construction,
-                   f"the tested gains do not split at 5 ({limit_text(paper)}); {construction}"),
+        **_verdict(ok, agrees, differs),
     }
 
 
@@ -404,6 +413,38 @@ def study_table(study: Study, rows: Sequence[Any]) -> list[dict[str, Any]]:
                 "metrics": {m: stat(s, m, scale) for m, _, scale, _, _ in
                             (*STUDY_METRICS, *BODY_METRICS)},
             })
+    return out
+
+
+PAIRED_METRICS = (
+    ("time_to_goal", "time to B (s)", 1.0, 0, ""),
+    ("max_path_deviation", "max path deviation (m)", 1.0, 1, ""),
+    ("mean_lead_distance", "lead along path (m)", 1.0, 1, ""),
+    ("danger_entries", "cow entries into danger", 1.0, 1, ""),
+    ("danger_cow_seconds", "cow-seconds in danger", 1.0, 0, ""),
+    ("herd_radius", "herd radius (m)", 1.0, 2, ""),
+    ("nearest_neighbour", "nearest cow (m)", 1.0, 2, ""),
+)
+
+
+def paired_differences(study: Study, rows: Sequence[Any]) -> list[dict[str, Any]]:
+    """Per table row, contact minus paper mode seed by seed (both modes run the same seeds):
+    the mean difference and its t interval, far tighter than comparing the two means."""
+    from herdphys.experiments.stats import summarize
+
+    out = []
+    for row in rows:
+        paper = {r["seed_index"]: r for r in study.runs(row.sweep, "paper", row.gain)}
+        contact = {r["seed_index"]: r for r in study.runs(row.sweep, "contact", row.gain)}
+        common = sorted(set(paper) & set(contact))
+        metrics = {}
+        for metric, _, scale, _, _ in PAIRED_METRICS:
+            diffs = [(contact[k][metric] - paper[k][metric]) * scale for k in common
+                     if contact[k].get(metric) is not None and paper[k].get(metric) is not None]
+            est = summarize(diffs)
+            metrics[metric] = {"mean": est.mean, "low": est.low, "high": est.high, "n": est.n}
+        out.append({"label": row.label, "sweep": row.sweep, "gain": row.gain,
+                    "pairs": len(common), "metrics": metrics})
     return out
 
 

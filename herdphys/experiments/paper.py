@@ -26,7 +26,7 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -41,7 +41,8 @@ from herdphys.experiments.methods import (
     MODES,
     collisions_override,
 )
-from herdphys.experiments.plan import derive_seed
+from herdphys.experiments.plan import SweepPlan, derive_seed
+from herdphys.experiments.study import StudySweep
 from herdphys.world import World
 
 FULL_GAINS = (1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 15, 20)
@@ -112,10 +113,11 @@ class FigureRun:
     figure: str
     mode: str
     world: World = field(repr=False)
-    out: Path
+    out: Path | None = None
+    """Its run folder (set when the output folder is known)."""
 
 
-def figure_runs(worlds: Path, settings: PaperSettings, runs_dir: Path) -> list[FigureRun]:
+def figure_runs(worlds: Path, settings: PaperSettings) -> list[FigureRun]:
     """The runs of Figs. 4, 10 and 13, in both modes, on seed index 0."""
     from herdphys.loading import load_world
 
@@ -138,7 +140,7 @@ def figure_runs(worlds: Path, settings: PaperSettings, runs_dir: Path) -> list[F
             base = world.seed if settings.base_seed is None else settings.base_seed
             world = world.model_copy(update={"seed": derive_seed(base, 0)})
             name = f"{figure}-{tag}-{mode}"
-            out.append(FigureRun(name, figure, mode, world, runs_dir / name))
+            out.append(FigureRun(name, figure, mode, world))
     return out
 
 
@@ -180,8 +182,43 @@ class Stages:
         self._start = now
 
 
-def run_paper(settings: PaperSettings, out: Path, worlds: Path, executor: Executor, *,
-              progress: bool = False, log: Log | None = None) -> dict[str, Any]:
+@dataclass(frozen=True)
+class PaperPlan:
+    """Everything a paper run will run, loaded and validated before anything is written."""
+
+    settings: PaperSettings
+    worlds: Path
+    calibration: dict[int, World]
+    figure_runs: tuple[FigureRun, ...]
+    sweeps: tuple[StudySweep, ...]
+    sweep_plans: dict[str, SweepPlan]
+    fixed: World
+    """Method 1's world: the map, the bound and the herd model of Figs. 1 and 4."""
+    field_world: World
+    """Method 3's world from A: the field of Fig. 12."""
+
+    @property
+    def size(self) -> int:
+        """How many runs (calibration, figure runs, study)."""
+        return (len(self.calibration) * self.settings.calibration_runs + len(self.figure_runs)
+                + sum(p.size for p in self.sweep_plans.values()))
+
+
+def plan_paper(settings: PaperSettings, worlds: Path) -> PaperPlan:
+    """Load every world and expand every sweep: a bad world file fails here, in one line."""
+    from herdphys.experiments.study import plan_study, study_sweeps
+    from herdphys.loading import load_world
+
+    sweeps = study_sweeps(settings.fixed_gains, settings.alphas)
+    return PaperPlan(
+        settings, worlds, calibration_worlds(worlds, settings),
+        tuple(figure_runs(worlds, settings)), sweeps,
+        plan_study(worlds, sweeps, settings.seeds, settings.base_seed),
+        load_world(worlds / FIXED_GAIN), load_world(worlds / FIELD_A))
+
+
+def run_paper(plan: PaperPlan, out: Path, executor: Executor, *, progress: bool = False,
+              log: Log | None = None) -> dict[str, Any]:
     """Every stage into ``out`` (already checked by the caller); returns the report's data.
 
     ``report.md`` and ``report.json`` are not written here: :func:`write_report` does that,
@@ -191,10 +228,10 @@ def run_paper(settings: PaperSettings, out: Path, worlds: Path, executor: Execut
     from herdphys.experiments import findings
     from herdphys.experiments.calibration import calibrate, curves_csv
     from herdphys.experiments.calibration_plots import write_figures
-    from herdphys.experiments.study import run_study, study_sweeps, table_rows
-    from herdphys.loading import load_world
+    from herdphys.experiments.study import run_study, table_rows
     from herdphys.record import atomic_write_text, write_json
 
+    settings = plan.settings
     say = log or (lambda text: None)
     started = time.perf_counter()
     stages = Stages()
@@ -202,11 +239,11 @@ def run_paper(settings: PaperSettings, out: Path, worlds: Path, executor: Execut
     for sub in (FIGURES, CALIBRATION_DIR, RUNS, SWEEPS):
         (out / sub).mkdir(parents=True, exist_ok=True)
 
-    cal_worlds = calibration_worlds(worlds, settings)
-    say(f"calibration: {len(cal_worlds)} numbers of leaders x {settings.calibration_runs} runs")
-    bar = _bar(len(cal_worlds) * settings.calibration_runs, "calibrate", progress)
+    say(f"calibration: {len(plan.calibration)} numbers of leaders x "
+        f"{settings.calibration_runs} runs")
+    bar = _bar(len(plan.calibration) * settings.calibration_runs, "calibrate", progress)
     try:
-        cal = calibrate(cal_worlds, settings.calibration_runs, executor=executor,
+        cal = calibrate(plan.calibration, settings.calibration_runs, executor=executor,
                         progress=lambda _: bar.update(1) if bar is not None else None)
     finally:
         if bar is not None:
@@ -216,7 +253,7 @@ def run_paper(settings: PaperSettings, out: Path, worlds: Path, executor: Execut
     written = {"calibration": [str(p.relative_to(out)) for p in write_figures(cal, figures)]}
     stages.done("calibration")
 
-    tasks = figure_runs(worlds, settings, out / RUNS)
+    tasks = [replace(t, out=out / RUNS / t.name) for t in plan.figure_runs]
     say(f"figure runs: {len(tasks)} recorded runs")
     bar = _bar(len(tasks), "figure runs", progress)
     try:
@@ -230,19 +267,17 @@ def run_paper(settings: PaperSettings, out: Path, worlds: Path, executor: Execut
             bar.close()
     stages.done("figure_runs")
 
-    sweeps = study_sweeps(settings.fixed_gains, settings.alphas)
-    total = sum(len(s.gains or (0,)) * 2 for s in sweeps) * settings.seeds
-    say(f"study: {len(sweeps)} sweeps, {total} runs ({settings.seeds} seeds)")
-    study = run_study(worlds, sweeps, settings.seeds, executor=executor, out=out / SWEEPS,
-                      base_seed=settings.base_seed, force=True, progress=progress, log=say)
+    total = sum(p.size for p in plan.sweep_plans.values())
+    say(f"study: {len(plan.sweeps)} sweeps, {total} runs ({settings.seeds} seeds)")
+    study = run_study(plan.sweeps, plan.sweep_plans, executor=executor, out=out / SWEEPS,
+                      force=True, progress=progress, log=say)
     if study.failed:
         raise StudyFailed(f"{study.failed} study run(s) failed; see the error column of "
                           f"{out / SWEEPS}/*/results.csv")
     stages.done("study")
 
     say("figures")
-    fixed = load_world(worlds / FIXED_GAIN)
-    field_world = load_world(worlds / FIELD_A)
+    fixed, field_world = plan.fixed, plan.field_world
     written.update(draw_figures(tasks, study, settings, fixed, field_world, figures, out))
     stages.done("figures")
 
@@ -267,10 +302,11 @@ def run_paper(settings: PaperSettings, out: Path, worlds: Path, executor: Execut
         },
         "study": {
             "table": findings.study_table(study, rows),
+            "contact_minus_paper": findings.paired_differences(study, rows),
             "method1": findings.gain_curves(study, "method1"),
             "method2": findings.gain_curves(study, "method2"),
             "sweeps": {s.name: {"label": s.label, "world": s.world,
-                                "folder": f"{SWEEPS}/{s.name}"} for s in sweeps},
+                                "folder": f"{SWEEPS}/{s.name}"} for s in plan.sweeps},
         },
     }
     stages.done("findings")

@@ -8,7 +8,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from herdphys.experiments.findings import BODY_METRICS, STUDY_METRICS
+from herdphys.experiments.findings import BODY_METRICS, PAIRED_METRICS, STUDY_METRICS
 
 SECTIONS = (
     ("fig1", "Fig. 1: the pair force"),
@@ -176,14 +176,17 @@ _SECTION = {"fig1": _fig1, "calibration": _calibration, "fig4": _fig4, "fig10": 
             "fig12": _fig12, "fig13": _fig13}
 
 
-def study_table(rows: Sequence[Mapping[str, Any]], columns: Sequence[tuple]) -> list[str]:
-    """One Markdown table: a line per (setup, mode), a column per metric, mean [95%]."""
-    head = "| setup | mode | " + " | ".join(title for _, title, _, _, _ in columns) + " |"
-    lines = [head, "|" + "---|" * (len(columns) + 2)]
+def study_table(rows: Sequence[Mapping[str, Any]], columns: Sequence[tuple],
+                modes: bool = True) -> list[str]:
+    """One Markdown table: a line per setup (and mode), a column per metric, mean [95%]."""
+    first = "| setup | mode | " if modes else "| setup | "
+    head = first + " | ".join(title for _, title, _, _, _ in columns) + " |"
+    lines = [head, "|" + "---|" * (len(columns) + (2 if modes else 1))]
     for row in rows:
         cells = [interval(row["metrics"][metric], digits, unit)
                  for metric, _, _, digits, unit in columns]
-        lines.append(f"| {row['label']} | {row['mode']} | " + " | ".join(cells) + " |")
+        lead = f"| {row['label']} | {row['mode']} | " if modes else f"| {row['label']} | "
+        lines.append(lead + " | ".join(cells) + " |")
     return lines
 
 
@@ -200,6 +203,10 @@ def study_section(report: Mapping[str, Any]) -> list[str]:
         "The herd as bodies (over the recorded rows, every 10 s; overlapping: two cows' "
         "centres closer than a body radius, touching: closer than a diameter):", "",
         *study_table(study["table"], BODY_METRICS), "",
+        "Contact minus paper mode, seed by seed (both modes run the same seeds; mean "
+        "difference [95% interval]: an interval that leaves out 0 is a difference the seeds "
+        "resolve):", "",
+        *study_table(study["contact_minus_paper"], PAIRED_METRICS, modes=False), "",
         "Gain sweeps (paper and contact mode on the same axes; bands: 95% intervals):", "",
         images(figs), "",
         "Per-run numbers: `sweeps/*/results.csv`; per combination: `sweeps/*/summary.csv`.",

@@ -11,7 +11,7 @@ the turns, the herd's shape, the closest approach to danger) to its metrics.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,7 +25,7 @@ from herdphys.experiments.methods import (
     FIXED_GAIN,
     MODES,
 )
-from herdphys.experiments.plan import RunSpec
+from herdphys.experiments.plan import RunSpec, SweepPlan, plan_sweep
 from herdphys.experiments.sweep import RunOutcome, SweepResult, error_text, run_sweep
 
 COLLISIONS = "physics.collisions"
@@ -149,17 +149,23 @@ class Study:
         return sum(r.failed for r in self.results.values())
 
 
-def run_study(worlds: Path, sweeps: Sequence[StudySweep], seeds: int, *,
-              executor: Executor, out: Path | None = None, base_seed: int | None = None,
-              force: bool = False, progress: bool = False,
-              log: Callable[[str], None] | None = None) -> Study:
-    """Run every study sweep on ``executor``; with ``out``, each in ``out/<name>/``."""
+def plan_study(worlds: Path, sweeps: Sequence[StudySweep], seeds: int,
+               base_seed: int | None = None) -> dict[str, SweepPlan]:
+    """Every study sweep expanded and validated (a bad world fails here, before any run)."""
+    return {s.name: plan_sweep(worlds / s.world, s.grid(), seeds, (), base_seed)
+            for s in sweeps}
+
+
+def run_study(sweeps: Sequence[StudySweep], plans: Mapping[str, SweepPlan], *,
+              executor: Executor, out: Path | None = None, force: bool = False,
+              progress: bool = False, log: Callable[[str], None] | None = None) -> Study:
+    """Run every planned study sweep on ``executor``; with ``out``, each in ``out/<name>/``."""
     results = {}
     for sweep in sweeps:
         if log is not None:
             log(f"study: {sweep.label}")
         results[sweep.name] = run_sweep(
-            worlds / sweep.world, sweep.grid(), seeds,
-            out=out / sweep.name if out is not None else None, base_seed=base_seed,
+            sweep.world, plan=plans[sweep.name],
+            out=out / sweep.name if out is not None else None,
             executor=executor, force=force, progress=progress, run=measured_run)
     return Study({s.name: s for s in sweeps}, results)
