@@ -148,7 +148,8 @@ def test_a_folder_that_is_not_empty_is_refused_before_anything_runs(tmp_path):
     (["--seeds", "1"], "--seeds 1"),
     (["--workers", "0"], "--workers 0"),
     (["--executor", "nowhere"], "nowhere"),
-], ids=["one seed", "no workers", "bad executor"])
+    (["--worlds", "no-such-folder"], "--worlds no-such-folder"),
+], ids=["one seed", "no workers", "bad executor", "no worlds"])
 def test_bad_options_are_one_line_errors(tmp_path, args, message):
     done = run_cli("paper", "--quick", "--out", tmp_path / "out", *args)
     assert done.returncode == 2 and message in done.stderr

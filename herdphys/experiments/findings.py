@@ -177,8 +177,8 @@ def fig4(study: Study, world: World, low: float, high: float) -> dict[str, Any]:
               "finding")
     agrees = (f"the split is at 5 as in the caption over all {seeds} seeds, in both modes; "
               f"{choice}")
-    differs = ("the shape agrees (low gains keep the herd in, high gains let it out at the "
-               f"turns) but the split is not at 5: the herd stays in up to k_L = "
+    differs = ("the shape agrees, low gains keep the herd in and high gains let it out at "
+               f"the turns, but the split is not at 5: the herd stays in up to k_L = "
                f"{'none' if hi is None else f'{hi:g}'} in every seed"
                + (f" and first leaves at {lo:g} ({first_out['runs_outside']} of {seeds} seeds)"
                   if first_out is not None and lo is not None else "")
@@ -326,8 +326,8 @@ def fig12(world: World) -> dict[str, Any]:
         "measured": f"lowest potential at ({low[0]:.0f}, {low[1]:.0f}), {gap:.1f} m from B; "
                     f"behind each region the field balances the goal's pull at {shown} "
                     "outside its edge",
-        **_verdict(ok, "qualitatively (the constants are this repository's, chosen in "
-                       "worlds/paper-potential-field.yaml)",
+        **_verdict(ok, "in shape; the paper gives no constants, these are the ones chosen "
+                       "in worlds/paper-potential-field.yaml",
                    "the field's minimum or a region's push is not where the paper shows it"),
     }
 

@@ -63,13 +63,21 @@ def with_mode(setup: Setup, mode: str) -> Setup:
 
 
 def worlds_folder(given: str | Path | None = None) -> Path:
-    """The folder of the paper's world files: ``given``, else ``worlds/`` beside the package.
+    """The folder of the paper's world files: ``given``, else ``worlds/`` in the current
+    folder, else the one beside the package (an editable install of the repository).
 
     A folder without the paper's worlds is a one-line usage error.
     """
-    folder = Path(given) if given is not None else Path(__file__).resolve().parents[2] / "worlds"
-    missing = [name for name in (FIXED_GAIN, ADAPTIVE_GAIN, FIELD_A, FIELD_WEST, FENCED_LANE,
-                                 CALIBRATION) if not (folder / name).is_file()]
+    names = (FIXED_GAIN, ADAPTIVE_GAIN, FIELD_A, FIELD_WEST, FENCED_LANE, CALIBRATION)
+    if given is None:
+        candidates = [Path("worlds"), Path(__file__).resolve().parents[2] / "worlds"]
+        for folder in candidates:
+            if all((folder / name).is_file() for name in names):
+                return folder
+        raise UsageError("the paper's world files are not in ./worlds/ (run from the "
+                         "repository's folder, or give --worlds DIR)")
+    folder = Path(given)
+    missing = [name for name in names if not (folder / name).is_file()]
     if missing:
         raise UsageError(f"--worlds {folder}: no {missing[0]} there (the paper's world files "
                          "are in the repository's worlds/ folder)")

@@ -30,6 +30,11 @@ def interval(s: Mapping[str, Any] | None, digits: int = 1, unit: str = "") -> st
     return f"{mean} [{s['low']:.{digits}f}, {s['high']:.{digits}f}]"
 
 
+def cell(text: str) -> str:
+    """Text for a Markdown table cell: a ``|`` (as in ``|p_j - p_i|``) would split it."""
+    return text.replace("|", "\\|")
+
+
 def images(paths: Sequence[str]) -> str:
     """The PNGs among ``paths`` as Markdown images, each titled by its file name."""
     return "\n\n".join(f"![{p.rsplit('/', 1)[-1].removesuffix('.png')}]({p})" for p in paths
@@ -57,8 +62,8 @@ def render(report: Mapping[str, Any]) -> str:
     ]
     for key, title in SECTIONS:
         item = f[key]
-        lines.append(f"| {title} (section {item['section']}) | {item['claim']} | "
-                     f"{item['measured']} | **{item['verdict']}**: {item['note']} |")
+        lines.append(f"| {title} (section {item['section']}) | {cell(item['claim'])} | "
+                     f"{cell(item['measured'])} | **{item['verdict']}**: {cell(item['note'])} |")
     for key, title in SECTIONS:
         lines += ["", f"## {title}", ""]
         lines += _SECTION[key](report, f[key])
@@ -81,7 +86,7 @@ def render(report: Mapping[str, Any]) -> str:
 def _claim(item: Mapping[str, Any]) -> list[str]:
     return [f"**The paper** (section {item['section']}): {item['claim']}.", "",
             f"**Measured here**: {item['measured']}.", "",
-            f"**Verdict**: {item['verdict']} ({item['note']})."]
+            f"**Verdict**: {item['verdict']}: {item['note']}."]
 
 
 def _fig1(report: Mapping[str, Any], item: Mapping[str, Any]) -> list[str]:
