@@ -9,9 +9,11 @@ import textwrap
 from tests.conftest import PAPER_WORLD, ROOT
 
 DRAWING = ("pygame", "matplotlib")
-# The only modules allowed to draw; render/__init__ and render/options stay light so the run
-# command can take rendering options without paying for them.
-DRAWING_MODULES = ("herdphys.render.", "herdphys.commands.render", "herdphys.commands.plot")
+# The only modules allowed to draw (each imported lazily by the command that draws);
+# render/__init__ and render/options stay light so the run command can take rendering options
+# without paying for them.
+DRAWING_MODULES = ("herdphys.render.", "herdphys.commands.render", "herdphys.commands.plot",
+                   "herdphys.experiments.study_plots")
 LIGHT = ("herdphys.render", "herdphys.render.options")
 
 
