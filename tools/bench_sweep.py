@@ -14,14 +14,20 @@ rate; ``x serial`` and ``x 1 worker`` compare it with this process and with a on
 pool. The second table does the same with very short runs (``time.duration=20``) to show each
 executor's cost per run. On a machine shared with other work, ``--repeat`` keeps the best of
 several interleaved measurements (other programs only ever slow one down).
+
+Each table ends with the machine itself, measured between the sweeps: the same plain-Python CPU
+work in this process and in ``--workers`` processes at once. A virtual machine's cores are often
+not independent (shared physical cores, neighbours' load), and no sweep scales past that line.
 """
 
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import tempfile
 import time
 from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from herdphys.experiments.executors import DaskExecutor, ProcessExecutor, SerialExecutor
@@ -38,6 +44,29 @@ def make(name: str, workers: int) -> SerialExecutor | ProcessExecutor | DaskExec
     kind, n = name.rsplit("-", 1)
     n_workers = workers if n == "2" else int(n)
     return ProcessExecutor(n_workers) if kind == "processes" else DaskExecutor(None, n_workers)
+
+
+SPIN = 5_000_000
+
+
+def spin(n: int) -> int:
+    """Plain CPU work: no memory traffic, no I/O, nothing shared."""
+    total = 0
+    for i in range(n):
+        total += i
+    return total
+
+
+def machine_sample(pool: ProcessPoolExecutor, workers: int) -> tuple[float, float]:
+    """Seconds for the same plain CPU work in this process and spread over the pool."""
+    tasks = [SPIN] * (4 * workers)
+    start = time.perf_counter()
+    for n in tasks:
+        spin(n)
+    alone = time.perf_counter() - start
+    start = time.perf_counter()
+    list(pool.map(spin, tasks))
+    return alone, time.perf_counter() - start
 
 
 def startup_seconds(name: str, workers: int) -> float:
@@ -73,10 +102,17 @@ def table(plan: SweepPlan, workers: int, names: Sequence[str], title: str, repea
     """Each executor measured ``repeat`` times, interleaved; the best of each is shown."""
     walls: dict[str, list[float]] = {name: [] for name in names}
     startups: dict[str, list[float]] = {name: [] for name in names}
-    for _ in range(repeat):
-        for name in names:
-            startups[name].append(startup_seconds(name, workers))
-            walls[name].append(timed_sweep(plan, name, workers))
+    alone: list[float] = []
+    together: list[float] = []
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        list(pool.map(spin, [1] * workers))
+        for _ in range(repeat):
+            for name in names:
+                startups[name].append(startup_seconds(name, workers))
+                walls[name].append(timed_sweep(plan, name, workers))
+            a, t = machine_sample(pool, workers)
+            alone.append(a)
+            together.append(t)
     print(f"\n{title}: {plan.size} runs, best of {repeat}")
     print(f"{'executor':<16}{'wall s':>9}{'startup s':>11}{'runs/s':>9}{'x serial':>10}"
           f"{'x 1 worker':>12}")
@@ -91,6 +127,8 @@ def table(plan: SweepPlan, workers: int, names: Sequence[str], title: str, repea
         label = name.replace("-2", f"-{workers}")
         print(f"{label:<16}{wall:>9.2f}{startup:>11.2f}{rate:>9.2f}{ratio('serial'):>10}"
               f"{ratio('processes-1'):>12}")
+    print(f"(the machine: plain CPU work in {workers} processes ran "
+          f"{min(alone) / min(together):.2f}x one process, measured between the sweeps)")
 
 
 def main() -> None:
