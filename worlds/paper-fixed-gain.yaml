@@ -19,7 +19,10 @@
 #   why a path (or, in Method 3, a field) is needed at all.
 # - bound d = 48 m. The paper gives no value. It was chosen so that, as in Fig. 4's caption,
 #   k_L <= 5 keeps the herd centre within the bounds and larger gains let it out at the turns
-#   (the agreement with the caption is therefore by construction, not a finding).
+#   (the agreement with the caption is therefore by construction, not a finding). Over 20
+#   seeds (`herdphys paper`, docs/paper.md) the split lands one gain step higher: the worst
+#   seed's largest deviation is 42 m at k_L = 5, 46 m at 6, and 51 m at 7, where 3 of 20
+#   seeds leave the bounds.
 # - Five robots start 30 m ahead of A, in a 3 m ring about the leader. The formation is `rigid`:
 #   with the paper's follower rule (`formation: paper`) the followers, capped at theta1 =
 #   0.0225 m/s, fall behind a herd that walks at about 0.05 m/s (see the README).
