@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from collections.abc import Iterator
 
+from herdphys.errors import UsageError
 from herdphys.loading import load_world
 from herdphys.world import World
 
@@ -16,6 +18,28 @@ def add_world_arguments(parser: argparse.ArgumentParser, many: bool = False) -> 
                         dest="overrides",
                         help="override a world key; the value is read as YAML (repeatable)")
     parser.add_argument("--seed", type=int, default=None, help="override the world's seed")
+
+
+def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
+    """--workers and --executor, for the commands that run many worlds (sweep, paper)."""
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help="local worker processes (default: all cores; 1 runs in this "
+                             "process); with dask-local, the LocalCluster's workers")
+    parser.add_argument("--executor", default="processes", metavar="WHERE",
+                        help="processes (default), serial, dask-local (a Dask LocalCluster) "
+                             "or dask://HOST:PORT (an existing Dask scheduler)")
+
+
+def check_executor_arguments(args: argparse.Namespace) -> None:
+    """Refuse a bad --executor or --workers before anything starts."""
+    from herdphys.experiments.executors import check_executor_spec
+
+    check_executor_spec(args.executor)
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers {args.workers}: must be >= 1")
+    if args.workers is not None and args.executor.startswith("dask://"):
+        print("warning: --workers is ignored with dask://: the cluster's workers run the runs",
+              file=sys.stderr)
 
 
 def load_from_args(path: str, args: argparse.Namespace) -> World:

@@ -15,6 +15,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from herdphys.commands.common import add_executor_arguments, check_executor_arguments
 from herdphys.errors import UsageError
 
 
@@ -32,12 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--worlds", type=Path, default=None, metavar="DIR",
                         help="folder of the paper's world files (default the repository's "
                              "worlds/)")
-    parser.add_argument("--workers", type=int, default=None, metavar="N",
-                        help="local worker processes (default: all cores; 1 runs in this "
-                             "process); with dask-local, the LocalCluster's workers")
-    parser.add_argument("--executor", default="processes", metavar="WHERE",
-                        help="processes (default), serial, dask-local or dask://HOST:PORT, as "
-                             "for sweep")
+    add_executor_arguments(parser)
     parser.add_argument("--force", action="store_true",
                         help="write into a non-empty --out (what an earlier run wrote there "
                              "is replaced)")
@@ -46,7 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.experiments.executors import check_executor_spec, make_executor
+    from herdphys.experiments.executors import make_executor
     from herdphys.experiments.methods import worlds_folder
     from herdphys.experiments.paper import (
         PaperSettings,
@@ -56,9 +52,7 @@ def main(args: argparse.Namespace) -> int:
         write_report,
     )
 
-    check_executor_spec(args.executor)
-    if args.workers is not None and args.workers < 1:
-        raise UsageError(f"--workers {args.workers}: must be >= 1")
+    check_executor_arguments(args)
     out: Path = args.out
     check_folder(out, args.force)
     settings = PaperSettings.choose(args.quick, args.seeds, args.seed)

@@ -11,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from herdphys.errors import UsageError
+from herdphys.commands.common import add_executor_arguments, check_executor_arguments
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -27,12 +27,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="base seed the runs' seeds derive from (default the world's)")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR",
                         help="sweep folder: results.csv, summary.csv, sweep.json")
-    parser.add_argument("--workers", type=int, default=None, metavar="N",
-                        help="local worker processes (default: all cores; 1 runs in this "
-                             "process); with dask-local, the LocalCluster's workers")
-    parser.add_argument("--executor", default="processes", metavar="WHERE",
-                        help="processes (default), serial, dask-local (a Dask LocalCluster) "
-                             "or dask://HOST:PORT (an existing Dask scheduler)")
+    add_executor_arguments(parser)
     parser.add_argument("--keep-runs", action="store_true",
                         help="also write each run's folder (trajectory too) to DIR/runs/")
     parser.add_argument("--retry-failed", action="store_true",
@@ -47,17 +42,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     from herdphys.commands.common import world_warnings
-    from herdphys.experiments.executors import check_executor_spec
     from herdphys.experiments.plan import parse_grid_option, plan_sweep
     from herdphys.experiments.sweep import SweepInterrupted, run_sweep
 
-    check_executor_spec(args.executor)
+    check_executor_arguments(args)
     axes = [parse_grid_option(text) for text in args.grid]
-    if args.workers is not None and args.workers < 1:
-        raise UsageError(f"--workers {args.workers}: must be >= 1")
-    if args.workers is not None and args.executor.startswith("dask://"):
-        print("warning: --workers is ignored with dask://: the cluster's workers run the sweep",
-              file=sys.stderr)
     plan = plan_sweep(args.world, axes, args.seeds, args.overrides, args.seed)
     seen: set[str] = set()
     for combo in plan.combos:
@@ -73,8 +62,7 @@ def main(args: argparse.Namespace) -> int:
     if args.dry_run:
         for combo in plan.combos:
             print(f"  {combo.label}  {' '.join(combo.assignments) or '(the world as it is)'}")
-        first = plan.runs()[0]
-        print(f"first run alone: {plan.command(first)}")
+        print(f"first run alone: {plan.command(plan.runs()[0])}")
         return 0
     try:
         result = run_sweep(
@@ -87,10 +75,10 @@ def main(args: argparse.Namespace) -> int:
               "run the same command again to go on", file=sys.stderr)
         return 130
     if result.failed:
-        first = next(r for r in result.rows if r["status"] == "failed")
+        failed = next(r for r in result.rows if r["status"] == "failed")
         print(f"warning: {result.failed} run(s) failed (see the error column of results.csv); "
-              f"first: {plan.combos[first['combo']].label} seed {first['seed_index']}: "
-              f"{first['error']}", file=sys.stderr)
+              f"first: {plan.combos[failed['combo']].label} seed {failed['seed_index']}: "
+              f"{failed['error']}", file=sys.stderr)
     if report:
         if result.ran:
             rate = result.runs_per_second or 0.0

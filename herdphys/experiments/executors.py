@@ -47,8 +47,11 @@ class Executor(Protocol):
     """Runs tasks somewhere and yields them back as they finish."""
 
     description: str
-    slots: int
-    """How many runs can go at once (for the number of tasks kept in flight)."""
+
+    @property
+    def slots(self) -> int:
+        """How many runs can go at once (for the number of tasks kept in flight)."""
+        ...
 
     def map_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]
                       ) -> Iterator[Finished]: ...

@@ -207,9 +207,9 @@ def fig10(study: Study, low: float, high: float, same: float) -> dict[str, Any]:
     slower near the turns than on the straights at every alpha (the 95% interval of the speed
     ratio lies below 1), and at ``same`` Method 2 spends less time outside the bounds than
     Method 1."""
-    per_alpha = {}
+    per_alpha: dict[str, list[dict[str, Any]]] = {}
     for mode in ("paper", "contact"):
-        rows = []
+        rows: list[dict[str, Any]] = []
         for alpha in study.gains("method2"):
             s = study.summary("method2", mode, alpha)
             rows.append({"alpha": alpha, "lead_distance": stat(s, "mean_lead_distance"),

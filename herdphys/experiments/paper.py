@@ -329,7 +329,7 @@ def draw_figures(tasks: list[FigureRun], study: Any, settings: PaperSettings, fi
         timeseries_figure,
     )
 
-    runs = {t.name: _load_run(t.out, t.name) for t in tasks}
+    runs = {t.name: _load_run(out / RUNS / t.name, t.name) for t in tasks}
     written: dict[str, list[str]] = {}
 
     def save(key: str, fig: Any, name: str) -> None:

@@ -125,7 +125,7 @@ class Mp4Sink(_FileSink):
         self._log: Any = None
 
     def _start(self, pix_fmt: str) -> None:
-        import imageio_ffmpeg
+        import imageio_ffmpeg  # type: ignore[import-untyped]
 
         w, h = self.size
         cmd = [imageio_ffmpeg.get_ffmpeg_exe(), "-nostdin", "-y", "-loglevel", "error",
