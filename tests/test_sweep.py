@@ -302,6 +302,39 @@ def test_serial_process_pool_and_dask_sweeps_give_identical_results(tmp_path):
     assert comparable(pool.text_rows) == comparable(dask.text_rows)
 
 
+def test_a_sweep_sent_to_a_running_scheduler_matches_the_serial_one_and_leaves_it_up(tmp_path):
+    """The multi-machine path: a scheduler and workers the sweep did not start, reached by its
+    address from the command line, as on a cluster."""
+    import logging
+
+    from distributed import Client, LocalCluster
+
+    args = ["--grid", "controller.k_L=1,5", "--seeds", "2", "--set", SHORT[0]]
+    assert run_cli("sweep", PAPER_WORLD, *args, "--workers", "1",
+                   "--out", tmp_path / "serial").returncode == 0
+    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None,
+                      silence_logs=logging.CRITICAL) as cluster:
+        address = cluster.scheduler_address.removeprefix("tcp://")
+        proc = run_cli("sweep", PAPER_WORLD, *args, "--executor", f"dask://{address}",
+                       "--out", tmp_path / "cluster")
+        assert proc.returncode == 0, proc.stderr
+        assert "ran 4 runs in" in proc.stdout
+        assert f"on Dask scheduler tcp://{address}" in proc.stdout
+        with Client(cluster) as client:
+            assert len(client.nthreads()) == 2     # the sweep closed its client, not the cluster
+    assert stripped(tmp_path / "cluster" / "results.csv") == stripped(
+        tmp_path / "serial" / "results.csv")
+
+
+def test_a_scheduler_out_of_reach_is_a_one_line_error_before_the_folder_is_made(tmp_path):
+    proc = run_cli("sweep", PAPER_WORLD, "--seeds", "1", "--executor", "dask://127.0.0.1:9",
+                   "--out", tmp_path / "sweep")
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1
+    assert "cannot reach the Dask scheduler" in proc.stderr
+    assert not (tmp_path / "sweep").exists()
+
+
 def test_without_dask_installed_a_dask_executor_says_how_to_install_it(monkeypatch):
     monkeypatch.setitem(sys.modules, "distributed", None)   # import distributed fails
     with pytest.raises(UsageError, match=r"needs Dask: pip install 'herdphys\[cluster\]'"):
