@@ -98,8 +98,12 @@ def main() -> int:
         for cows in args.cows:
             steps = steps_for(cows, args.seconds) // (4 if mode == "contact" else 1)
             world = scaled_world(args.world, cows, mode, steps)
-            full = max(full_steps_per_second(world) for _ in range(args.repeats))
-            bare = max(bare_steps_per_second(world, steps) for _ in range(args.repeats))
+            # Interleaved, so a neighbour's load falls on both sides alike; best of each.
+            fulls, bares = [], []
+            for _ in range(args.repeats):
+                fulls.append(full_steps_per_second(world))
+                bares.append(bare_steps_per_second(world, steps))
+            full, bare = max(fulls), max(bares)
             print(f"{mode:<8} {cows:>5} {world.substeps:>8} {full:>13.0f} {bare:>13.0f} "
                   f"{full / bare:>9.2f}", flush=True)
     return 0
