@@ -134,7 +134,7 @@ def test_ctrl_c_ends_a_cli_run_with_exit_130_and_an_incomplete_folder(tmp_path):
     deadline = time.monotonic() + 60
     while not (out / "world.yaml").exists() and time.monotonic() < deadline:
         time.sleep(0.05)
-    time.sleep(0.5)
+    time.sleep(2.0)   # past the first step, which loads the compiled kernels (slow under load)
     proc.send_signal(signal.SIGINT)
     _, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130
