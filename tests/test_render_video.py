@@ -173,7 +173,7 @@ def test_ctrl_c_during_a_run_still_finishes_the_video_with_the_last_recorded_row
     deadline = time.monotonic() + 60
     while not list(tmp_path.glob(".run.partial-*.mp4")) and time.monotonic() < deadline:
         time.sleep(0.05)
-    time.sleep(1.0)
+    time.sleep(2.0)   # well past the first frames, even on a loaded machine
     os.killpg(proc.pid, signal.SIGINT)
     _, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130, stderr
