@@ -329,7 +329,10 @@ def draw_figures(tasks: list[FigureRun], study: Any, settings: PaperSettings, fi
         timeseries_figure,
     )
 
-    runs = {t.name: _load_run(out / RUNS / t.name, t.name) for t in tasks}
+    runs = {}
+    for t in tasks:
+        assert t.out is not None, "run_paper gives every figure run its folder"
+        runs[t.name] = _load_run(t.out, t.name)
     written: dict[str, list[str]] = {}
 
     def save(key: str, fig: Any, name: str) -> None:
