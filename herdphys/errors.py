@@ -37,3 +37,17 @@ class SimulationError(HerdphysError):
         self.step = step
         self.message = message
         super().__init__(f"simulation fault at step {step}: {message}")
+
+
+class ControllerError(SimulationError):
+    """A controller or layer raised during a run: a fault, reported with its traceback (the
+    code that raised is usually the user's own)."""
+
+    def __init__(self, step: int, controller: str, during: str, error: BaseException,
+                 traceback_text: str) -> None:
+        self.controller = controller
+        self.during = during
+        self.error = error
+        self.traceback_text = traceback_text
+        super().__init__(step, f"controller '{controller}' raised in {during}(): "
+                               f"{type(error).__name__}: {error}")

@@ -45,7 +45,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-from numba import njit
+
+from herdphys.kernels import njit
 
 if TYPE_CHECKING:
     from herdphys.world import World
@@ -61,6 +62,17 @@ radius it balances the conical goal pull of 1 about 76.5 m from the centre, 47 m
 a herd centre kept that far off keeps its stragglers (up to ~30 m out) out of the region."""
 ATTRACTION: Attraction = "conical"
 REPULSION: Repulsion = "cutoff"
+
+
+@dataclass(frozen=True)
+class FieldConstants:
+    """The constants a field is built with (a controller that navigates by one supplies its
+    own through ``ControllerSpec.field_constants``)."""
+
+    k_goal: float = K_GOAL
+    k_obst: float = K_OBST
+    attraction: Attraction = ATTRACTION
+    repulsion: Repulsion = REPULSION
 
 
 @njit(cache=True)
@@ -149,36 +161,29 @@ class Field:
     def from_world(cls, world: World) -> Field:
         """The field of a world: its goal and danger regions.
 
-        The constants and options come from the world's controller when it is
-        ``potential_field``, else the defaults of this module. A region's ``influence`` and
-        ``k_obst`` default to its size and the controller's ``k_obst``.
+        The constants and options come from the world's controller when it navigates by a
+        field (``field_constants()``: Method 3 and its subclasses), else the defaults of this
+        module. A region's ``influence`` and ``k_obst`` default to its size and the constants'
+        ``k_obst``.
         """
         from herdphys.geometry import Regions
 
         if world.goal is None:
             raise ValueError(f"world {world.name!r} has no goal, so it has no potential field")
-        spec = world.controller
-        own = spec.method == "potential_field"
-        k_goal = float(getattr(spec, "k_goal", K_GOAL)) if own else K_GOAL
-        k_default = float(getattr(spec, "k_obst", K_OBST)) if own else K_OBST
-        attraction = getattr(spec, "attraction", ATTRACTION) if own else ATTRACTION
-        repulsion = getattr(spec, "repulsion", REPULSION) if own else REPULSION
-        regions = Regions.build([
-            (d.name, (*d.circle.center, d.circle.radius) if d.circle else None, d.polygon)
-            for d in world.danger
-        ])
+        consts = world.controller.field_constants() or FieldConstants()
+        regions = Regions.of_danger(world.danger)
         influence = [d.influence if d.influence is not None else float(regions.circles[i, 2])
                      for i, d in enumerate(world.danger)]
-        k_obst = [d.k_obst if d.k_obst is not None else k_default for d in world.danger]
+        k_obst = [d.k_obst if d.k_obst is not None else consts.k_obst for d in world.danger]
         return cls(
             goal=(float(world.goal.center[0]), float(world.goal.center[1])),
             centers=regions.centers.copy(),
             influence=np.array(influence, dtype=float),
             k_obst=np.array(k_obst, dtype=float),
             names=regions.names,
-            k_goal=k_goal,
-            attraction=attraction,
-            repulsion=repulsion,
+            k_goal=float(consts.k_goal),
+            attraction=consts.attraction,
+            repulsion=consts.repulsion,
         )
 
     def _args(self) -> tuple[float, float, float, bool, np.ndarray, np.ndarray, np.ndarray,

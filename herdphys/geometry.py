@@ -14,9 +14,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
-from numba import njit
+
+from herdphys.kernels import njit
 
 CIRCLE = 0
 POLYGON = 1
@@ -224,6 +226,14 @@ class Regions:
             verts=np.array(verts, dtype=float).reshape(-1, 2),
             offsets=np.array(offsets, dtype=np.int64),
         )
+
+    @classmethod
+    def of_danger(cls, danger: Sequence[Any]) -> Regions:
+        """From a world's ``danger`` entries (each a circle or a polygon)."""
+        return cls.build([
+            (d.name, (*d.circle.center, d.circle.radius) if d.circle else None, d.polygon)
+            for d in danger
+        ])
 
     def __len__(self) -> int:
         return len(self.names)

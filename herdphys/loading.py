@@ -19,7 +19,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from herdphys import controllers
+from herdphys import controllers, plugins
 from herdphys.errors import WorldError
 from herdphys.world import World
 
@@ -84,18 +84,38 @@ def load_world(path: str | FilePath, overrides: Sequence[str] = (), seed: int | 
                ) -> World:
     """Load, override (``key.path=value`` strings) and validate a world file."""
     raw = read_world_file(path)
-    return parse_world(raw, str(path), overrides, seed)
+    return parse_world(raw, str(path), overrides, seed, base=FilePath(path).parent)
 
 
 def parse_world(raw: dict[str, Any], source: str, overrides: Sequence[str] = (),
-                seed: int | None = None) -> World:
+                seed: int | None = None, base: FilePath | None = None) -> World:
+    """Validate a raw world mapping with overrides; ``base`` is the folder relative paths in
+    it (plugins) are read from (default: the current folder)."""
     raw = _deep_copy(raw)
     set_paths = [apply_override(raw, text) for text in overrides]
     if seed is not None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise WorldError("--seed", None, "must be >= 0")
         raw["seed"] = seed
+    _load_plugins(raw, source, base)
     return validate_world(raw, source, set_paths)
+
+
+def _load_plugins(raw: dict[str, Any], source: str, base: FilePath | None) -> None:
+    """Import the world's plugins (before its controller is read) and record them resolved,
+    so the resolved world.yaml finds them from anywhere."""
+    refs = raw.get("plugins")
+    if refs is None:
+        return
+    if not isinstance(refs, list) or not all(isinstance(r, str) and r for r in refs):
+        raise WorldError(source, "plugins", "must be a list of Python files or module names")
+    resolved = []
+    for i, ref in enumerate(refs):
+        try:
+            resolved.append(plugins.load(ref, base, where=f"{source}: plugins[{i}]").ref)
+        except plugins.PluginError as exc:
+            raise WorldError(source, f"plugins[{i}]", str(exc).split(": ", 2)[-1]) from None
+    raw["plugins"] = resolved
 
 
 def apply_override(raw: dict[str, Any], assignment: str) -> tuple[str | int, ...]:
@@ -183,17 +203,55 @@ def _validate_controller(raw: Any, fail: Any) -> BaseModel:
     if not isinstance(raw, dict):
         raise fail(("controller",), "must be a mapping with a method, e.g. {method: fixed_gain}")
     method = raw.get("method", "hold")
-    known = sorted(controllers.CONTROLLERS)
-    if not isinstance(method, str) or method not in controllers.CONTROLLERS:
+    registration = _registered(controllers.CONTROLLERS, method)
+    if registration is None:
+        known = sorted(controllers.CONTROLLERS)
         hint = _did_you_mean(str(method), known)
         raise fail(("controller", "method"),
-                   f"unknown method '{method}'{hint}; known: {', '.join(known)}")
-    spec_cls = controllers.CONTROLLERS[method].spec
+                   f"unknown method '{method}'{hint}; known: {', '.join(known)} (a plugin "
+                   "adds more: --plugin FILE or plugins: in the world)")
+    layers = _validate_layers(raw.get("collision_aware", []), fail)
+    spec_cls = registration.spec
     try:
-        return spec_cls.model_validate({**raw, "method": method})
+        return spec_cls.model_validate({**raw, "method": method, "collision_aware": layers})
     except ValidationError as exc:
         loc, message = _first_error(exc, spec_cls)
         raise fail(("controller", *loc), message) from None
+
+
+def _registered(table: dict[str, Any], name: Any) -> Any:
+    """The registration of ``name``, looking in installed packages' entry points if needed."""
+    if not isinstance(name, str):
+        return None
+    if name not in table:
+        plugins.load_entry_points()
+    return table.get(name)
+
+
+def _validate_layers(raw: Any, fail: Any) -> list[BaseModel]:
+    """``controller.collision_aware``: layer names or ``{name: ..., parameters}``, in order."""
+    where = ("controller", "collision_aware")
+    if raw is None:
+        return []
+    if not isinstance(raw, list):
+        raise fail(where, "must be a list of layer names, e.g. [gentle, unblock]")
+    out = []
+    for i, entry in enumerate(raw):
+        entry = {"name": entry} if isinstance(entry, str) else entry
+        if not isinstance(entry, dict) or "name" not in entry:
+            raise fail((*where, i), "must be a layer name or {name: ..., parameters}")
+        registration = _registered(controllers.LAYERS, entry["name"])
+        if registration is None:
+            known = sorted(controllers.LAYERS)
+            hint = _did_you_mean(str(entry["name"]), known)
+            raise fail((*where, i, "name"), f"unknown layer '{entry['name']}'{hint}; known: "
+                                            f"{', '.join(known) or 'none'}")
+        try:
+            out.append(registration.spec.model_validate(entry))
+        except ValidationError as exc:
+            loc, message = _first_error(exc, registration.spec)
+            raise fail((*where, i, *loc), message) from None
+    return out
 
 
 def _first_error(exc: ValidationError, root: type[BaseModel]) -> tuple[tuple[str | int, ...], str]:

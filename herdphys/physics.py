@@ -12,8 +12,8 @@ factor: without contacts a step still gives exactly ``v' = a v + F``. Chipmunk c
 after each step, so they are written again before each substep.
 
 Paper mode has no shapes at all, so nothing can collide. Contact mode gives cows and robots
-circle shapes, fences static segments, and danger regions sensor shapes whose first touch by a
-cow is counted (sensors never push).
+circle shapes, fences static segments (one static body per fence) and danger regions static
+shapes that collide with nothing (see ``DANGER_FILTER``).
 """
 
 from __future__ import annotations
@@ -25,8 +25,8 @@ import numpy as np
 import pymunk
 import pymunk.autogeometry
 import pymunk.batch as batch
-from numba import njit
 
+from herdphys.kernels import njit
 from herdphys.world import World
 
 COW = 1
@@ -139,39 +139,30 @@ class Bodies:
     space: pymunk.Space
     cows: list[pymunk.Body]
     robots: list[pymunk.Body]
+    fences: list[pymunk.Body] = field(default_factory=list)
+    """One static body per fence (in ``world.fences`` order), so a contact names its fence."""
+    regions: list[pymunk.Body] = field(default_factory=list)
+    """One static body per danger region, carrying the region's shapes."""
     shapes: list[pymunk.Shape] = field(default_factory=list)
-    danger_of_shape: dict[int, int] = field(default_factory=dict)
-    """Region index of each danger sensor shape, keyed by ``id(shape)``."""
-    sensor_body: pymunk.Body | None = None
-    """The static body that carries the danger sensors (fences hang on the space's own)."""
-
-    def contact_count(self) -> int:
-        """How many pairs of shapes touch now: cows, robots and fences, not danger sensors."""
-        fields = (batch.ArbiterFields.BODY_A_ID | batch.ArbiterFields.BODY_B_ID
-                  | batch.ArbiterFields.CONTACT_COUNT)
-        layout = batch.get_arbiter_layout(fields)
-        buf = batch.Buffer()
-        batch.get_space_arbiters(self.space, fields, buf)
-        rows = np.frombuffer(buf.int_buf(), dtype=np.uintp).reshape(-1, layout.int_stride)
-        if rows.size == 0:
-            return 0
-        a = rows[:, layout[batch.ArbiterFields.BODY_A_ID][0]]
-        b = rows[:, layout[batch.ArbiterFields.BODY_B_ID][0]]
-        touching = rows[:, layout[batch.ArbiterFields.CONTACT_COUNT][0]] > 0
-        if self.sensor_body is not None:
-            sensor = self.sensor_body.id
-            touching &= (a != sensor) & (b != sensor)
-        return int(np.count_nonzero(touching))
 
 
-def build_space(world: World, cows: np.ndarray, robots: np.ndarray) -> Bodies:
-    """The pymunk space of a world, with bodies at the given start positions, at rest."""
+DANGER_FILTER = pymunk.ShapeFilter(categories=1 << 4, mask=0)
+"""Danger regions are shapes that collide with nothing: part of the space (its queries find
+them with a matching filter), while a body's overlap with a region is measured exactly from
+the geometry each step (:mod:`herdphys.metrics`), not from sensor callbacks."""
+
+
+def build_space(world: World, cows: np.ndarray, robots: np.ndarray, contact: bool) -> Bodies:
+    """The pymunk space of a world, with bodies at the given start positions, at rest.
+
+    ``contact``: cows and robots get circle shapes and fences solid segments; without it
+    (paper mode) bodies have no shapes and robots are kinematic, so nothing collides.
+    """
     space = pymunk.Space()
     space.damping = world.herd.model.damping ** (1.0 / world.time.dt)
     space.sleep_time_threshold = float("inf")
     space.iterations = world.physics.iterations
     space.collision_slop = world.physics.collision_slop
-    contact = world.physics.collisions
     out = Bodies(space, [], [])
 
     for x, y in cows:
@@ -195,25 +186,26 @@ def build_space(world: World, cows: np.ndarray, robots: np.ndarray) -> Bodies:
 
     if contact:
         for fence in world.fences:
-            points = fence.points
-            for a, b in itertools.pairwise(points):
-                seg = pymunk.Segment(space.static_body, a, b, fence.thickness / 2.0)
+            body = pymunk.Body(body_type=pymunk.Body.STATIC)
+            space.add(body)
+            out.fences.append(body)
+            for a, b in itertools.pairwise(fence.points):
+                seg = pymunk.Segment(body, a, b, fence.thickness / 2.0)
                 seg.friction = world.physics.friction
                 seg.elasticity = world.physics.elasticity
                 seg.collision_type = FENCE
                 space.add(seg)
                 out.shapes.append(seg)
-        if world.danger:
-            out.sensor_body = pymunk.Body(body_type=pymunk.Body.STATIC)
-            space.add(out.sensor_body)
-        for k, region in enumerate(world.danger):
-            assert out.sensor_body is not None
-            for shape in _danger_shapes(out.sensor_body, region.circle, region.polygon):
+        for region in world.danger:
+            body = pymunk.Body(body_type=pymunk.Body.STATIC)
+            space.add(body)
+            out.regions.append(body)
+            for shape in _danger_shapes(body, region.circle, region.polygon):
                 shape.sensor = True
+                shape.filter = DANGER_FILTER
                 shape.collision_type = DANGER
                 space.add(shape)
                 out.shapes.append(shape)
-                out.danger_of_shape[id(shape)] = k
     return out
 
 

@@ -28,7 +28,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from herdphys.kernels import njit
 
 PAPER_SLOPE = 0.0102
 """The paper's fit of the herd's approach speed: ``v_n = 0.0102 n - 0.0013`` (m/s)."""

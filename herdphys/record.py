@@ -6,11 +6,10 @@ says ``"complete": true`` holds a finished run; a failed or interrupted run stil
 recorded, with ``"complete": false``.
 
 ``trajectory.npz`` holds, per recorded step (every ``output.record_every`` steps, the first and
-the last): ``step`` (T,), ``t`` (T,), ``cows`` (T, m, 2), ``cow_velocities`` (T, m, 2),
-``robots`` (T, n, 2), ``robot_velocities`` (T, n, 2), ``herd_center`` (T, 2),
-``path_deviation`` (T,), ``lead_distance`` (T,), ``danger_counts`` (T, k) cows inside each
-region, ``contacts`` (T,) touching shape pairs (contact mode), one (T,) array per controller
-telemetry value (``gain``, ...), and ``danger_names`` (k,).
+the last), one array per column of :class:`herdphys.rows.Row` (``step``, ``t``, ``cows``
+(T, m, 2), ``robots`` (T, n, 2), ``herd_center`` (T, 2), ``path_deviation``, ``danger_counts``
+(T, k), ``contacts``, ``last_strike`` (T, m), ...), one (T,) array per controller telemetry
+value (``gain``, ...), ``danger_names`` (k,) and ``telemetry_names``.
 """
 
 from __future__ import annotations
@@ -24,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from herdphys.errors import UsageError
+from herdphys.rows import COLUMNS, NAMES_KEY, TELEMETRY_KEY, Row, empty_column
 
 if TYPE_CHECKING:
     from herdphys.sim import Simulation
@@ -91,64 +91,73 @@ def prepare_run_folder(path: Path, force: bool) -> None:
 
 
 class Recorder:
-    """Keeps copies of the state every ``record_every`` steps (and on request)."""
+    """Keeps a :class:`~herdphys.rows.Row` of the state every ``record_every`` steps (and on
+    request), and writes them as ``trajectory.npz``, one array per column."""
 
     def __init__(self, sim: Simulation) -> None:
         self.sim = sim
         self.every = sim.world.output.record_every
         self.telemetry_names = sim.controller.telemetry_names
-        self._rows: dict[str, list[Any]] = {key: [] for key in (
-            "step", "t", "cows", "cow_velocities", "robots", "robot_velocities", "herd_center",
-            "path_deviation", "lead_distance", "danger_counts", "contacts",
-            *self.telemetry_names)}
+        self.rows: list[Row] = []
         self.last_step = -1
-        self.last_row: dict[str, Any] = {}
+        self.last_row: Row | None = None
+        self._no_strikes = np.full(sim.m, np.nan)
 
     def due(self) -> bool:
         return self.sim.state.step % self.every == 0
 
-    def record(self) -> dict[str, Any]:
+    def record(self) -> Row:
         """Copy the current state in; returns the row (what a live renderer draws)."""
         sim = self.sim
         state = sim.state
-        if state.step == self.last_step:
+        if state.step == self.last_step and self.last_row is not None:
             return self.last_row
-        row: dict[str, Any] = {
-            "step": state.step,
-            "t": state.t,
-            "cows": state.cows.copy(),
-            "cow_velocities": state.cow_velocities.copy(),
-            "robots": state.robots.copy(),
-            "robot_velocities": state.robot_velocities.copy(),
-            "herd_center": state.herd_center.copy(),
-            "path_deviation": sim.metrics.deviation_now if sim.path else np.nan,
-            "lead_distance": sim.metrics.lead_now if sim.path and sim.n else np.nan,
-            "danger_counts": sim.metrics.counts.copy(),
-            "contacts": sim.contact_count(),
-        }
-        for k, name in enumerate(self.telemetry_names):
-            row[name] = float(sim.controller.telemetry[k])
-        for key, value in row.items():
-            self._rows[key].append(value)
+        metrics = sim.metrics
+        sensor = sim.sensor
+        has_path = sim.geometry.path is not None
+        row = Row(
+            step=state.step,
+            t=state.t,
+            cows=state.cows.copy(),
+            cow_velocities=state.cow_velocities.copy(),
+            robots=state.robots.copy(),
+            robot_velocities=state.robot_velocities.copy(),
+            robot_commands=state.commands.copy(),
+            herd_center=state.herd_center.copy(),
+            path_deviation=metrics.deviation_now if has_path else np.nan,
+            lead_distance=metrics.lead_now if has_path and sim.n else np.nan,
+            formation_error=(metrics.formation_error_now
+                             if sim.formation.rigid and sim.n > 1 else np.nan),
+            danger_counts=metrics.counts.copy(),
+            contacts=len(state.contacts),
+            robot_cow_strikes=metrics.strikes_so_far,
+            leader_blocked_seconds=metrics.leader_blocked_so_far,
+            last_strike=(sensor.last_strike.copy() if sensor is not None
+                         else self._no_strikes),
+            telemetry={name: float(sim.controller.telemetry[k])
+                       for k, name in enumerate(self.telemetry_names)},
+        )
+        self.rows.append(row)
         self.last_step = state.step
         self.last_row = row
         return row
 
     def arrays(self) -> dict[str, np.ndarray]:
-        sim = self.sim
-        m, n, k = sim.m, sim.n, len(sim.regions)
-        shapes = {"cows": (0, m, 2), "cow_velocities": (0, m, 2), "robots": (0, n, 2),
-                  "robot_velocities": (0, n, 2), "herd_center": (0, 2), "danger_counts": (0, k)}
+        """The rows as ``trajectory.npz`` holds them: one array per column and telemetry value,
+        with ``danger_names`` and ``telemetry_names``."""
+        sim, rows = self.sim, self.rows
         out: dict[str, np.ndarray] = {}
-        for key, rows in self._rows.items():
+        for column in COLUMNS:
             if rows:
-                out[key] = np.asarray(rows) if key not in shapes else np.stack(rows)
+                out[column.name] = np.array([getattr(r, column.name) for r in rows],
+                                            dtype=column.dtype)
             else:
-                out[key] = np.zeros(shapes.get(key, (0,)))
-        out["step"] = out["step"].astype(np.int64)
-        out["contacts"] = out["contacts"].astype(np.int64)
-        out["danger_counts"] = out["danger_counts"].astype(np.int64).reshape(len(out["t"]), k)
-        out["danger_names"] = np.array(sim.regions.names, dtype=str)
+                out[column.name] = empty_column(column, 0, sim.m, sim.n,
+                                                len(sim.geometry.regions))
+        for name in self.telemetry_names:
+            out[name] = np.array([r.telemetry[name] for r in rows], dtype=np.float64)
+        out[NAMES_KEY] = np.array(sim.geometry.regions.names, dtype=str)
+        out[TELEMETRY_KEY] = np.array(self.telemetry_names, dtype=str)
         return out
 
     def save(self, path: Path) -> None:

@@ -19,7 +19,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from herdphys.kernels import njit
 
 PAPER = 0
 RIGID = 1
@@ -58,12 +59,13 @@ def formation_commands(robots: np.ndarray, ux: float, uy: float, offsets: np.nda
 @njit(cache=True)
 def drive_forces(commands: np.ndarray, velocities: np.ndarray, damping: float,
                  force_per_dv: float, max_speed: float, max_force: float,
-                 out: np.ndarray) -> None:
+                 out: np.ndarray, free: np.ndarray) -> None:
     """Contact-mode drive: the force that brings each robot to its command in one step.
 
     Without contacts one step gives ``v' = damping * v + f / force_per_dv``; solving for the
     command ``u`` (capped at ``max_speed``) gives ``f = force_per_dv * (u - damping * v)``, then
-    capped at ``max_force``.
+    capped at ``max_force``. ``free`` gets the velocity that force gives without contacts (what
+    a robot that is not blocked achieves).
     """
     for i in range(commands.shape[0]):
         ux = commands[i, 0]
@@ -80,6 +82,27 @@ def drive_forces(commands: np.ndarray, velocities: np.ndarray, damping: float,
             fy *= max_force / f
         out[i, 0] = fx
         out[i, 1] = fy
+        free[i, 0] = damping * velocities[i, 0] + fx / force_per_dv
+        free[i, 1] = damping * velocities[i, 1] + fy / force_per_dv
+
+
+@njit(cache=True)
+def update_blocked(free: np.ndarray, achieved: np.ndarray, ratio: float, min_speed: float,
+                   dt: float, blocked: np.ndarray, blocked_seconds: np.ndarray) -> None:
+    """A robot is blocked in a step when its drive would have reached a speed of at least
+    ``min_speed`` without contacts and it achieved, along that velocity, less than ``ratio`` of
+    it. ``blocked_seconds`` counts the time blocked in a row."""
+    for i in range(free.shape[0]):
+        fx = free[i, 0]
+        fy = free[i, 1]
+        speed = math.sqrt(fx * fx + fy * fy)
+        along = (achieved[i, 0] * fx + achieved[i, 1] * fy) / speed if speed > 0.0 else 0.0
+        if speed >= min_speed and along < ratio * speed:
+            blocked[i] = True
+            blocked_seconds[i] += dt
+        else:
+            blocked[i] = False
+            blocked_seconds[i] = 0.0
 
 
 class Formation:
@@ -88,11 +111,20 @@ class Formation:
     def __init__(self, kind: str, start: np.ndarray, theta1: float, theta2: float,
                  dt: float) -> None:
         self.kind = RIGID if kind == "rigid" else PAPER
+        self.rigid = self.kind == RIGID
+        """Whether followers have slots (the leader's position plus their starting offset)."""
         start = np.asarray(start, dtype=float).reshape(-1, 2)
         self.offsets = np.ascontiguousarray(start - start[:1]) if len(start) else start
         self.theta1 = theta1
         self.theta2 = theta2
         self.dt = dt
+
+    def slots(self, robots: np.ndarray) -> np.ndarray:
+        """Where each robot's formation slot is now (the leader's is the leader's place);
+        the paper's formation has none: NaN."""
+        if not self.rigid:
+            return np.full_like(robots, np.nan)
+        return robots[:1] + self.offsets
 
     def commands(self, robots: np.ndarray, ux: float, uy: float, out: np.ndarray) -> None:
         formation_commands(robots, ux, uy, self.offsets, self.kind, self.theta1, self.theta2,

@@ -18,10 +18,11 @@ from herdphys import __version__
 from herdphys.errors import SimulationError
 from herdphys.loading import dump_world
 from herdphys.record import Recorder, atomic_write_text, prepare_run_folder, write_json
+from herdphys.rows import Row
 from herdphys.sim import Simulation
 from herdphys.world import World
 
-Observer = Callable[[dict[str, Any], Simulation], bool | None]
+Observer = Callable[[Row, Simulation], bool | None]
 """Called with each recorded row; returning False stops the run (``end_reason: stopped``)."""
 
 
@@ -62,8 +63,6 @@ def run_world(
     max_steps = world.max_steps
     every = world.output.record_every
     end_reason = "goal" if sim.goal_reached else "duration"
-    if sim.goal_reached:
-        sim.metrics.time_to_goal = 0.0
     error: SimulationError | None = None
     interrupted = False
 
@@ -100,7 +99,7 @@ def run_world(
         progress(sim.state.step)
 
     if error is None:
-        sim.final_closest_cows()
+        sim.finish()
     if recorder is not None and error is None and recorder.last_step != sim.state.step:
         row = recorder.record()
         for obs in observers:

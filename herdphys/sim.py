@@ -1,14 +1,23 @@
 """The simulation: one world, one seed, one random generator, a fixed step order.
 
-Each :meth:`Simulation.step`:
+Building a :class:`Simulation` places the bodies (the generator's first use), builds the map's
+geometry once (:class:`~herdphys.mapgeometry.MapGeometry`), the mode's pymunk space
+(:mod:`herdphys.modes`), the controller with its layers, and observes the start.
 
-1. the controller turns the current state into robot velocity commands;
+Each :meth:`Simulation.step`, in this order:
+
+1. the controller (and its layers, in order) turns the state into robot velocity commands; the
+   state it reads is the end of the step before, with what that step sensed (contacts, blocked
+   robots, fences near each robot: :mod:`herdphys.state`);
 2. the herd force of every cow, ``F_i = (1/m) sum_j f_ij + w_i``, over all other cows and all
-   robots (robots are socially integrated: cows feel them as herd members);
-3. forces (and, in paper mode, robot velocities) are written to pymunk in bulk;
-4. ``Space.step(dt / substeps)`` substeps times, forces rewritten before each substep;
-5. the new state is read back in bulk, observed (herd centre, danger regions, goal) and the
-   metrics updated.
+   robots (robots are socially integrated: cows feel them as herd members), with the step's
+   noise; the same pass measures the closest pair of cows;
+3. the mode moves every body one ``dt``: forces (and, in paper mode, robot velocities; in
+   contact mode, the robots' bounded drive forces) are written to pymunk in bulk, and
+   ``Space.step(dt / substeps)`` runs ``substeps`` times, forces rewritten before each;
+4. the mode reads the new state back in bulk and senses: contacts, blocked robots, fences;
+5. the metrics observe the new state (herd centre, path, danger regions, goal, contact
+   events) in one compiled call, which also ends the run on a state that is not physical.
 
 Paper mode (``physics.collisions: false``) is the paper's point-mass model; see
 :mod:`herdphys.physics` for why the pymunk step is its difference equation.
@@ -16,102 +25,103 @@ Paper mode (``physics.collisions: false``) is the paper's point-mass model; see
 
 from __future__ import annotations
 
-import math
+import traceback
 from typing import Any
 
 import numpy as np
-import pymunk
 
-from herdphys import controllers
-from herdphys.errors import SimulationError
-from herdphys.geometry import Path, Regions
+from herdphys import controllers, kernels
+from herdphys.contacts import ContactSensor
+from herdphys.controllers.base import Context, Controller
+from herdphys.errors import ControllerError, SimulationError
 from herdphys.herd import NoiseSource, herd_forces
-from herdphys.metrics import GOAL, NOT_FINITE, OK, Metrics, observe
-from herdphys.physics import COW, DANGER, BodyTable, build_space, substep_force_scale
+from herdphys.mapgeometry import MapGeometry
+from herdphys.metrics import (
+    FAR_AWAY,
+    FAR_OUTSIDE,
+    MAX_COW_SPEED,
+    N_PARAMS,
+    NOT_FINITE,
+    OK,
+    P_BOUND,
+    P_COW_R,
+    P_COW_V2,
+    P_DT,
+    P_GOAL_R,
+    P_GOAL_X,
+    P_GOAL_Y,
+    P_RIGID,
+    P_ROBOT_V2,
+    P_X_HI,
+    P_X_LO,
+    P_Y_HI,
+    P_Y_LO,
+    TOO_FAST,
+    Metrics,
+    observe,
+)
+from herdphys.modes import Mode, mode_class
+from herdphys.physics import substep_force_scale
 from herdphys.placement import herd_start, robots_start
-from herdphys.robots import Formation, drive_forces
+from herdphys.robots import Formation
+from herdphys.state import SimState
 from herdphys.world import World
 
 
-class SimState:
-    """The state every step starts from. Arrays are views into one table: read, don't keep."""
-
-    def __init__(self, cows: int, robots: int) -> None:
-        self.m = cows
-        self.n = robots
-        self.positions = np.zeros((cows + robots, 2))
-        self.velocities = np.zeros((cows + robots, 2))
-        self.cows = self.positions[:cows]
-        self.cow_velocities = self.velocities[:cows]
-        self.robots = self.positions[cows:]
-        self.robot_velocities = self.velocities[cows:]
-        self.herd_center = np.zeros(2)
-        self.step = 0
-        self.t = 0.0
-
-
 class Simulation:
-    """A world brought to life. ``Simulation(world)`` is ready to :meth:`step`."""
+    """A world brought to life. ``Simulation(world)`` is ready to :meth:`step`.
 
-    def __init__(self, world: World, source: str = "<world>") -> None:
+    ``jit``: compile the kernels with numba (True), run them as plain Python (False), or
+    decide from the work the world's duration asks for (None, see :mod:`herdphys.kernels`).
+    """
+
+    def __init__(self, world: World, source: str = "<world>", jit: bool | None = None
+                 ) -> None:
         self.world = world
         self.rng = np.random.default_rng(world.seed)
-        m = world.herd.size
         cows0 = herd_start(world.herd, self.rng, source)
         robots0 = robots_start(world.robots)
-        n = len(robots0)
+        m, n = len(cows0), len(robots0)
         self.m, self.n = m, n
-        self.contact = world.physics.collisions
+        if jit is None:
+            kernels.compile_if_worth_it(world.max_steps, m + n, world.substeps)
+        elif jit:
+            kernels.compile_kernels()
         self.dt = world.time.dt
-        self.substeps = world.substeps
+        self.geometry = MapGeometry.from_world(world)
+        self.mode: Mode = mode_class(world)(world, cows0, robots0, self.geometry)
+        self.space = self.mode.space
+        self.state = SimState(m, n, self.geometry)
+        self.mode.attach(self.state)
+
         model = world.herd.model
         self.theta1, self.theta2 = model.theta1, model.theta2
-        self.damping = model.damping
-
-        self.bodies = build_space(world, cows0, robots0)
-        self.space: pymunk.Space = self.bodies.space
-        self.table = BodyTable(self.space, [*self.bodies.cows, *self.bodies.robots])
         self.noise = NoiseSource(self.rng, m, model.noise_var)
-
-        scale = substep_force_scale(self.damping, self.substeps) / self.dt
-        self.cow_force_per_dv = world.herd.mass * scale
-        self.robot_force_per_dv = world.robots.mass * scale
-        self.robot_max_speed = world.robots.drive.max_speed
-        self.robot_max_force = world.robots.mass * world.robots.drive.max_accel
-
-        self.state = SimState(m, n)
-        self.herd_accel = np.zeros((m, 2))
+        self.cow_force_per_dv = world.herd.mass * substep_force_scale(
+            model.damping, self.mode.substeps) / self.dt
         self.commands = np.zeros((n, 2))
-        self.forces_out = np.zeros((m + n, 2))
-
-        self.path = (Path.from_waypoints(world.path.waypoints, world.path.bound)
-                     if world.path else None)
-        self.regions = Regions.build([
-            (d.name, (*d.circle.center, d.circle.radius) if d.circle else None, d.polygon)
-            for d in world.danger
-        ])
-        self._path_points = self.path.points if self.path else np.zeros((0, 2))
-        self._path_cum = self.path.cum if self.path else np.zeros(0)
-        self._bound = self.path.bound if self.path else math.inf
+        self.forces = np.zeros((m + n, 2))
 
         self.formation = Formation(world.robots.formation, robots0, self.theta1, self.theta2,
                                    self.dt)
-        self.controller = controllers.build(world)
-        self.metrics = Metrics(self.regions.names, m, self.path is not None, n > 0,
-                               self.controller.telemetry_names, self.dt, self.contact)
+        self.context = Context(world, self.geometry, self.formation, self.mode.has_contacts)
+        self.controller: Controller = controllers.build(world, self.context)
+        self.metrics = Metrics(self.geometry.regions.names, m, n, self.geometry.path is not None,
+                               self.controller.telemetry_names, self.dt,
+                               self.mode.has_contacts, self.formation.rigid)
         self.state.herd_center = self.metrics.center
-        if self.contact and len(self.regions):
-            self._watch_danger_touches()
-
-        self.table.read(self.state.positions, self.state.velocities)
         self._observe_args = self._observe_arguments()
+
+        self.mode.read(self.state)
         status = observe(*self._observe_args)
-        if status == NOT_FINITE:
-            self._raise_not_finite()
+        if status < OK:
+            self._raise_fault(status)
         # The start is observed (herd centre, who is inside which region) but not counted.
         self.metrics.clear_counts()
-        self.goal_reached = status == GOAL
-        self.controller.reset(self.state)
+        self.goal_reached = False
+        if status != OK:
+            self._reach_goal()
+        self._call_controller("reset", self.controller.reset, self.state)
 
     @property
     def step_count(self) -> int:
@@ -122,100 +132,112 @@ class Simulation:
         return self.state.t
 
     def step(self) -> None:
-        """Advance one ``dt``. Raises SimulationError if the state stops being finite."""
+        """Advance one ``dt`` (see the module's docs for the order). Raises SimulationError
+        (a :class:`~herdphys.errors.ControllerError` if the controller raised) when the run
+        cannot go on."""
         state = self.state
+        try:
+            self.controller.command(state, self.commands)
+        except Exception as exc:
+            raise self._controller_error("command", exc) from exc
         m = self.m
-        self.controller.command(state, self.formation, self.commands)
-        forces = self.forces_out
-        closest = herd_forces(state.cows, state.robots, self.theta1, self.theta2,
-                              self.noise.draw(), self.noise.sigma, self.cow_force_per_dv,
-                              forces[:m])
-        metrics = self.metrics
-        if closest < metrics.min_cow_distance:
-            metrics.min_cow_distance = closest
-        h = self.dt / self.substeps
-        if self.contact:
-            drive_forces(self.commands, state.robot_velocities, self.damping,
-                         self.robot_force_per_dv, self.robot_max_speed, self.robot_max_force,
-                         forces[m:])
-            self.table.write_forces(forces)
-        else:
-            # A paper-mode robot is a kinematic body: its velocity is its command.
-            state.robot_velocities[:] = self.commands
-            self.table.write(state.velocities, forces)
-        self.space.step(h)
-        for _ in range(self.substeps - 1):
-            self.table.write_forces(forces)
-            self.space.step(h)
-
+        forces = self.forces
+        self.metrics.see_closest_cows(herd_forces(
+            state.cows, state.robots, self.theta1, self.theta2, self.noise.draw(),
+            self.noise.sigma, self.cow_force_per_dv, forces[:m]))
+        self.mode.advance(state, self.commands, forces)
         state.step += 1
         state.t = state.step * self.dt
-        self.table.read(state.positions, state.velocities)
         status = observe(*self._observe_args)
         if status != OK:
-            if status == NOT_FINITE:
-                self._raise_not_finite()
-            if not self.goal_reached:
-                self.goal_reached = True
-                metrics.time_to_goal = state.t
+            if status < OK:
+                self._raise_fault(status)
+            self._reach_goal()
+
+    def finish(self) -> None:
+        """Include the last state in ``min_cow_distance`` (forces only saw the earlier ones)."""
+        scratch = np.zeros((self.m, 2))
+        self.metrics.see_closest_cows(herd_forces(
+            self.state.cows, self.state.robots, self.theta1, self.theta2, scratch, 0.0, 1.0,
+            scratch))
+
+    @property
+    def sensor(self) -> ContactSensor | None:
+        """The contact sensor (contact mode), whose events the metrics sum."""
+        return getattr(self.mode, "sensor", None)
+
+    def _reach_goal(self) -> None:
+        if not self.goal_reached:
+            self.goal_reached = True
+            self.metrics.reach_goal(self.state.t)
 
     def _observe_arguments(self) -> tuple[Any, ...]:
-        goal = self.world.goal
-        params = np.array([self._bound, *(goal.center if goal else (0.0, 0.0)),
-                           goal.radius if goal else -1.0])
-        metrics = self.metrics
+        world, geometry, metrics = self.world, self.geometry, self.metrics
+        params = np.zeros(N_PARAMS)
+        path = geometry.path
+        params[P_BOUND] = path.bound if path is not None else np.inf
+        if geometry.goal is not None:
+            params[P_GOAL_X], params[P_GOAL_Y] = geometry.goal.center
+            params[P_GOAL_R] = geometry.goal.radius
+        else:
+            params[P_GOAL_R] = -1.0
+        params[P_COW_R] = world.herd.radius if self.mode.has_contacts else -1.0
+        params[P_COW_V2] = MAX_COW_SPEED ** 2
+        diagonal = float(np.hypot(geometry.width, geometry.height))
+        params[P_ROBOT_V2] = max(10.0 * world.robots.drive.max_speed, diagonal / self.dt) ** 2
+        far = FAR_OUTSIDE * max(geometry.width, geometry.height)
+        params[P_X_LO], params[P_X_HI] = -far, geometry.width + far
+        params[P_Y_LO], params[P_Y_HI] = -far, geometry.height + far
+        params[P_DT] = self.dt
+        params[P_RIGID] = 1.0 if self.formation.rigid else 0.0
+        regions = geometry.regions
+        sensor = self.sensor
+        events = sensor.events if sensor is not None else np.zeros(4, dtype=np.int64)
+        impulses = sensor.impulses if sensor is not None else np.zeros(2)
         return (
             self.state.positions, self.state.velocities, self.m,
-            self._path_points, self._path_cum,
-            self.regions.kinds, self.regions.circles, self.regions.verts, self.regions.offsets,
-            params, metrics.inside, metrics.ints, metrics.floats, self.controller.telemetry,
+            path.points if path is not None else np.zeros((0, 2)),
+            path.cum if path is not None else np.zeros(0),
+            regions.kinds, regions.circles, regions.verts, regions.offsets,
+            params, metrics.inside, metrics.touching, metrics.ints, metrics.contact_ints,
+            metrics.floats, self.controller.telemetry, self.formation.offsets,
+            self.state.blocked, events, impulses,
         )
 
-    def _raise_not_finite(self) -> None:
-        bad = ~np.isfinite(self.state.positions).all(axis=1)
-        bad |= ~np.isfinite(self.state.velocities).all(axis=1)
+    def _raise_fault(self, status: int) -> None:
+        state = self.state
+        pos, vel = state.positions, state.velocities
+        speed = np.hypot(vel[:, 0], vel[:, 1])
+        if status == NOT_FINITE:
+            bad = ~(np.isfinite(pos).all(axis=1) & np.isfinite(vel).all(axis=1))
+            what = "has a non-finite state"
+        elif status == TOO_FAST:
+            limits = np.full(len(speed), np.sqrt(self._observe_args[9][P_ROBOT_V2]))
+            limits[: self.m] = MAX_COW_SPEED
+            bad = speed > limits
+            what = "moves faster than any body can"
+        else:
+            assert status == FAR_AWAY
+            params = self._observe_args[9]
+            bad = ((pos[:, 0] < params[P_X_LO]) | (pos[:, 0] > params[P_X_HI])
+                   | (pos[:, 1] < params[P_Y_LO]) | (pos[:, 1] > params[P_Y_HI]))
+            what = f"is more than {FAR_OUTSIDE:g} map sizes outside the map"
         i = int(np.flatnonzero(bad)[0])
         who = f"cow {i}" if i < self.m else f"robot {i - self.m}"
-        p = self.state.positions[i]
-        v = self.state.velocities[i]
+        p, v = pos[i], vel[i]
         raise SimulationError(
-            self.state.step,
-            f"{who} has a non-finite state (position ({p[0]}, {p[1]}), velocity "
-            f"({v[0]}, {v[1]}))",
+            state.step,
+            f"{who} {what} (position ({p[0]:.6g}, {p[1]:.6g}) m, velocity ({v[0]:.6g}, "
+            f"{v[1]:.6g}) m/s, speed {speed[i]:.6g} m/s)",
         )
 
-    def final_closest_cows(self) -> None:
-        """Include the last state in ``min_cow_distance`` (forces only saw the earlier ones)."""
-        closest = herd_forces(self.state.cows, self.state.robots, self.theta1, self.theta2,
-                              np.zeros((self.m, 2)), 0.0, 1.0, self.herd_accel)
-        self.metrics.min_cow_distance = min(self.metrics.min_cow_distance, closest)
+    def _controller_error(self, what: str, exc: Exception) -> ControllerError:
+        name = self.world.controller.stack_name
+        text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+        return ControllerError(self.state.step, name, what, exc, text)
 
-    def contact_count(self) -> int:
-        """How many pairs of shapes touch right now (0 in paper mode)."""
-        if not self.contact:
-            return 0
-        return self.bodies.contact_count()
-
-    def _watch_danger_touches(self) -> None:
-        """Count each time a cow's body begins to overlap a danger region (pymunk sensor)."""
-        region_of = self.bodies.danger_of_shape
-        touching: dict[tuple[int, int], int] = {}
-        touches = self.metrics.touches
-
-        def key(arbiter: pymunk.Arbiter) -> tuple[int, int]:
-            a, b = arbiter.shapes
-            region = b if b.collision_type == DANGER else a
-            cow = a if region is b else b
-            return id(cow), region_of[id(region)]
-
-        def begin(arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-            k = key(arbiter)
-            if touching.get(k, 0) == 0:
-                touches[k[1]] += 1
-            touching[k] = touching.get(k, 0) + 1
-
-        def separate(arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-            k = key(arbiter)
-            touching[k] = max(0, touching.get(k, 0) - 1)
-
-        self.space.on_collision(COW, DANGER, begin=begin, separate=separate)
+    def _call_controller(self, what: str, fn: object, *args: object) -> None:
+        try:
+            fn(*args)  # type: ignore[operator]
+        except Exception as exc:
+            raise self._controller_error(what, exc) from exc

@@ -11,7 +11,7 @@ accelerations, so mass only matters for collisions).
 
 from __future__ import annotations
 
-from typing import Annotated, Any, ClassVar, Literal
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
 
 from pydantic import (
     AfterValidator,
@@ -22,6 +22,9 @@ from pydantic import (
     Strict,
     model_validator,
 )
+
+if TYPE_CHECKING:
+    from herdphys.fields import FieldConstants
 
 
 def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
@@ -270,17 +273,57 @@ class OutputSpec(Section):
     record_every: Count = 10
 
 
+class MetricsSpec(Section):
+    """Thresholds of the contact metrics (see :mod:`herdphys.metrics`)."""
+
+    strike_speed: NonNegative = 0.3
+    """A robot-cow contact that begins closing faster than this (m/s) is a strike."""
+    blocked_ratio: Fraction = 0.5
+    """A robot achieving less than this share of its drive's free velocity is blocked."""
+    blocked_min_speed: NonNegative = 0.05
+    """Below this free speed (m/s) a robot is not asking to move, so it is never blocked."""
+
+
+class LayerSpec(Section):
+    """Base of every collision-aware layer's parameters; ``name`` names the layer."""
+
+    name: str
+
+
 class ControllerSpec(Section):
-    """Base of every controller's parameters; ``method`` names the controller."""
+    """Base of every controller's parameters; ``method`` names the controller.
+
+    ``collision_aware`` lists layers (by name, or ``{name: ..., parameters}``) applied in order
+    to the method's robot commands; see :mod:`herdphys.controllers.layers`.
+    """
 
     method: str
+    collision_aware: list[SerializeAsAny[LayerSpec]] = []
     needs_path: ClassVar[bool] = False
     needs_robots: ClassVar[bool] = False
     needs_goal: ClassVar[bool] = False
+    label: ClassVar[str] = ""
+    """How figures and frames name the method (default: its ``method`` name)."""
 
     def world_warnings(self, world: World) -> list[str]:
         """Things about this world that run but are probably not what the user meant."""
         return []
+
+    def field_constants(self) -> FieldConstants | None:
+        """The potential field's constants when the method navigates by one (Method 3 and its
+        subclasses), so drawings show the field the leader follows; None otherwise."""
+        return None
+
+    @property
+    def title(self) -> str:
+        """The method's label with its layers, e.g. ``Method 1 · fixed gain + gentle``."""
+        base = self.label or self.method
+        return " + ".join([base, *(layer.name for layer in self.collision_aware)])
+
+    @property
+    def stack_name(self) -> str:
+        """The method's name with its layers, e.g. ``fixed_gain + gentle``."""
+        return " + ".join([self.method, *(layer.name for layer in self.collision_aware)])
 
 
 class World(Section):
@@ -298,7 +341,11 @@ class World(Section):
     fences: list[FenceSpec] = []
     goal: GoalSpec | None = None
     controller: SerializeAsAny[ControllerSpec]
+    metrics: MetricsSpec = MetricsSpec()
     output: OutputSpec = OutputSpec()
+    plugins: list[Name] = []
+    """Python files (relative to the world file) or modules that register controllers or
+    layers; imported, and named on screen, before the controller is read."""
 
     @property
     def substeps(self) -> int:

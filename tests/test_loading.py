@@ -56,7 +56,8 @@ def test_the_resolved_world_holds_every_default_and_loads_to_the_same_world(tmp_
     text = dump_world(world)
     data = yaml.safe_load(text)
     assert data["seed"] == 11 and data["controller"] == {
-        "method": "fixed_gain", "k_L": 4.5, "min_distance": 1.0, "track_window": 20.0}
+        "method": "fixed_gain", "collision_aware": [], "k_L": 4.5, "min_distance": 1.0,
+        "track_window": 20.0}
     assert data["physics"]["collision_slop"] == 0.01
     path = tmp_path / "world.yaml"
     path.write_text(text)

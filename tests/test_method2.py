@@ -105,9 +105,9 @@ def test_the_prediction_comes_from_the_world_or_a_calibration_file(tmp_path):
     world = load_world(ADAPTIVE, [f"controller.prediction={calibration}"])
     assert world.controller.prediction.slope == 0.011
     # v_n sets the default horizon: d / v_n.
-    from herdphys.controllers import build
+    from herdphys.sim import Simulation
 
-    assert build(world).horizon == pytest.approx(48.0 / (0.011 * 5 - 0.001))
+    assert Simulation(world).controller.horizon == pytest.approx(48.0 / (0.011 * 5 - 0.001))
 
 
 @pytest.mark.parametrize(("content", "message"), [

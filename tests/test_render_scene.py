@@ -9,13 +9,14 @@ from herdphys.loading import load_world, parse_world
 from herdphys.render.options import round16
 from herdphys.render.timeline import Timeline, frame_count
 from herdphys.render.view import View, frame_size, world_extent
+from herdphys.rows import Row
 from tests.conftest import PAPER_WORLD, WORLDS, minimal_world
 
 
 def rows(times, m=2):
     for t in times:
-        yield {"t": float(t), "cows": np.full((m, 2), float(t)), "robots": np.zeros((1, 2)),
-               "herd_center": np.array([float(t), 0.0]), "gain": float(t)}
+        yield Row.of(t=float(t), cows=np.full((m, 2), float(t)), robots=np.zeros((1, 2)),
+                     herd_center=np.array([float(t), 0.0]), telemetry={"gain": float(t)})
 
 
 def test_the_paper_map_fills_the_default_1280x864_frame_to_scale():
@@ -85,9 +86,7 @@ def test_cows_inside_a_danger_region_are_drawn_red_and_the_others_not():
     world = parse_world(raw, "test")
     scene = Scene(world, (480, 480))
     cows = np.array([[50.0, 50.0], [150.0, 150.0]])
-    row = {"t": 0.0, "step": 0, "cows": cows, "robots": np.zeros((0, 2)),
-           "herd_center": cows.mean(axis=0), "danger_counts": np.array([1]), "contacts": 0,
-           "path_deviation": np.nan, "lead_distance": np.nan}
+    row = Row.of(t=0.0, cows=cows, danger_counts=np.array([1]))
     surface = scene.draw(frame_from_row(row, History()))
     inside = surface.get_at(tuple(round(v) for v in scene.view.point(50, 50)))[:3]
     outside = surface.get_at(tuple(round(v) for v in scene.view.point(150, 150)))[:3]
@@ -100,10 +99,9 @@ def test_the_panel_names_the_controllers_gain_and_s_min_for_method_2():
 
     world = load_world(WORLDS / "paper-adaptive-gain.yaml")
     scene = Scene(world, (640, 432))
-    keys = ["t", "step", "cows", "robots", "herd_center", "path_deviation", "lead_distance",
-            "danger_counts", "contacts", "gain", "s_min"]
-    labels = [label for _, label in scene._panel_rows(keys)]
-    assert labels == ["time", "k_L(s_min)", "s_min", "deviation", "lead", "in danger"]
+    labels = [label for _, label in scene._panel_rows(["gain", "s_min"])]
+    assert labels == ["time", "k_L(s_min)", "s_min", "deviation", "lead", "formation error",
+                      "in danger"]
 
 
 def test_a_part_of_a_run_starts_at_start_ends_at_end_and_keeps_the_earlier_trail():

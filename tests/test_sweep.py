@@ -152,7 +152,7 @@ def test_a_run_that_faults_is_a_failed_row_and_the_sweep_goes_on(tmp_path):
     assert [r["status"] for r in rows] == ["ok", "ok", "failed", "failed"]
     for row in rows[2:]:
         assert row["error"].startswith("simulation fault at step ")
-        assert "non-finite state" in row["error"]
+        assert "cow " in row["error"] and "faster than any body can" in row["error"]
         assert row["max_path_deviation"] == row["steps"] == ""
     assert rows[0]["error"] == ""
     assert result.failed == 2

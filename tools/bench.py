@@ -45,11 +45,12 @@ def scaled_world(path: Path, cows: int, mode: str, steps: int) -> World:
 
 def bare_steps_per_second(world: World, steps: int) -> float:
     sim = Simulation(world)
-    state, m, table, space = sim.state, sim.m, sim.table, sim.space
+    state, m, table, space = sim.state, sim.m, sim.mode.table, sim.space
     noise = sim.noise
-    forces = sim.forces_out
-    h = world.time.dt / sim.substeps
-    contact = sim.contact
+    forces = sim.forces
+    substeps = sim.mode.substeps
+    h = world.time.dt / substeps
+    contact = sim.mode.has_contacts
     start = time.perf_counter()
     for _ in range(steps):
         table.read(state.positions, state.velocities)
@@ -60,7 +61,7 @@ def bare_steps_per_second(world: World, steps: int) -> float:
         else:
             table.write(state.velocities, forces)
         space.step(h)
-        for _ in range(sim.substeps - 1):
+        for _ in range(substeps - 1):
             table.write_forces(forces)
             space.step(h)
     return steps / (time.perf_counter() - start)

@@ -29,7 +29,8 @@ from herdphys.loading import load_world  # noqa: E402  (SDL's drivers are chosen
 from herdphys.render.movie import Movie  # noqa: E402
 from herdphys.render.options import RenderOptions, parse_size  # noqa: E402
 from herdphys.render.scene import Scene  # noqa: E402
-from herdphys.render.timeline import Timeline, rows_of  # noqa: E402
+from herdphys.render.timeline import Timeline  # noqa: E402
+from herdphys.rows import rows_of  # noqa: E402
 from herdphys.run import run_world  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent

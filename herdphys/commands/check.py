@@ -20,7 +20,7 @@ def main(args: argparse.Namespace) -> int:
 
     for path in args.world:
         world = load_from_args(path, args)
-        Simulation(world, path)   # placing the bodies can still reject a world
+        Simulation(world, path, jit=False)   # placing the bodies can still reject a world
         for warning in world_warnings(world, path):
             print(f"warning: {warning}")
         print(f"ok: {path} ({describe(world)})")
@@ -32,4 +32,4 @@ def describe(world: object) -> str:
 
     assert isinstance(world, World)
     return (f"{world.name}: {world.herd.size} cows, {world.robots.size} robots, "
-            f"{world.controller.method}, {world.mode} mode, seed {world.seed}")
+            f"{world.controller.stack_name}, {world.mode} mode, seed {world.seed}")

@@ -47,7 +47,9 @@ def load_from_args(path: str, args: argparse.Namespace) -> World:
 
 
 def world_warnings(world: World, source: str) -> Iterator[str]:
-    if world.fences and not world.physics.collisions:
+    from herdphys.modes import mode_class
+
+    if world.fences and not mode_class(world).enforces_fences:
         yield (f"{source}: fences are not enforced in paper mode (physics.collisions: false); "
                "cows and robots pass through them")
     for text in world.controller.world_warnings(world):

@@ -1,13 +1,25 @@
-"""Leader controllers, registered by ``controller.method`` name.
+"""Leader controllers and collision-aware layers, registered by name.
 
 ``hold`` keeps the robots still; ``fixed_gain`` is the paper's Method 1, ``adaptive_gain`` its
-Method 2 and ``potential_field`` its Method 3.
+Method 2 and ``potential_field`` its Method 3. The interface is in
+:mod:`herdphys.controllers.base`.
 """
 
 from herdphys.controllers import adaptive_gain, fixed_gain, hold, potential_field
-from herdphys.controllers.base import CONTROLLERS, Controller, build_controller, register
+from herdphys.controllers.base import (
+    CONTROLLERS,
+    LAYERS,
+    Context,
+    Controller,
+    Layer,
+    RegistrationError,
+    build_controller,
+    register,
+    register_layer,
+)
 
 build = build_controller
 
-__all__ = ["CONTROLLERS", "Controller", "adaptive_gain", "build", "fixed_gain", "hold",
-           "potential_field", "register"]
+__all__ = ["CONTROLLERS", "LAYERS", "Context", "Controller", "Layer", "RegistrationError",
+           "adaptive_gain", "build", "fixed_gain", "hold", "potential_field", "register",
+           "register_layer"]

@@ -37,14 +37,14 @@ from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
 
 from pydantic import Field, Strict, ValidationError, field_validator
 
-from herdphys.controllers.base import register
+from herdphys.controllers.base import Context, register
 from herdphys.controllers.fixed_gain import PathSpeedController
 from herdphys.geometry import tangent_at
 from herdphys.prediction import PAPER_INTERCEPT, PAPER_SLOPE, adaptive_gain, approach_speed
-from herdphys.world import ControllerSpec, Number, Positive, Section, World
+from herdphys.world import ControllerSpec, Number, Positive, Section
 
 if TYPE_CHECKING:
-    from herdphys.sim import SimState
+    from herdphys.state import SimState
 
 
 class PredictionSpec(Section):
@@ -112,6 +112,7 @@ class AdaptiveGainSpec(ControllerSpec):
 
     needs_path: ClassVar[bool] = True
     needs_robots: ClassVar[bool] = True
+    label: ClassVar[str] = "Method 2 · adaptive gain"
 
     @field_validator("prediction", mode="before")
     @classmethod
@@ -124,14 +125,14 @@ class AdaptiveGainSpec(ControllerSpec):
 class AdaptiveGain(PathSpeedController):
     """Method 1's speed law with the gain ``alpha * s_min / d``."""
 
-    telemetry_names: ClassVar[tuple[str, ...]] = ("gain", "s_min")
+    telemetry_names = ("gain", "s_min")
 
-    def __init__(self, spec: AdaptiveGainSpec, world: World) -> None:
-        super().__init__(spec, world)  # type: ignore[arg-type]
+    def __init__(self, spec: AdaptiveGainSpec, context: Context) -> None:
+        super().__init__(spec, context)  # type: ignore[arg-type]
         self.alpha = float(spec.alpha)
         self.bound = self.path.bound
         self.v_n = approach_speed(spec.prediction.slope, spec.prediction.intercept,
-                                  world.robots.size)
+                                  context.world.robots.size)
         self.horizon = (self.bound / self.v_n if spec.horizon == "auto"
                         else float(spec.horizon))
 

@@ -1,13 +1,23 @@
-"""The one controller interface and the registry that maps ``controller.method`` to it.
+"""The controller interface, the collision-aware layer interface, and their registries.
 
-A controller decides the overall leader's velocity each step; the formation (see
-:mod:`herdphys.robots`) moves the other robots. To add a controller, subclass
-:class:`ControllerSpec` with a ``method: Literal["name"]`` field for its parameters, subclass
-:class:`Controller`, and call :func:`register`::
+A **controller** turns the state into every robot's velocity command, each step. Most decide
+only the overall leader's velocity (:meth:`Controller.leader_velocity`) and let the formation
+move the followers; one that wants all robots overrides :meth:`Controller.command`. A **layer**
+(:class:`Layer`) adjusts the commands of whatever method it is stacked on
+(``controller.collision_aware: [gentle, ...]`` in a world file), in order.
+
+Both are built once per run with a :class:`Context` (the world, the map's built geometry, the
+formation, whether bodies touch) and may keep state between steps. Each step they read the
+:class:`~herdphys.state.SimState` (positions, velocities, contacts, commands and achieved
+velocities, fences near each robot); they must not write into it.
+
+To add one, subclass the spec (its parameters, with ``method: Literal["name"]`` or
+``name: Literal["name"]``) and the class, and register them; a name registered twice is an
+error::
 
     class WanderSpec(ControllerSpec):
         method: Literal["wander"] = "wander"
-        speed: float = 0.1
+        speed: Positive = 0.1
 
     class Wander(Controller):
         def leader_velocity(self, state):
@@ -15,36 +25,65 @@ A controller decides the overall leader's velocity each step; the formation (see
 
     register(WanderSpec, Wander)
 
-World files can then say ``controller: {method: wander, speed: 0.2}``.
+World files can then say ``controller: {method: wander, speed: 0.2}``; see docs/controllers.md
+for plugins (files, modules and installed packages).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import inspect
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, ClassVar, get_args
+from typing import TYPE_CHECKING, Any, get_args
 
 import numpy as np
 
-from herdphys.world import ControllerSpec, World
+from herdphys.errors import HerdphysError
+from herdphys.world import ControllerSpec, LayerSpec, World
 
 if TYPE_CHECKING:
+    from herdphys.mapgeometry import MapGeometry
     from herdphys.robots import Formation
-    from herdphys.sim import SimState
+    from herdphys.state import SimState
+
+
+class RegistrationError(HerdphysError):
+    """A controller or layer that cannot be registered (its name is taken, say)."""
+
+
+@dataclass(frozen=True)
+class Context:
+    """What a controller or layer is built with."""
+
+    world: World
+    geometry: MapGeometry
+    """The map's built geometry (path, regions, fences, goal): the simulation's own."""
+    formation: Formation
+    """How followers move when only the leader is commanded, and where their slots are."""
+    has_contacts: bool
+    """Whether bodies touch (contact mode): contacts and blocked robots can occur."""
+
+    @property
+    def dt(self) -> float:
+        return self.world.time.dt
 
 
 class Controller:
-    """Turns the simulation state into the overall leader's commanded velocity.
+    """Turns the state into every robot's velocity command (see the module's docs).
 
-    ``telemetry_names`` lists per-step values (the gain, say) the controller exposes in
-    ``telemetry``; they are recorded in the trajectory and averaged in the metrics.
+    ``telemetry_names`` lists per-step values (the gain, say) the controller writes into
+    ``self.telemetry`` each step; they are recorded in the trajectory and averaged in the
+    metrics as ``mean_<name>``.
     """
 
-    telemetry_names: ClassVar[tuple[str, ...]] = ("gain",)
+    telemetry_names: tuple[str, ...] = ()
 
-    def __init__(self, spec: Any, world: World) -> None:
+    def __init__(self, spec: Any, context: Context) -> None:
         self.spec = spec
-        self.world = world
+        self.context = context
+        self.world = context.world
+        self.geometry = context.geometry
+        self.formation = context.formation
+        self.dt = context.dt
         self.telemetry = np.zeros(len(self.telemetry_names))
 
     def reset(self, state: SimState) -> None:
@@ -52,31 +91,123 @@ class Controller:
 
     def leader_velocity(self, state: SimState) -> tuple[float, float]:
         """The leader's velocity command for this step (m/s)."""
+        raise NotImplementedError(f"{type(self).__name__} must define leader_velocity or "
+                                  "command")
+
+    def command(self, state: SimState, out: np.ndarray) -> None:
+        """Every robot's velocity command into ``out`` (n, 2): the leader's, then the
+        formation's. Override it to command all robots yourself."""
+        ux, uy = self.leader_velocity(state)
+        self.formation.commands(state.robots, ux, uy, out)
+
+
+class Layer:
+    """A collision-aware layer: adjusts, in place, the commands of the method below it.
+
+    Like a controller it is built with a :class:`Context`, may keep state, and may expose
+    ``telemetry_names`` (recorded as ``<layer name>_<value name>``).
+    """
+
+    telemetry_names: tuple[str, ...] = ()
+
+    def __init__(self, spec: Any, context: Context) -> None:
+        self.spec = spec
+        self.context = context
+        self.world = context.world
+        self.geometry = context.geometry
+        self.formation = context.formation
+        self.dt = context.dt
+        self.telemetry = np.zeros(len(self.telemetry_names))
+
+    def reset(self, state: SimState) -> None:
+        """Called once with the initial state, before the first step."""
+
+    def adjust(self, state: SimState, commands: np.ndarray) -> None:
+        """Change ``commands`` (n, 2), the robot commands of the layers and method below."""
         raise NotImplementedError
 
-    def command(self, state: SimState, formation: Formation, out: np.ndarray) -> None:
-        """Every robot's velocity command into ``out`` (n, 2): the leader's, then the formation's.
 
-        Override this instead of :meth:`leader_velocity` to command all robots yourself.
-        """
-        ux, uy = self.leader_velocity(state)
-        formation.commands(state.robots, ux, uy, out)
+class Layered(Controller):
+    """A method with layers on top: the method commands, then each layer adjusts, in order."""
+
+    def __init__(self, base: Controller, layers: list[Layer], context: Context) -> None:
+        self.telemetry_names = (*base.telemetry_names, *(
+            f"{layer.spec.name}_{name}" for layer in layers for name in layer.telemetry_names))
+        super().__init__(base.spec, context)
+        self.base = base
+        self.layers = layers
+        self._slices: list[tuple[slice, np.ndarray]] = []
+        start = 0
+        parts: list[Controller | Layer] = [base, *layers]
+        for part in parts:
+            stop = start + len(part.telemetry)
+            self._slices.append((slice(start, stop), part.telemetry))
+            start = stop
+
+    def reset(self, state: SimState) -> None:
+        self.base.reset(state)
+        for layer in self.layers:
+            layer.reset(state)
+
+    def command(self, state: SimState, out: np.ndarray) -> None:
+        self.base.command(state, out)
+        for layer in self.layers:
+            layer.adjust(state, out)
+        for where, values in self._slices:
+            self.telemetry[where] = values
 
 
 @dataclass(frozen=True)
 class Registration:
-    spec: type[ControllerSpec]
-    build: Callable[[Any, World], Controller]
+    spec: type[Any]
+    build: type[Any]
+    origin: str
+    """Where it was registered from (a module or file), for messages."""
 
 
 CONTROLLERS: dict[str, Registration] = {}
+LAYERS: dict[str, Registration] = {}
 
 
-def register(spec: type[ControllerSpec], build: Callable[[Any, World], Controller]) -> None:
+def _origin(cls: type) -> str:
+    try:
+        return inspect.getsourcefile(cls) or cls.__module__
+    except TypeError:
+        return cls.__module__
+
+
+def _register(table: dict[str, Registration], what: str, field: str,
+              spec: type[ControllerSpec] | type[LayerSpec], build: type) -> None:
+    annotation = spec.model_fields[field].annotation
+    names = get_args(annotation)
+    if len(names) != 1 or not isinstance(names[0], str):
+        raise RegistrationError(f"{spec.__name__}.{field} must be Literal['<name>'] to register "
+                                f"it as a {what}")
+    (name,) = names
+    if name in table:
+        taken = table[name]
+        if taken.spec is spec and taken.build is build:
+            return
+        raise RegistrationError(f"{what} '{name}' is already registered (by {taken.origin}); "
+                                f"{_origin(build)} registers it again")
+    table[name] = Registration(spec, build, _origin(build))
+
+
+def register(spec: type[ControllerSpec], controller: type[Controller]) -> None:
     """Make ``spec``'s method name usable as ``controller.method`` in world files."""
-    (name,) = get_args(spec.model_fields["method"].annotation)
-    CONTROLLERS[name] = Registration(spec, build)
+    _register(CONTROLLERS, "controller", "method", spec, controller)
 
 
-def build_controller(world: World) -> Controller:
-    return CONTROLLERS[world.controller.method].build(world.controller, world)
+def register_layer(spec: type[LayerSpec], layer: type[Layer]) -> None:
+    """Make ``spec``'s name usable in ``controller.collision_aware`` in world files."""
+    _register(LAYERS, "layer", "name", spec, layer)
+
+
+def build_controller(world: World, context: Context) -> Controller:
+    """The world's controller with its layers, ready for :meth:`Controller.reset`."""
+    spec = world.controller
+    base: Controller = CONTROLLERS[spec.method].build(spec, context)
+    if not spec.collision_aware:
+        return base
+    layers = [LAYERS[layer.name].build(layer, context) for layer in spec.collision_aware]
+    return Layered(base, layers, context)

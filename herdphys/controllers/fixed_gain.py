@@ -12,12 +12,12 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, ClassVar, Literal
 
-from herdphys.controllers.base import Controller, register
+from herdphys.controllers.base import Context, Controller, register
 from herdphys.controllers.tracking import PathFollower
-from herdphys.world import ControllerSpec, Positive, World
+from herdphys.world import ControllerSpec, Positive
 
 if TYPE_CHECKING:
-    from herdphys.sim import SimState
+    from herdphys.state import SimState
 
 
 class FixedGainSpec(ControllerSpec):
@@ -31,20 +31,20 @@ class FixedGainSpec(ControllerSpec):
 
     needs_path: ClassVar[bool] = True
     needs_robots: ClassVar[bool] = True
+    label: ClassVar[str] = "Method 1 · fixed gain"
 
 
 class PathSpeedController(Controller):
     """Shared by Methods 1 and 2: the speed law ``gain / |p_L - p_f|`` along the path."""
 
-    def __init__(self, spec: FixedGainSpec, world: World) -> None:
-        super().__init__(spec, world)
-        from herdphys.geometry import Path
+    telemetry_names: tuple[str, ...] = ("gain",)
 
-        assert world.path is not None
-        path = Path.from_waypoints(world.path.waypoints, world.path.bound)
+    def __init__(self, spec: FixedGainSpec, context: Context) -> None:
+        super().__init__(spec, context)
+        path = context.geometry.path
+        assert path is not None, "needs_path: the world is checked to have one"
         self.path = path
         self.follower = PathFollower(path.points, path.cum, spec.track_window)
-        self.dt = world.time.dt
         self.min_distance = spec.min_distance
 
     def reset(self, state: SimState) -> None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, ClassVar, Literal
 
 import numpy as np
 
@@ -10,12 +10,12 @@ from herdphys.controllers.base import Controller, register
 from herdphys.world import ControllerSpec
 
 if TYPE_CHECKING:
-    from herdphys.robots import Formation
-    from herdphys.sim import SimState
+    from herdphys.state import SimState
 
 
 class HoldSpec(ControllerSpec):
     method: Literal["hold"] = "hold"
+    label: ClassVar[str] = "robots held still"
 
 
 class Hold(Controller):
@@ -24,7 +24,7 @@ class Hold(Controller):
     def leader_velocity(self, state: SimState) -> tuple[float, float]:
         return 0.0, 0.0
 
-    def command(self, state: SimState, formation: Formation, out: np.ndarray) -> None:
+    def command(self, state: SimState, out: np.ndarray) -> None:
         out[:] = 0.0
 
 

@@ -28,12 +28,21 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, ClassVar, Literal
 
-from herdphys.controllers.base import Controller, register
-from herdphys.fields import ATTRACTION, K_GOAL, K_OBST, REPULSION, Attraction, Field, Repulsion
+from herdphys.controllers.base import Context, Controller, register
+from herdphys.fields import (
+    ATTRACTION,
+    K_GOAL,
+    K_OBST,
+    REPULSION,
+    Attraction,
+    Field,
+    FieldConstants,
+    Repulsion,
+)
 from herdphys.world import ControllerSpec, Positive, World
 
 if TYPE_CHECKING:
-    from herdphys.sim import SimState
+    from herdphys.state import SimState
 
 
 class PotentialFieldSpec(ControllerSpec):
@@ -55,6 +64,11 @@ class PotentialFieldSpec(ControllerSpec):
 
     needs_goal: ClassVar[bool] = True
     needs_robots: ClassVar[bool] = True
+    label: ClassVar[str] = "Method 3 · potential field"
+
+    def field_constants(self) -> FieldConstants:
+        return FieldConstants(float(self.k_goal), float(self.k_obst), self.attraction,
+                              self.repulsion)
 
     def world_warnings(self, world: World) -> list[str]:
         """Regions whose influence radius does not reach beyond their own edge."""
@@ -83,14 +97,13 @@ def _size(radius: float | None, polygon: list[tuple[float, float]] | None) -> fl
 class PotentialField(Controller):
     """Keeps the leader ahead of the herd centre along the field's unit direction."""
 
-    telemetry_names: ClassVar[tuple[str, ...]] = ("separation",)
+    telemetry_names = ("separation",)
 
-    def __init__(self, spec: PotentialFieldSpec, world: World) -> None:
-        super().__init__(spec, world)
-        self.field = Field.from_world(world)
+    def __init__(self, spec: PotentialFieldSpec, context: Context) -> None:
+        super().__init__(spec, context)
+        self.field = Field.from_world(context.world)
         self.k_L = float(spec.k_L)
         self.min_distance = float(spec.min_distance)
-        self.dt = world.time.dt
         self.nx, self.ny = 1.0, 0.0
 
     def reset(self, state: SimState) -> None:

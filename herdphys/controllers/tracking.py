@@ -18,9 +18,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from herdphys.geometry import point_at, project_window
+from herdphys.kernels import njit
 
 
 @njit(cache=True)

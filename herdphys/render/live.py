@@ -24,8 +24,9 @@ from typing import Any
 from herdphys.render._pygame import pygame
 from herdphys.render.options import RenderOptions
 from herdphys.render.scene import Scene
-from herdphys.render.timeline import Frame, History, Row, frame_from_row
+from herdphys.render.timeline import Frame, History, frame_from_row
 from herdphys.render.view import frame_size, world_extent
+from herdphys.rows import Row
 from herdphys.world import World
 
 MAX_FPS = 60.0

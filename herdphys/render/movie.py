@@ -17,9 +17,10 @@ from herdphys.errors import HerdphysError, UsageError
 from herdphys.render import style
 from herdphys.render.options import RenderOptions
 from herdphys.render.scene import Scene
-from herdphys.render.timeline import Frame, Row, Timeline, rows_of
+from herdphys.render.timeline import Frame, Timeline
 from herdphys.render.video import FrameSink, PngFrames, open_video
 from herdphys.render.view import frame_size, world_extent
+from herdphys.rows import Row, rows_of
 from herdphys.world import World
 
 RESERVED_COLOURS = [style.COW_IN_DANGER, style.COW, style.LEADER, style.ROBOT,

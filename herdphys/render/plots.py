@@ -30,8 +30,10 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from herdphys.herd import equilibrium_distance, pair_force_magnitude
+from herdphys.modes import mode_class
 from herdphys.render import style
 from herdphys.render.view import world_extent
+from herdphys.rows import telemetry_names
 from herdphys.world import World
 
 if TYPE_CHECKING:
@@ -152,7 +154,7 @@ def draw_map(ax: Axes, world: World, labels: bool = True) -> None:
 
 def _describe(world: World) -> str:
     spec = world.controller
-    bits = [style.method_label(spec.method)]
+    bits = [spec.title]
     for key, symbol in (("k_L", "$k_L$"), ("alpha", r"$\alpha$")):
         value = getattr(spec, key, None)
         if value is not None:
@@ -294,15 +296,15 @@ def timeseries_figure(world: World, traj: Mapping[str, np.ndarray]) -> Figure:
                 ax.axhline(0, color="0.6", lw=0.6)
 
             panels.append(("lead distance (m)", lead))
-    for key in ("gain", "s_min", "separation"):
-        if key in traj and world.controller.method != "hold":
+    for key in telemetry_names(traj):
+        if key in traj:
             def series(ax: Axes, key: str = key) -> None:
                 ax.plot(t, traj[key], color=style.mpl(style.ROBOT), lw=1.0)
                 if key == "s_min" and world.path is not None:
                     ax.axhline(world.path.bound, color="0.6", ls=":", lw=0.8)
 
             label = {"gain": "$k_L(s_{\\min})$" if "s_min" in traj else TELEMETRY["gain"]
-                     }.get(key, TELEMETRY[key])
+                     }.get(key, TELEMETRY.get(key, key.replace("_", " ")))
             panels.append((label, series))
     names = [str(n) for n in traj.get("danger_names", np.array([]))]
     if names:
@@ -316,7 +318,7 @@ def timeseries_figure(world: World, traj: Mapping[str, np.ndarray]) -> Figure:
             ax.legend(loc="upper right", fontsize=7, ncols=min(4, len(names)))
 
         panels.append(("cows in danger", danger))
-    if world.physics.collisions:
+    if mode_class(world).has_contacts:
         def contacts(ax: Axes) -> None:
             ax.plot(t, traj["contacts"], color="0.3", lw=0.8)
 
@@ -402,7 +404,7 @@ def field_figure(world: World) -> Figure:
     for ax in (top, bottom):
         _field_outline(ax, world, field)
     top.set_xlabel("")
-    own = world.controller.method == "potential_field"
+    own = world.controller.field_constants() is not None
     consts = (f"$k_{{goal}}$ = {field.k_goal:g}, $k_{{obst}}$ = "
               f"{', '.join(f'{k:g}' for k in field.k_obst)}"
               f"; {field.attraction} goal, repulsion {field.repulsion}")

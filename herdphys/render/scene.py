@@ -21,19 +21,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from herdphys.geometry import CIRCLE, Regions
+from herdphys.modes import mode_class
 from herdphys.render import style
 from herdphys.render._pygame import pygame
 from herdphys.render.timeline import Frame, History
 from herdphys.render.view import View, world_extent
+from herdphys.rows import COLUMNS, PANEL_COLUMNS
 from herdphys.world import World
 
 SUPERSAMPLE = 2
-ROW_KEYS = frozenset({"step", "t", "cows", "cow_velocities", "robots", "robot_velocities",
-                      "herd_center", "path_deviation", "lead_distance", "danger_counts",
-                      "contacts"})
-"""What every recorded row holds; any other key is a controller's telemetry."""
-TELEMETRY_LABELS = {"separation": "separation"}
 TELEMETRY_UNITS = {"s_min": " m", "separation": " m"}
+STRIKE_FLASH = 10.0
+"""Sim seconds a struck cow stays marked (at least half a second of playback)."""
+COLUMN_UNITS = {c.name: c.unit for c in COLUMNS if c.label and c.per == "step"}
 FieldDirection = Callable[[float, float], tuple[float, float] | None]
 """Unit direction of Method 3's field at a point (None where it is undefined)."""
 
@@ -64,8 +64,8 @@ def _num(value: float, unit: str = "", digits: int = 1) -> str:
 
 
 def field_direction_for(world: World) -> FieldDirection | None:
-    """Method 3's field direction at a point, when the world's leader navigates by the field."""
-    if world.controller.method != "potential_field" or world.goal is None:
+    """Method 3's field direction at a point, when the world's leader navigates by a field."""
+    if world.controller.field_constants() is None or world.goal is None:
         return None
     from herdphys.fields import Field
 
@@ -226,10 +226,8 @@ class Scene:
         self.status: str | None = None
         """An extra line for the panel (the live window: paused, speed)."""
         self.field_direction = field_direction_for(world)
-        self.regions = Regions.build([
-            (d.name, (*d.circle.center, d.circle.radius) if d.circle else None, d.polygon)
-            for d in world.danger
-        ])
+        self.has_contacts = mode_class(world).has_contacts
+        self.regions = Regions.of_danger(world.danger)
         w, h = size
         self.unit = max(1.0, w / 640)
         """One 'pixel' of line width at 640 px wide; lines scale with the frame."""
@@ -253,6 +251,8 @@ class Scene:
         cow_r = max(world.herd.radius * s, min_r)
         self._cow = _disc(cow_r, style.COW)
         self._cow_danger = _disc(cow_r, style.COW_IN_DANGER)
+        self._cow_struck = _disc(cow_r * 1.6, style.COW_STRUCK, (255, 255, 255),
+                                 max(0.8, 0.4 * self.unit))
         robot_r = max(world.robots.radius * s, min_r * 1.25)
         self._robot = _disc(robot_r, style.ROBOT, (255, 255, 255), max(0.8, 0.35 * self.unit))
         self._leader = _disc(robot_r * 1.45, style.LEADER, (60, 40, 20),
@@ -377,33 +377,40 @@ class Scene:
         names = [n for n in rects if n not in avoid]
         return min(names, key=lambda n: score(rects[n]))
 
-    def _panel_rows(self, keys: Iterable[str]) -> tuple[tuple[str, str], ...]:
-        """(what, label) of each panel row, given the keys of a recorded row."""
+    def _panel_rows(self, telemetry: Iterable[str]) -> tuple[tuple[str, str], ...]:
+        """(what, label) of each panel row, given the run's telemetry names."""
         world = self.world
-        keys = set(keys)
+        names = list(telemetry)
         rows = [("time", "time")]
-        if world.controller.method != "hold":
-            if "gain" in keys:
-                rows.append(("gain", "k_L(s_min)" if "s_min" in keys else "k_L"))
-            elif getattr(world.controller, "k_L", None) is not None:
-                rows.append(("k_L", "k_L"))
-            if "s_min" in keys:
-                rows.append(("s_min", "s_min"))
-            for name in sorted(keys - ROW_KEYS - {"gain", "s_min"}):
-                rows.append((name, TELEMETRY_LABELS.get(name, name.replace("_", " "))))
-        if world.path is not None:
-            rows.append(("path_deviation", "deviation"))
-            if world.robots.size:
-                rows.append(("lead_distance", "lead"))
-        if world.danger:
-            rows.append(("danger_counts", "in danger"))
-        if world.physics.collisions:
-            rows.append(("contacts", "contacts"))
+        if "gain" in names:
+            rows.append(("gain", "k_L(s_min)" if "s_min" in names else "k_L"))
+        elif names and getattr(world.controller, "k_L", None) is not None:
+            rows.append(("k_L", "k_L"))
+        if "s_min" in names:
+            rows.append(("s_min", "s_min"))
+        for name in names:
+            if name not in ("gain", "s_min"):
+                rows.append((name, name.replace("_", " ")))
+        for column in PANEL_COLUMNS:
+            if self._shows(column.needs):
+                rows.append((column.name, column.label))
         return tuple(rows)
 
-    def _make_panel(self, keys: Iterable[str]) -> _Panel:
+    def _shows(self, needs: str) -> bool:
+        """Whether a column that ``needs`` something means anything in this world."""
+        world = self.world
+        return {
+            "": True,
+            "path": world.path is not None,
+            "leader": world.path is not None and world.robots.size > 0,
+            "formation": world.robots.formation == "rigid" and world.robots.size > 1,
+            "danger": bool(world.danger),
+            "contact": self.has_contacts,
+        }[needs]
+
+    def _make_panel(self, telemetry: Iterable[str]) -> _Panel:
         fonts, world, u = self.fonts, self.world, self.unit
-        rows = self._panel_rows(keys)
+        rows = self._panel_rows(telemetry)
         label_w = max(fonts.text(label, style.TEXT, rich=True).get_width() for _, label in rows)
         value_w = max(fonts.text(t, style.TEXT).get_width() for t in (
             "10:00:00  (36000 s)", "123.4 m  (d 48 m)", "30 cows  (D1 12, D2 12)"))
@@ -422,7 +429,7 @@ class Scene:
         bg.fill((*style.PANEL, style.PANEL_ALPHA))
         pygame.draw.rect(bg, (*style.MAP_EDGE, 255), bg.get_rect(), max(1, round(0.5 * u)))
         bg.blit(fonts.text(world.name, style.TEXT, bold=True), (padx, pady))
-        bg.blit(fonts.text(style.method_label(world.controller.method), style.TEXT_DIM),
+        bg.blit(fonts.text(world.controller.title, style.TEXT_DIM),
                 (padx, pady + line))
         top = pady + title_h
         for i, (_, label) in enumerate(rows):
@@ -533,6 +540,7 @@ class Scene:
             pygame.draw.line(surf, style.HERD_CENTER, a, view.px(frame.herd_center), width)
 
         cows = view.px(frame.cows)
+        self._draw_strikes(surf, frame, cows)
         danger = _inside_any(self.regions, frame.cows) if len(self.regions) else None
         sprite, half = self._cow
         red, _ = self._cow_danger
@@ -555,6 +563,19 @@ class Scene:
         assert self._scale_bar is not None
         surf.blit(self._scale_bar, self._scale_bar_pos)
         return surf
+
+    def _draw_strikes(self, surf: pygame.Surface, frame: Frame, cows: np.ndarray) -> None:
+        """A ring under each cow a robot struck in the last moments (``STRIKE_FLASH``)."""
+        struck = frame.row.last_strike
+        if not len(struck) or not np.isfinite(struck).any():
+            return
+        window = max(STRIKE_FLASH, 0.5 * (self.speed or 0.0))
+        with np.errstate(invalid="ignore"):
+            recent = (frame.t - struck >= 0.0) & (frame.t - struck < window)
+        if not recent.any():
+            return
+        sprite, half = self._cow_struck
+        surf.fblits([(sprite, c) for c in np.rint(cows[recent] - half).astype(int).tolist()])
 
     def _draw_field_arrow(self, surf: pygame.Surface, at: np.ndarray,
                           p: tuple[float, float]) -> None:
@@ -581,16 +602,16 @@ class Scene:
             if what == "time":
                 out.append((format_time(frame.t), False))
             elif what == "gain":
-                out.append((_num(row["gain"], digits=2), False))
+                out.append((_num(row.telemetry["gain"], digits=2), False))
             elif what == "k_L":
                 out.append((_num(world.controller.k_L, digits=2), False))  # type: ignore[attr-defined]
             elif what == "path_deviation":
-                dev = float(row["path_deviation"])
+                dev = float(row.path_deviation)
                 assert world.path is not None
                 out.append((f"{_num(dev, ' m')}  (d {world.path.bound:g} m)",
                             math.isfinite(dev) and dev > world.path.bound))
             elif what == "danger_counts":
-                counts = [int(c) for c in np.asarray(row["danger_counts"]).reshape(-1)]
+                counts = [int(c) for c in np.asarray(row.danger_counts).reshape(-1)]
                 total = sum(counts)
                 text = f"{total} cow" + ("" if total == 1 else "s")
                 named = [f"{n.name} {c}" for n, c in zip(world.danger, counts, strict=True)
@@ -598,12 +619,13 @@ class Scene:
                 if named:
                     text += "  (" + ", ".join(named) + ")"
                 out.append((text, total > 0))
-            elif what == "lead_distance":
-                out.append((_num(row["lead_distance"], " m"), False))
-            elif what == "contacts":
-                out.append((f"{int(row['contacts'])}", False))
+            elif what in ("contacts", "robot_cow_strikes"):
+                count = int(getattr(row, what))
+                out.append((f"{count}", what == "robot_cow_strikes" and count > 0))
+            elif what in COLUMN_UNITS:
+                out.append((_num(float(getattr(row, what)), COLUMN_UNITS[what]), False))
             else:
-                value = float(row[what])
+                value = float(row.telemetry[what])
                 unit = TELEMETRY_UNITS.get(what)
                 out.append((_num(value, unit) if unit is not None else
                             (f"{value:.3g}" if math.isfinite(value) else "–"), False))
@@ -611,7 +633,7 @@ class Scene:
 
     def _draw_panel(self, surf: pygame.Surface, frame: Frame) -> None:
         if self._panel is None:
-            self._panel = self._make_panel(frame.row.keys())
+            self._panel = self._make_panel(frame.row.telemetry.keys())
             self._scale_bar, self._scale_bar_pos = self._make_scale_bar(self._panel)
         panel, fonts = self._panel, self.fonts
         x, y = panel.rect.topleft

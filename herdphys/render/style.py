@@ -27,24 +27,13 @@ COW_IN_DANGER: RGB = DANGER
 ROBOT: RGB = (31, 119, 180)
 LEADER: RGB = (255, 127, 14)
 HERD_CENTER: RGB = (44, 160, 44)
+COW_STRUCK: RGB = (255, 196, 0)
 LEADER_TRAIL: RGB = (247, 150, 70)
 FIELD_ARROW: RGB = (148, 103, 189)
 TEXT: RGB = (34, 34, 34)
 TEXT_DIM: RGB = (105, 105, 105)
 PANEL: RGB = (255, 255, 255)
 PANEL_ALPHA = 215
-
-METHOD_LABELS = {
-    "fixed_gain": "Method 1 · fixed gain",
-    "adaptive_gain": "Method 2 · adaptive gain",
-    "potential_field": "Method 3 · potential field",
-    "hold": "robots held still",
-}
-
-
-def method_label(method: str) -> str:
-    return METHOD_LABELS.get(method, method)
-
 
 def mpl(color: RGB, alpha: float | None = None) -> tuple[float, ...]:
     """A colour for matplotlib (0..1 floats)."""

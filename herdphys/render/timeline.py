@@ -10,13 +10,12 @@ shows the last row, so a video ends on the run's final state.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
-Row = Mapping[str, Any]
+from herdphys.rows import Row
 
 
 class History:
@@ -31,10 +30,9 @@ class History:
         if self.count == len(self._centers):
             self._centers = np.concatenate([self._centers, np.zeros_like(self._centers)])
             self._leaders = np.concatenate([self._leaders, np.zeros_like(self._leaders)])
-        self._centers[self.count] = row["herd_center"]
-        robots = np.asarray(row["robots"])
-        if len(robots):
-            self._leaders[self.count] = robots[0]
+        self._centers[self.count] = row.herd_center
+        if len(row.robots):
+            self._leaders[self.count] = row.robots[0]
         self.count += 1
 
     @property
@@ -81,9 +79,9 @@ class Timeline:
 
     def push(self, row: Row) -> Iterator[Frame]:
         """The frames whose time falls after the previous row, up to and including this one."""
-        t = float(row["t"])
+        t = row.t
         prev = self._prev
-        if prev is not None and t <= float(prev["t"]):
+        if prev is not None and t <= prev.t:
             return
         if prev is None:
             self._t0 = t if self.start is None else max(t, self.start)
@@ -108,49 +106,39 @@ class Timeline:
 
     def done(self, row: Row) -> bool:
         """Whether rows from ``row`` on can no longer add a frame (it is past ``end``)."""
-        return self.end is not None and float(row["t"]) >= self.end
+        return self.end is not None and row.t >= self.end
 
     def finish(self) -> Iterator[Frame]:
         """A last frame at the last row's time, unless the frame rate landed on it (or the
         frames stopped at ``end`` before it)."""
         row = self._prev
-        if row is None or (self.end is not None and float(row["t"]) >= self.end):
+        if row is None or (self.end is not None and row.t >= self.end):
             return
-        if self._last_shown < float(row["t"]) and float(row["t"]) >= self._t0:
+        if self._last_shown < row.t and row.t >= self._t0:
             self._next += 1
-            yield self._exact(row, float(row["t"]), self.history.count - 1, self._next - 1)
-            self._last_shown = float(row["t"])
+            yield self._exact(row, row.t, self.history.count - 1, self._next - 1)
+            self._last_shown = row.t
 
     def _exact(self, row: Row, tau: float, i: int, k: int) -> Frame:
-        return Frame(k, tau, np.asarray(row["cows"]), np.asarray(row["robots"]),
-                     np.asarray(row["herd_center"]), row, self.history, i)
+        return Frame(k, tau, row.cows, row.robots, row.herd_center, row, self.history, i)
 
     def _between(self, prev: Row, row: Row, tau: float, i: int, k: int) -> Frame:
-        t0, t1 = float(prev["t"]), float(row["t"])
+        t0, t1 = prev.t, row.t
         alpha = (tau - t0) / (t1 - t0)
 
-        def lerp(key: str) -> np.ndarray:
-            a = np.asarray(prev[key], dtype=float)
-            out: np.ndarray = a + alpha * (np.asarray(row[key], dtype=float) - a)
+        def lerp(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+            out: np.ndarray = a + alpha * (b - a)
             return out
 
-        return Frame(k, tau, lerp("cows"), lerp("robots"), lerp("herd_center"), prev,
-                     self.history, i)
+        return Frame(k, tau, lerp(prev.cows, row.cows), lerp(prev.robots, row.robots),
+                     lerp(prev.herd_center, row.herd_center), prev, self.history, i)
 
 
 def frame_from_row(row: Row, history: History) -> Frame:
     """The frame of one recorded row as it arrives (the live window): ``history`` gains it."""
     i = history.count
     history.append(row)
-    return Frame(i, float(row["t"]), np.asarray(row["cows"]), np.asarray(row["robots"]),
-                 np.asarray(row["herd_center"]), row, history, i)
-
-
-def rows_of(trajectory: Mapping[str, np.ndarray]) -> Iterator[dict[str, Any]]:
-    """A saved trajectory as the rows the run handed its observers."""
-    keys = [k for k, v in trajectory.items() if k != "danger_names" and v.ndim >= 1]
-    for i in range(len(trajectory["t"])):
-        yield {k: trajectory[k][i] for k in keys}
+    return Frame(i, row.t, row.cows, row.robots, row.herd_center, row, history, i)
 
 
 def frame_count(t0: float, t_end: float, fps: float, speed: float) -> int:

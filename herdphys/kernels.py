@@ -1,0 +1,103 @@
+"""Compiled kernels that cost nothing until a run needs them.
+
+Every hot loop of herdphys is a plain Python function over numpy arrays, decorated with
+:func:`njit`. Importing herdphys never imports numba: a kernel runs as plain Python (the same
+operations in the same order, so the same bits) until :func:`compile_kernels` is called. That
+imports numba, wraps every kernel in ``numba.njit(cache=True)`` and rebinds the kernels' names in
+every herdphys module that holds one, so that compiled kernels call compiled kernels.
+
+Why: numba costs about 0.45 s before the first compiled step (0.25 s to import, 0.2 s to set up
+its compiler and load the first cached kernel), three times what numpy, pymunk and yaml take to
+import. ``check`` and short runs never need it; a long run gains far more than it pays.
+:func:`compile_if_worth_it` decides from the work a run will do (see ``INTERPRETED_BUDGET``).
+``HERDPHYS_JIT=always`` or ``never`` overrides the choice (tests and benchmarks).
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import sys
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+INTERPRETED_BUDGET = 0.25
+"""Seconds of plain-Python kernel work a run may cost before compiling pays (numba's start-up
+is about 0.45 s, and compiled kernels then run 50-100 times faster)."""
+PAIR_COST = 1.5e-6
+"""Seconds a plain-Python kernel spends per body pair per step (herd force, measured)."""
+STEP_COST = 2e-4
+"""Seconds of plain-Python kernel work per step besides the pairs (measured, 30 cows)."""
+
+_registry: list[LazyKernel] = []
+_compiled = False
+
+
+class LazyKernel:
+    """A kernel: its Python function until :func:`compile_kernels`, then numba's dispatcher."""
+
+    def __init__(self, fn: Callable[..., Any]) -> None:
+        functools.update_wrapper(self, fn)
+        self.py_func = fn
+        self._call: Callable[..., Any] = fn
+
+    def __call__(self, *args: Any) -> Any:
+        return self._call(*args)
+
+    def _compile(self, numba: Any) -> Any:
+        dispatcher = numba.njit(cache=True)(self.py_func)
+        self._call = dispatcher
+        return dispatcher
+
+
+def njit(cache: bool = True) -> Callable[[F], F]:
+    """``@njit(cache=True)``: a kernel compiled by numba once :func:`compile_kernels` ran."""
+
+    def wrap(fn: F) -> F:
+        kernel = LazyKernel(fn)
+        _registry.append(kernel)
+        if _compiled:  # a module imported after the switch (a plugin, say)
+            import numba
+
+            kernel._compile(numba)
+        return kernel  # type: ignore[return-value]
+
+    return wrap
+
+
+def compiled() -> bool:
+    """Whether the kernels are numba's (True) or plain Python (False)."""
+    return _compiled
+
+
+def compile_kernels() -> None:
+    """Import numba and swap every kernel for its compiled dispatcher (once per process)."""
+    global _compiled
+    if _compiled:
+        return
+    import numba
+
+    swap: dict[int, Any] = {id(k): k._compile(numba) for k in _registry}
+    # Wherever a kernel's name is bound (its own module, and modules that imported it), bind
+    # the dispatcher: numba resolves a callee from the caller's module globals.
+    for module in list(sys.modules.values()):
+        namespace = getattr(module, "__dict__", None)
+        if not isinstance(namespace, dict):
+            continue
+        for attr, value in list(namespace.items()):
+            if type(value) is LazyKernel and id(value) in swap:
+                namespace[attr] = swap[id(value)]
+    _compiled = True
+
+
+def compile_if_worth_it(steps: int, bodies: int, substeps: int = 1) -> None:
+    """Compile the kernels unless a run of ``steps`` steps with ``bodies`` bodies would cost
+    less than ``INTERPRETED_BUDGET`` seconds in plain Python."""
+    choice = os.environ.get("HERDPHYS_JIT", "auto")
+    if choice == "never":
+        return
+    work = steps * (STEP_COST * substeps + PAIR_COST * bodies * bodies / 2.0)
+    if choice == "always" or work > INTERPRETED_BUDGET:
+        compile_kernels()

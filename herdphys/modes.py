@@ -1,0 +1,190 @@
+"""The two worlds of one engine, chosen once per run: point masses (the paper) or rigid bodies.
+
+A mode builds the pymunk space of a world and moves it one ``dt``: it writes the robots'
+commands and the cows' herd forces to pymunk, steps the space, reads the new state back in bulk
+and fills in what the step sensed (:mod:`herdphys.state`). Nothing else in herdphys asks which
+mode a world is in; it asks the mode (``has_contacts``, ``enforces_fences``).
+
+* :class:`PointMasses` (``physics.collisions: false``): no shapes, so nothing collides; robots
+  are kinematic bodies whose velocity is their command (ideal single integrators). One pymunk
+  step is the paper's difference equation (see :mod:`herdphys.physics`).
+* :class:`RigidBodies` (``physics.collisions: true``): cows and robots are circles, fences solid
+  segments; a robot is a dynamic body driven toward its command by a bounded force
+  (:func:`herdphys.robots.drive_forces`), so cows and fences can block it. Contacts are read in
+  bulk (:mod:`herdphys.contacts`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar
+
+import numpy as np
+
+from herdphys.contacts import ContactSensor
+from herdphys.kernels import njit
+from herdphys.mapgeometry import MapGeometry
+from herdphys.physics import BodyTable, build_space, substep_force_scale
+from herdphys.robots import drive_forces, update_blocked
+from herdphys.state import SimState
+from herdphys.world import World
+
+
+@njit(cache=True)
+def robots_in_reach(positions: np.ndarray, velocities: np.ndarray, m: int, reach_radius: float,
+                    max_speed: float, dt: float, fence_gaps: np.ndarray) -> bool:
+    """Whether any robot could touch a cow or a fence within the coming step.
+
+    A robot and a cow can close at most ``dt * (robot speed + cow speed + 1 m/s)`` in one step
+    (a robot's speed stays below ``max(its speed, max_speed)``; the 1 m/s covers what a push can
+    add to either): a pair nearer than that, surface to surface, is in reach.
+    """
+    n = positions.shape[0] - m
+    fastest_cow = 0.0
+    for i in range(m):
+        v2 = velocities[i, 0] * velocities[i, 0] + velocities[i, 1] * velocities[i, 1]
+        if v2 > fastest_cow:
+            fastest_cow = v2
+    fastest_cow = math.sqrt(fastest_cow)
+    for j in range(n):
+        r = m + j
+        speed = math.sqrt(velocities[r, 0] * velocities[r, 0]
+                          + velocities[r, 1] * velocities[r, 1])
+        robot_reach = dt * (max(speed, max_speed) + 1.0)
+        if fence_gaps[j] < robot_reach:
+            return True
+        reach = reach_radius + robot_reach + dt * fastest_cow
+        reach2 = reach * reach
+        for i in range(m):
+            dx = positions[i, 0] - positions[r, 0]
+            dy = positions[i, 1] - positions[r, 1]
+            if dx * dx + dy * dy < reach2:
+                return True
+    return False
+
+
+class Mode:
+    """What both modes share: the space, its bulk table and the fence proximity of robots."""
+
+    name: ClassVar[str]
+    has_contacts: ClassVar[bool]
+    """Whether bodies touch (contacts, blocked robots and the contact metrics exist)."""
+    enforces_fences: ClassVar[bool]
+    """Whether fences stop bodies."""
+
+    def __init__(self, world: World, cows: np.ndarray, robots: np.ndarray,
+                 geometry: MapGeometry) -> None:
+        self.world = world
+        self.geometry = geometry
+        self.dt = world.time.dt
+        self.substeps = world.substeps
+        self.h = self.dt / self.substeps
+        self.bodies = build_space(world, cows, robots, self.has_contacts)
+        self.space = self.bodies.space
+        self.table = BodyTable(self.space, [*self.bodies.cows, *self.bodies.robots])
+        self.robot_radius = world.robots.radius
+        self._fences = geometry.fences if len(geometry.fences) else None
+
+    def attach(self, state: SimState) -> None:
+        """Point the state's sensed arrays at the mode's own (once, before the first step)."""
+
+    def read(self, state: SimState) -> None:
+        """The state from pymunk, and where the fences are from each robot."""
+        self.table.read(state.positions, state.velocities)
+        if self._fences is not None and state.n:
+            state.robot_fence.update(self._fences, state.robots, self.robot_radius)
+
+    def advance(self, state: SimState, commands: np.ndarray, forces: np.ndarray) -> None:
+        """One ``dt``: robots follow ``commands`` (n, 2), cows get ``forces`` (m + n, 2; the
+        robots' rows are the mode's to fill); then the new state and what it sensed."""
+        raise NotImplementedError
+
+
+class PointMasses(Mode):
+    """Paper mode: see the module's docs."""
+
+    name = "paper"
+    has_contacts = False
+    enforces_fences = False
+
+    def attach(self, state: SimState) -> None:
+        """A robot achieves its command exactly: the commands are its velocities."""
+        state.commands = state.robot_velocities
+
+    def advance(self, state: SimState, commands: np.ndarray, forces: np.ndarray) -> None:
+        state.robot_velocities[:] = commands
+        table, space, h = self.table, self.space, self.h
+        table.write(state.velocities, forces)
+        space.step(h)
+        for _ in range(self.substeps - 1):
+            table.write_forces(forces)
+            space.step(h)
+        self.read(state)
+
+
+class RigidBodies(Mode):
+    """Contact mode: see the module's docs."""
+
+    name = "contact"
+    has_contacts = True
+    enforces_fences = True
+
+    def __init__(self, world: World, cows: np.ndarray, robots: np.ndarray,
+                 geometry: MapGeometry) -> None:
+        super().__init__(world, cows, robots, geometry)
+        scale = substep_force_scale(world.herd.model.damping, self.substeps) / self.dt
+        self.damping = world.herd.model.damping
+        self.robot_force_per_dv = world.robots.mass * scale
+        self.max_speed = world.robots.drive.max_speed
+        self.max_force = world.robots.mass * world.robots.drive.max_accel
+        self.blocked_ratio = world.metrics.blocked_ratio
+        self.blocked_min_speed = world.metrics.blocked_min_speed
+        self.reach_radius = world.herd.radius + world.robots.radius
+        b = self.bodies
+        self.sensor = ContactSensor(self.space, b.cows, b.robots, b.fences,
+                                    world.metrics.strike_speed)
+        total = len(b.cows) + len(b.robots)
+        self._free = np.zeros((len(b.robots), 2))
+        self._before = (np.zeros((total, 2)), np.zeros((total, 2)))
+        self._substep = (np.zeros((total, 2)), np.zeros((total, 2)))
+
+    def attach(self, state: SimState) -> None:
+        state.contacts = self.sensor.contacts
+
+    def advance(self, state: SimState, commands: np.ndarray, forces: np.ndarray) -> None:
+        m = state.m
+        sensor = self.sensor
+        sensor.begin_step()
+        before_p, before_v = self._before
+        before_p[:] = state.positions
+        before_v[:] = state.velocities
+        watch = state.n > 0 and robots_in_reach(
+            state.positions, state.velocities, m, self.reach_radius, self.max_speed, self.dt,
+            state.robot_fence.gaps)
+        drive_forces(commands, state.robot_velocities, self.damping, self.robot_force_per_dv,
+                     self.max_speed, self.max_force, forces[m:], self._free)
+        state.commands[:] = commands
+        table, space, h = self.table, self.space, self.h
+        t = state.t
+        for k in range(self.substeps):
+            table.write_forces(forces)
+            space.step(h)
+            if watch and k < self.substeps - 1:
+                now_p, now_v = self._substep
+                table.read(now_p, now_v)
+                sensor.read(before_p, before_v, t + (k + 1) * h, end_of_step=False)
+                self._before, self._substep = self._substep, self._before
+                before_p, before_v = self._before
+        self.read(state)
+        sensor.read(before_p, before_v, t + self.dt, end_of_step=True)
+        if state.n:
+            update_blocked(self._free, state.robot_velocities, self.blocked_ratio,
+                           self.blocked_min_speed, self.dt, state.blocked, state.blocked_seconds)
+
+
+MODES: dict[str, type[Mode]] = {PointMasses.name: PointMasses, RigidBodies.name: RigidBodies}
+
+
+def mode_class(world: World) -> type[Mode]:
+    """The mode a world runs in (``world.mode``: ``paper`` or ``contact``)."""
+    return MODES[world.mode]

@@ -1,0 +1,160 @@
+"""The one schema of a recorded row, shared by the recorder, ``trajectory.npz``, the renderer
+and the plots.
+
+A :class:`Row` is the state of a run at one recorded step. Its fields are declared once below,
+each with what it is (:class:`Column`: the array it becomes in ``trajectory.npz``, its label and
+unit in the frame's panel, and when it means something), so that the recorder writes, and the
+renderer, the timeline and the plots read, the same names. A controller's telemetry (``gain``,
+...) travels in :attr:`Row.telemetry` and is saved as one (T,) array per name.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+Per = Literal["step", "cow", "robot", "region", "cow_scalar"]
+"""What one row holds of a column: a number, (m, 2) per cow, (n, 2) per robot, (k,) per
+danger region, or (m,) one number per cow."""
+Needs = Literal["", "path", "leader", "formation", "danger", "contact"]
+"""When a column means something: always, with a path, with a leader on a path, with a rigid
+formation of several robots, with danger regions, in contact mode."""
+
+
+@dataclass(frozen=True)
+class Column:
+    """One field of a row and of ``trajectory.npz``."""
+
+    name: str
+    per: Per
+    dtype: type
+    meaning: str
+    label: str = ""
+    """The frame panel's label; empty: not shown in the panel."""
+    unit: str = ""
+    needs: Needs = ""
+
+
+def _col(per: Per, dtype: type, meaning: str, label: str = "", unit: str = "",
+         needs: Needs = "") -> dict[str, Any]:
+    """A row field's metadata: what :class:`Column` it is."""
+    return {"column": (per, dtype, meaning, label, unit, needs)}
+
+
+@dataclass(frozen=True)
+class Row:
+    """The state of a run at one recorded step (arrays are copies: a row may be kept)."""
+
+    step: int = field(metadata=_col("step", np.int64, "simulation step"))
+    t: float = field(metadata=_col("step", np.float64, "simulation time (s)"))
+    cows: np.ndarray = field(metadata=_col("cow", np.float64, "cow positions (m)"))
+    cow_velocities: np.ndarray = field(
+        metadata=_col("cow", np.float64, "cow velocities (m/s)"))
+    robots: np.ndarray = field(
+        metadata=_col("robot", np.float64, "robot positions (m); robot 0 leads"))
+    robot_velocities: np.ndarray = field(
+        metadata=_col("robot", np.float64, "robot velocities (m/s)"))
+    robot_commands: np.ndarray = field(
+        metadata=_col("robot", np.float64, "robot velocity commands of the last step (m/s)"))
+    herd_center: np.ndarray = field(metadata=_col("step", np.float64, "herd centre (m)"))
+    path_deviation: float = field(metadata=_col(
+        "step", np.float64, "herd centre's distance from the path (m)", "deviation", " m",
+        "path"))
+    lead_distance: float = field(metadata=_col(
+        "step", np.float64, "s(leader) - s(herd centre) (m)", "lead", " m", "leader"))
+    formation_error: float = field(metadata=_col(
+        "step", np.float64, "followers' mean distance from their slots (m)",
+        "formation error", " m", "formation"))
+    danger_counts: np.ndarray = field(metadata=_col(
+        "region", np.int64, "cows inside each danger region", "in danger", "", "danger"))
+    contacts: int = field(metadata=_col(
+        "step", np.int64, "touching pairs of bodies", "contacts", "", "contact"))
+    robot_cow_strikes: int = field(metadata=_col(
+        "step", np.int64, "robot-cow strikes so far", "strikes", "", "contact"))
+    leader_blocked_seconds: float = field(metadata=_col(
+        "step", np.float64, "time the leader was blocked so far (s)", "leader blocked", " s",
+        "contact"))
+    last_strike: np.ndarray = field(metadata=_col(
+        "cow_scalar", np.float64, "time of each cow's latest strike (s; NaN: never)"))
+    telemetry: Mapping[str, float] = field(default_factory=dict)
+    """The controller's per-step values (``gain``, ...), by name."""
+
+    @classmethod
+    def of(cls, **values: Any) -> Row:
+        """A row from some of its columns, the others empty (NaN, 0 or no entries): for
+        drawing a hand-made state."""
+        cows = np.asarray(values.get("cows", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
+        robots = np.asarray(values.get("robots", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
+        full: dict[str, Any] = {"cows": cows, "robots": robots}
+        for column in COLUMNS:
+            if column.name in values or column.name in full:
+                continue
+            empty = empty_column(column, 1, len(cows), len(robots), 0)[0]
+            full[column.name] = empty if empty.ndim else empty.item()
+        if "herd_center" not in values and len(cows):
+            full["herd_center"] = cows.mean(axis=0)
+        full.update({k: v for k, v in values.items() if k not in ("cows", "robots")})
+        return cls(**full)
+
+    def __getitem__(self, name: str) -> Any:
+        """A column or a telemetry value by name (``row["gain"]``)."""
+        if name in COLUMN_NAMES:
+            return getattr(self, name)
+        return self.telemetry[name]
+
+
+COLUMNS: tuple[Column, ...] = tuple(
+    Column(f.name, *f.metadata["column"]) for f in dataclasses.fields(Row)
+    if "column" in f.metadata)
+COLUMN_NAMES = frozenset(c.name for c in COLUMNS)
+PANEL_COLUMNS = tuple(c for c in COLUMNS if c.label)
+NAMES_KEY = "danger_names"
+TELEMETRY_KEY = "telemetry_names"
+
+
+def empty_column(column: Column, steps: int, m: int, n: int, k: int) -> np.ndarray:
+    """A column's array for ``steps`` rows (NaN or 0): what an old trajectory lacks."""
+    shape: tuple[int, ...] = {
+        "step": (steps,), "cow": (steps, m, 2), "robot": (steps, n, 2),
+        "region": (steps, k), "cow_scalar": (steps, m)}[column.per]
+    if column.name == "herd_center":
+        shape = (steps, 2)
+    fill = np.nan if column.dtype is np.float64 else 0
+    return np.full(shape, fill, dtype=column.dtype)
+
+
+def telemetry_names(trajectory: Mapping[str, np.ndarray]) -> tuple[str, ...]:
+    """The telemetry arrays of a saved trajectory (older files: every other (T,) array)."""
+    if TELEMETRY_KEY in trajectory:
+        return tuple(str(x) for x in trajectory[TELEMETRY_KEY])
+    steps = len(trajectory["t"])
+    return tuple(key for key, value in trajectory.items()
+                 if key not in COLUMN_NAMES and key != NAMES_KEY and value.shape == (steps,))
+
+
+def complete_trajectory(trajectory: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """A saved trajectory with every column present (older files lack the newer ones)."""
+    out = dict(trajectory)
+    steps = len(out["t"])
+    m = out["cows"].shape[1] if out["cows"].ndim == 3 else 0
+    n = out["robots"].shape[1] if out["robots"].ndim == 3 else 0
+    k = len(out.get(NAMES_KEY, ()))
+    for column in COLUMNS:
+        if column.name not in out:
+            out[column.name] = empty_column(column, steps, m, n, k)
+    return out
+
+
+def rows_of(trajectory: Mapping[str, np.ndarray]) -> Iterator[Row]:
+    """A saved trajectory as the rows a run handed its observers."""
+    full = complete_trajectory(trajectory)
+    names = telemetry_names(trajectory)
+    for i in range(len(full["t"])):
+        values = {c.name: full[c.name][i] for c in COLUMNS}
+        values["step"] = int(values["step"])
+        values["t"] = float(values["t"])
+        yield Row(**values, telemetry={name: float(full[name][i]) for name in names})
