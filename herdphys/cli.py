@@ -46,6 +46,10 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         p = sub.add_parser(name, help=help_text, description=help_text)
         if command is None or command == name:
             importlib.import_module(module).add_arguments(p)
+            p.add_argument("--plugin", action="append", default=[], metavar="FILE_OR_MODULE",
+                           dest="plugins",
+                           help="a Python file or module that registers controllers or layers "
+                                "(repeatable); named on screen before it is imported")
     return parser
 
 
@@ -60,6 +64,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             parser.print_help()
             return 2
         args = parser.parse_args(args_list)
+        if args.plugins:
+            from herdphys import plugins
+
+            for ref in args.plugins:
+                plugins.load(ref)
         module = importlib.import_module(COMMANDS[args.command][0])
         return int(module.main(args))
     except HerdphysError as exc:

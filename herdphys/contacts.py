@@ -63,36 +63,60 @@ def _known(sorted_keys: np.ndarray, count: int, key: int) -> bool:
     return bool(i < count and sorted_keys[i] == key)
 
 
+# Slots of read_pairs' integer parameters and tally.
+I_END_OF_STEP, I_END_COUNT, I_ROBOT_COUNT, I_M, I_STAMP = 0, 1, 2, 3, 4
+I_COLS = 5          # five layout columns: body A, body B, contact count, normal, impulse
+N_IPARAMS = 10
+T_EVENTS = 0        # tally[0:4]: the step's events; tally[4]: pairs now; tally[5]: robot pairs
+T_PAIRS, T_ROBOT_PAIRS = 4, 5
+
+
 @njit(cache=True)
-def read_pairs(raw_ints: np.ndarray, raw_floats: np.ndarray, cols: np.ndarray,
-               ids: np.ndarray, codes: np.ndarray, end_of_step: bool,
-               out_ints: np.ndarray, out_floats: np.ndarray, scratch: np.ndarray,
-               end_keys: np.ndarray, end_count: int, robot_keys: np.ndarray, robot_count: int,
-               positions: np.ndarray, velocities: np.ndarray, m: int, strike_speed: float,
-               t: float, stamp: int, cow_stamp: np.ndarray, events: np.ndarray,
-               impulses: np.ndarray, last_strike: np.ndarray, counts: np.ndarray) -> bool:
-    """One read: see the module's docs. ``cols`` are the layout's columns (body A, body B,
-    contact count, normal, impulse). ``end_keys[:end_count]`` and ``robot_keys[:robot_count]``
-    (sorted) are the pairs of the last step's end and of the last read; both are replaced by
-    this read's (``counts`` gets their new lengths). ``positions`` and ``velocities`` are the
-    bodies (cows, then robots) at the read before. At the end of a step every pair goes to
-    ``out_*``; at a substep only robot pairs are looked at.
+def read_pairs(raw_ints: np.ndarray, raw_floats: np.ndarray, bodies: np.ndarray,
+               iparams: np.ndarray, fparams: np.ndarray, out_ints: np.ndarray,
+               out_floats: np.ndarray, keys: np.ndarray, before: np.ndarray,
+               cow_stamp: np.ndarray, impulses: np.ndarray, last_strike: np.ndarray,
+               tally: np.ndarray) -> bool:
+    """One read: see the module's docs.
+
+    ``bodies`` (N, 2) holds the body ids, sorted, and their codes (kind << 24 | index);
+    ``iparams`` the ``I_*`` slots, ``fparams`` [strike speed, time]; ``keys`` (3, capacity) the
+    sorted pairs of the last step's end, those of the last read with a robot, and scratch;
+    ``before`` (2, m + n, 2) the bodies' positions and velocities at the read before. At the
+    end of a step every pair goes to ``out_*``; at a substep only robot pairs are looked at.
+    ``tally`` gets the events (added) and this read's pair counts.
 
     Returns False, doing nothing, when the buffers (all of one capacity) are too small;
-    ``counts[0]`` then says how many pairs there are.
+    ``tally[T_PAIRS]`` then says how many pairs there are.
     """
-    col_a, col_b, col_count, col_normal, col_impulse = cols[0], cols[1], cols[2], cols[3], \
-        cols[4]
+    end_of_step = iparams[I_END_OF_STEP] != 0
+    end_count = iparams[I_END_COUNT]
+    robot_count = iparams[I_ROBOT_COUNT]
+    m = iparams[I_M]
+    stamp = iparams[I_STAMP]
+    col_a = iparams[I_COLS]
+    col_b = iparams[I_COLS + 1]
+    col_count = iparams[I_COLS + 2]
+    col_normal = iparams[I_COLS + 3]
+    col_impulse = iparams[I_COLS + 4]
+    strike_speed = fparams[0]
+    t = fparams[1]
     capacity = out_ints.shape[0]
+    ids = bodies[:, 0]
     n_ids = ids.shape[0]
     needed = 0
     for r in range(raw_ints.shape[0]):
         if raw_ints[r, col_count] > 0:
             needed += 1
     if needed > capacity:
-        counts[0] = needed
+        tally[T_PAIRS] = needed
         return False
 
+    end_keys = keys[0]
+    robot_keys = keys[1]
+    scratch = keys[2]
+    positions = before[0]
+    velocities = before[1]
     n_all = 0
     n_robot = 0
     mask = (1 << _INDEX_BITS) - 1
@@ -104,8 +128,8 @@ def read_pairs(raw_ints: np.ndarray, raw_floats: np.ndarray, cols: np.ndarray,
         if ia >= n_ids or ids[ia] != raw_ints[r, col_a] or ib >= n_ids \
                 or ids[ib] != raw_ints[r, col_b]:
             continue
-        ca = codes[ia]
-        cb = codes[ib]
+        ca = bodies[ia, 1]
+        cb = bodies[ib, 1]
         ka = ca >> _INDEX_BITS
         kb = cb >> _INDEX_BITS
         has_robot = ka == ROBOT or kb == ROBOT
@@ -134,7 +158,7 @@ def read_pairs(raw_ints: np.ndarray, raw_floats: np.ndarray, cols: np.ndarray,
                 if j > impulses[1]:
                     impulses[1] = j
                 if begun:
-                    events[0] += 1
+                    tally[T_EVENTS + BEGUN_ROBOT_COW] += 1
                     robot = m + b
                     dx = positions[a, 0] - positions[robot, 0]
                     dy = positions[a, 1] - positions[robot, 1]
@@ -143,10 +167,10 @@ def read_pairs(raw_ints: np.ndarray, raw_floats: np.ndarray, cols: np.ndarray,
                         closing = ((velocities[robot, 0] - velocities[a, 0]) * dx
                                    + (velocities[robot, 1] - velocities[a, 1]) * dy) / dist
                         if closing > strike_speed:
-                            events[1] += 1
+                            tally[T_EVENTS + STRIKES] += 1
                             last_strike[a] = t
             elif ka == ROBOT and kb == FENCE and begun:
-                events[2] += 1
+                tally[T_EVENTS + BEGUN_ROBOT_FENCE] += 1
 
         if end_of_step:
             out_ints[n_all, 0] = a
@@ -160,17 +184,17 @@ def read_pairs(raw_ints: np.ndarray, raw_floats: np.ndarray, cols: np.ndarray,
             out_floats[n_all, 3] = jy
             if ka == COW and kb == FENCE and cow_stamp[a] != stamp:
                 cow_stamp[a] = stamp
-                events[3] += 1
+                tally[T_EVENTS + COWS_ON_FENCES] += 1
             n_all += 1
 
     robot_keys[:n_robot] = np.sort(scratch[:n_robot])
-    counts[1] = n_robot
+    tally[T_ROBOT_PAIRS] = n_robot
     if end_of_step:
         for i in range(n_all):
             scratch[i] = (((out_ints[i, 2] << _INDEX_BITS) | out_ints[i, 0]) << _CODE_BITS) \
                 | ((out_ints[i, 3] << _INDEX_BITS) | out_ints[i, 1])
         end_keys[:n_all] = np.sort(scratch[:n_all])
-        counts[0] = n_all
+        tally[T_PAIRS] = n_all
     return True
 
 
@@ -182,30 +206,27 @@ class ContactSensor:
                  ) -> None:
         self.space = space
         self.m = len(cows)
-        self.strike_speed = float(strike_speed)
         pairs = [(b.id, (COW << _INDEX_BITS) | i) for i, b in enumerate(cows)]
         pairs += [(b.id, (ROBOT << _INDEX_BITS) | i) for i, b in enumerate(robots)]
         pairs += [(b.id, (FENCE << _INDEX_BITS) | i) for i, b in enumerate(fences)]
         pairs.sort()
-        self.ids = np.array([p[0] for p in pairs], dtype=np.int64)
-        self.codes = np.array([p[1] for p in pairs], dtype=np.int64)
+        self._bodies = np.array(pairs, dtype=np.int64).reshape(-1, 2)
         layout = batch.get_arbiter_layout(_FIELDS)
         self._int_stride = layout.int_stride
         self._float_stride = layout.float_stride
-        self._cols = np.array([layout[batch.ArbiterFields.BODY_A_ID][0],
-                               layout[batch.ArbiterFields.BODY_B_ID][0],
-                               layout[batch.ArbiterFields.CONTACT_COUNT][0],
-                               layout[batch.ArbiterFields.NORMAL][0],
-                               layout[batch.ArbiterFields.TOTAL_IMPULSE][0]], dtype=np.int64)
+        self._iparams = np.zeros(N_IPARAMS, dtype=np.int64)
+        self._iparams[I_M] = self.m
+        self._iparams[I_COLS:I_COLS + 5] = [
+            layout[batch.ArbiterFields.BODY_A_ID][0], layout[batch.ArbiterFields.BODY_B_ID][0],
+            layout[batch.ArbiterFields.CONTACT_COUNT][0], layout[batch.ArbiterFields.NORMAL][0],
+            layout[batch.ArbiterFields.TOTAL_IMPULSE][0]]
+        self._fparams = np.array([float(strike_speed), 0.0])
         self._buffer = batch.Buffer()
         self.contacts = Contacts()
-        self._allocate(self.contacts.capacity)
-        self._end_count = 0
-        self._robot_count = 0
-        self._counts = np.zeros(2, dtype=np.int64)
-        self._stamp = 0
+        self._keys = np.zeros((3, self.contacts.capacity), dtype=np.int64)
         self._cow_stamp = np.zeros(self.m, dtype=np.int64)
-        self.events = np.zeros(4, dtype=np.int64)
+        self._tally = np.zeros(6, dtype=np.int64)
+        self.events = self._tally[T_EVENTS:T_EVENTS + 4]
         """This step's events: robot-cow contacts begun, strikes, robot-fence contacts begun,
         cows touching a fence at its end (slots ``BEGUN_ROBOT_COW`` ...)."""
         self.impulses = np.zeros(2)
@@ -213,47 +234,37 @@ class ContactSensor:
         self.last_strike = np.full(self.m, np.nan)
         """Time (s) of each cow's latest strike (NaN: never struck)."""
 
-    def _allocate(self, capacity: int) -> None:
-        old_end = getattr(self, "_end_keys", np.zeros(0, dtype=np.int64))
-        old_robot = getattr(self, "_robot_keys", np.zeros(0, dtype=np.int64))
-        self.contacts._allocate(capacity)
-        self._scratch = np.zeros(capacity, dtype=np.int64)
-        self._end_keys = np.zeros(capacity, dtype=np.int64)
-        self._end_keys[: len(old_end)] = old_end
-        self._robot_keys = np.zeros(capacity, dtype=np.int64)
-        self._robot_keys[: len(old_robot)] = old_robot
-
     def begin_step(self) -> None:
         """Zero the event tally before a step."""
         self.events[:] = 0
         self.impulses[:] = 0.0
-        self._stamp += 1
+        self._iparams[I_STAMP] += 1
 
-    def read(self, positions: np.ndarray, velocities: np.ndarray, t: float,
-             end_of_step: bool) -> None:
-        """Read the space's contacts now; ``positions`` and ``velocities`` are the bodies at
-        the read before (for closing speeds)."""
+    def read(self, before: np.ndarray, t: float, end_of_step: bool) -> None:
+        """Read the space's contacts now; ``before`` (2, m + n, 2) holds the bodies' positions
+        and velocities at the read before (for closing speeds)."""
         buf = self._buffer
         buf.clear()
         batch.get_space_arbiters(self.space, _FIELDS, buf)
         ints = np.frombuffer(buf.int_buf(), dtype=np.int64).reshape(-1, self._int_stride)
         floats = np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(
             -1, self._float_stride)
-        while not self._read_pairs(ints, floats, positions, velocities, t, end_of_step):
-            self._allocate(max(int(self._counts[0]), 2 * self.contacts.capacity))
+        iparams = self._iparams
+        iparams[I_END_OF_STEP] = end_of_step
+        self._fparams[1] = t
+        contacts, tally = self.contacts, self._tally
+        while not read_pairs(ints, floats, self._bodies, iparams, self._fparams,
+                             contacts._ints, contacts._floats, self._keys, before,
+                             self._cow_stamp, self.impulses, self.last_strike, tally):
+            self._grow(int(tally[T_PAIRS]))
+        iparams[I_ROBOT_COUNT] = tally[T_ROBOT_PAIRS]
+        if end_of_step:
+            iparams[I_END_COUNT] = tally[T_PAIRS]
+            contacts.count = int(tally[T_PAIRS])
 
-    def _read_pairs(self, ints: np.ndarray, floats: np.ndarray, positions: np.ndarray,
-                    velocities: np.ndarray, t: float, end_of_step: bool) -> bool:
-        contacts = self.contacts
-        done = read_pairs(ints, floats, self._cols, self.ids, self.codes, end_of_step,
-                          contacts._ints, contacts._floats, self._scratch, self._end_keys,
-                          self._end_count, self._robot_keys, self._robot_count, positions,
-                          velocities, self.m, self.strike_speed, t, self._stamp,
-                          self._cow_stamp, self.events, self.impulses, self.last_strike,
-                          self._counts)
-        if done:
-            self._robot_count = int(self._counts[1])
-            if end_of_step:
-                self._end_count = int(self._counts[0])
-                contacts.count = self._end_count
-        return bool(done)
+    def _grow(self, needed: int) -> None:
+        capacity = max(needed, 2 * self.contacts.capacity)
+        keys = np.zeros((3, capacity), dtype=np.int64)
+        keys[:, : self._keys.shape[1]] = self._keys
+        self._keys = keys
+        self.contacts._allocate(capacity)

@@ -145,8 +145,9 @@ class RigidBodies(Mode):
                                     world.metrics.strike_speed)
         total = len(b.cows) + len(b.robots)
         self._free = np.zeros((len(b.robots), 2))
-        self._before = (np.zeros((total, 2)), np.zeros((total, 2)))
-        self._substep = (np.zeros((total, 2)), np.zeros((total, 2)))
+        # Positions and velocities at the read before and at this substep, swapped as they go.
+        self._before = np.zeros((2, total, 2))
+        self._now = np.zeros((2, total, 2))
 
     def attach(self, state: SimState) -> None:
         state.contacts = self.sensor.contacts
@@ -155,9 +156,6 @@ class RigidBodies(Mode):
         m = state.m
         sensor = self.sensor
         sensor.begin_step()
-        before_p, before_v = self._before
-        before_p[:] = state.positions
-        before_v[:] = state.velocities
         watch = state.n > 0 and robots_in_reach(
             state.positions, state.velocities, m, self.reach_radius, self.max_speed, self.dt,
             state.robot_fence.gaps)
@@ -165,18 +163,23 @@ class RigidBodies(Mode):
                      self.max_speed, self.max_force, forces[m:], self._free)
         state.commands[:] = commands
         table, space, h = self.table, self.space, self.h
-        t = state.t
+        before = self._before
+        if watch:
+            before[:] = state.kinematics
         for k in range(self.substeps):
             table.write_forces(forces)
             space.step(h)
             if watch and k < self.substeps - 1:
-                now_p, now_v = self._substep
-                table.read(now_p, now_v)
-                sensor.read(before_p, before_v, t + (k + 1) * h, end_of_step=False)
-                self._before, self._substep = self._substep, self._before
-                before_p, before_v = self._before
+                now = self._now
+                table.read(now[0], now[1])
+                sensor.read(before, state.t + (k + 1) * self.h, end_of_step=False)
+                self._before, self._now = now, before
+                before = now
         self.read(state)
-        sensor.read(before_p, before_v, t + self.dt, end_of_step=True)
+        # Without a robot in reach no robot contact can begin, so the state before is only
+        # needed when watching (a contact the reach did not foresee is measured after).
+        sensor.read(before if watch else state.kinematics, state.t + self.dt,
+                    end_of_step=True)
         if state.n:
             update_blocked(self._free, state.robot_velocities, self.blocked_ratio,
                            self.blocked_min_speed, self.dt, state.blocked, state.blocked_seconds)

@@ -98,8 +98,10 @@ class SimState:
     def __init__(self, cows: int, robots: int, geometry: MapGeometry) -> None:
         self.m = cows
         self.n = robots
-        self.positions = np.zeros((cows + robots, 2))
-        self.velocities = np.zeros((cows + robots, 2))
+        self.kinematics = np.zeros((2, cows + robots, 2))
+        """Positions and velocities in one array (for kernels that take both)."""
+        self.positions = self.kinematics[0]
+        self.velocities = self.kinematics[1]
         self.cows = self.positions[:cows]
         self.cow_velocities = self.velocities[:cows]
         self.robots = self.positions[cows:]

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from herdphys.commands.common import add_world_arguments, load_from_args, world_warnings
-from herdphys.errors import UsageError
+from herdphys.errors import ControllerError, UsageError
 from herdphys.render.options import add_render_arguments, render_observers
 
 
@@ -45,6 +45,8 @@ def main(args: argparse.Namespace) -> int:
         close = getattr(obs, "close", None)
         if close is not None:
             close()
+    if isinstance(result.error, ControllerError):
+        print(result.error.traceback_text.rstrip(), file=sys.stderr)
     if result.error is not None:
         print(f"error: {result.error} (recorded so far is in {out})", file=sys.stderr)
     elif result.interrupted:

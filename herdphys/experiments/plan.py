@@ -19,8 +19,10 @@ later. Any run can be repeated alone with
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import itertools
+import pickle
 import shlex
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -32,6 +34,8 @@ import yaml
 
 from herdphys.errors import UsageError, WorldError
 from herdphys.loading import SET_SOURCE, parse_world, read_world_file
+from herdphys.plugins import Plugin, install
+from herdphys.plugins import loaded as loaded_plugins
 from herdphys.world import World
 
 GRID_SOURCE = "--grid"
@@ -66,7 +70,9 @@ class Combo:
 
 @dataclass(frozen=True)
 class RunSpec:
-    """One run: a combination and a seed. Picklable, so it can travel to another process."""
+    """One run: a combination and a seed. Picklable, so it can travel to another process or
+    machine: the plugins it needs travel with it and are imported there before its world is
+    read (see :mod:`herdphys.plugins`)."""
 
     combo: int
     values: tuple[str, ...]
@@ -76,10 +82,24 @@ class RunSpec:
     source: str = "<world>"
     out: Path | None = None
     """Run folder to write (``--keep-runs``), or None for metrics only."""
+    plugins: tuple[Plugin, ...] = ()
 
     @property
     def key(self) -> tuple[tuple[str, ...], int]:
         return self.values, self.seed_index
+
+    def __reduce__(self) -> str | tuple[Any, ...]:
+        if not self.plugins:
+            return super().__reduce__()
+        bare = dataclasses.replace(self, plugins=())
+        return _with_plugins, (self.plugins, pickle.dumps(bare))
+
+
+def _with_plugins(shipped: tuple[Plugin, ...], run: bytes) -> RunSpec:
+    """Unpickle a run after importing its plugins (its world may name their classes)."""
+    install(shipped)
+    out: RunSpec = pickle.loads(run)
+    return dataclasses.replace(out, plugins=shipped)
 
 
 @dataclass(frozen=True)
@@ -95,6 +115,8 @@ class SweepPlan:
     combos: tuple[Combo, ...]
     metric_columns: tuple[str, ...] = ()
     """The metric columns the runs will fill, in the order the runs report them."""
+    plugins: tuple[Plugin, ...] = ()
+    """The plugins loaded when the sweep was planned, shipped with every run."""
 
     @property
     def keys(self) -> tuple[str, ...]:
@@ -112,7 +134,7 @@ class SweepPlan:
                 folder = runs_dir / f"{combo.label}-seed{k}" if runs_dir is not None else None
                 out.append(RunSpec(combo.index, combo.values, k, seed,
                                    combo.world.model_copy(update={"seed": seed}),
-                                   self.world_path, folder))
+                                   self.world_path, folder, self.plugins))
         return out
 
     def command(self, run: RunSpec) -> str:
@@ -207,7 +229,8 @@ def plan_sweep(world_path: str | Path, grid: GridInput | Sequence[Axis] = (), se
     source = str(world_path)
     raw = read_world_file(world_path)
     digest = hashlib.sha256(Path(world_path).read_bytes()).hexdigest()
-    base = parse_world(raw, source, overrides)
+    folder = Path(world_path).parent
+    base = parse_world(raw, source, overrides, base=folder)
     base_seed = base.seed if base_seed is None else base_seed
     seed_list = tuple(derive_seed(base_seed, k) for k in range(seeds))
     combos: list[Combo] = []
@@ -216,13 +239,14 @@ def plan_sweep(world_path: str | Path, grid: GridInput | Sequence[Axis] = (), se
         assignments = tuple(f"{axis.key}={value}" for axis, value in zip(axes, values,
                                                                           strict=True))
         try:
-            world = parse_world(raw, source, [*overrides, *assignments], seed_list[0])
+            world = parse_world(raw, source, [*overrides, *assignments], seed_list[0],
+                                base=folder)
             _merge_in_order(columns, _probe(world, source))
         except WorldError as exc:
             raise _grid_error(exc, axes, values) from None
         combos.append(Combo(index, tuple(values), assignments, world))
     return SweepPlan(source, digest, tuple(overrides), axes, base_seed, seed_list,
-                     tuple(combos), tuple(columns))
+                     tuple(combos), tuple(columns), loaded_plugins())
 
 
 def _merge_in_order(merged: list[str], names: Sequence[str]) -> None:
