@@ -80,17 +80,21 @@ def read_world_file(path: str | FilePath) -> dict[str, Any]:
     return raw
 
 
-def load_world(path: str | FilePath, overrides: Sequence[str] = (), seed: int | None = None
-               ) -> World:
-    """Load, override (``key.path=value`` strings) and validate a world file."""
+def load_world(path: str | FilePath, overrides: Sequence[str] = (), seed: int | None = None,
+               plan: bool = True) -> World:
+    """Load, override (``key.path=value`` strings) and validate a world file.
+
+    ``plan=False`` leaves a ``path.plan`` unplanned (no waypoints): for ``herdphys plan``."""
     raw = read_world_file(path)
-    return parse_world(raw, str(path), overrides, seed, base=FilePath(path).parent)
+    return parse_world(raw, str(path), overrides, seed, base=FilePath(path).parent, plan=plan)
 
 
 def parse_world(raw: dict[str, Any], source: str, overrides: Sequence[str] = (),
-                seed: int | None = None, base: FilePath | None = None) -> World:
+                seed: int | None = None, base: FilePath | None = None, plan: bool = True
+                ) -> World:
     """Validate a raw world mapping with overrides; ``base`` is the folder relative paths in
-    it (plugins) are read from (default: the current folder)."""
+    it (plugins) are read from (default: the current folder). ``plan=False`` leaves a
+    ``path.plan`` unplanned."""
     raw = _deep_copy(raw)
     set_paths = [apply_override(raw, text) for text in overrides]
     if seed is not None:
@@ -98,7 +102,7 @@ def parse_world(raw: dict[str, Any], source: str, overrides: Sequence[str] = (),
             raise WorldError("--seed", None, "must be >= 0")
         raw["seed"] = seed
     _load_plugins(raw, source, base)
-    return validate_world(raw, source, set_paths)
+    return validate_world(raw, source, set_paths, plan)
 
 
 def _load_plugins(raw: dict[str, Any], source: str, base: FilePath | None) -> None:
@@ -177,8 +181,9 @@ def _parse_key(key: str) -> tuple[str | int, ...]:
 
 
 def validate_world(raw: dict[str, Any], source: str,
-                   set_paths: Sequence[tuple[str | int, ...]] = ()) -> World:
-    """Validate a raw world mapping; the first problem becomes a WorldError."""
+                   set_paths: Sequence[tuple[str | int, ...]] = (), plan: bool = True) -> World:
+    """Validate a raw world mapping; the first problem becomes a WorldError. A ``path.plan``
+    is then planned into waypoints (unless ``plan=False``)."""
 
     def fail(loc: tuple[str | int, ...], message: str) -> WorldError:
         label = SET_SOURCE if any(loc[: len(p)] == p for p in set_paths) else source
@@ -196,7 +201,34 @@ def validate_world(raw: dict[str, Any], source: str,
         loc, message = _first_error(exc, World)
         raise fail(loc, message) from None
     _check_consistency(world, fail)
+    if plan and world.path is not None and world.path.plan is not None:
+        world = planning_module().planned_world(world, plan_world_path(world, fail))
     return world
+
+
+def planning_module() -> Any:
+    """:mod:`herdphys.planning`, imported on first use (it loads shapely)."""
+    import herdphys.planning
+
+    return herdphys.planning
+
+
+def plan_world_path(world: World, fail: Any) -> Any:
+    """Plan ``world``'s ``path.plan``: a :class:`herdphys.planning.PlanResult`, or a
+    WorldError at ``path.plan`` (from ``fail(loc, message)``) when there is no path."""
+    planning = planning_module()
+    try:
+        return planning.plan_path(world)
+    except planning.PlannerMissing as exc:
+        raise fail(("path", "plan", "method"), f"rrt_star needs OMPL: {exc}") from None
+    except planning.NoPath as exc:
+        raise fail(("path", "plan"), str(exc)) from None
+
+
+def plan_for(world: World, source: str) -> Any:
+    """:func:`plan_world_path` with errors naming ``source``."""
+    return plan_world_path(world, lambda loc, message: WorldError(source, _format_loc(loc),
+                                                                  message))
 
 
 def _validate_controller(raw: Any, fail: Any) -> BaseModel:

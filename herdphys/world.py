@@ -180,14 +180,69 @@ def _check_placement(
         raise ValueError("start: required with count (a disc {center, radius})")
 
 
-class PathSpec(Section):
-    """The path the herd should follow and the bound ``d`` either side of it."""
+class PlanSpec(Section):
+    """How to plan the path from the herd's start centre to the goal centre (see
+    :mod:`herdphys.planning` and docs/planning.md for the defaults' reasoning)."""
 
-    waypoints: Annotated[list[Vec2], Field(min_length=2)]
+    method: Literal["visibility", "rrt_star"] = "visibility"
+    """``visibility``: the shortest path around the inflated obstacles; ``rrt_star``: OMPL's
+    sampling-based RRT* (install ``herdphys[planning]``)."""
+    clearance: NonNegative | None = None
+    """Least distance (m) from the path to any danger region; default the bound plus the herd's
+    expected radius."""
+    fence_clearance: NonNegative | None = None
+    """Least distance (m) from the path to a fence's side, in contact mode; default
+    ``clearance``."""
+    turn_radius: NonNegative | None = None
+    """Corners are rounded to arcs of at least this radius (m) where clearance allows; default
+    the bound."""
+    iterations: Count | None = None
+    """``rrt_star`` only: planner iterations (default 5000); a count, not a time, so a seed
+    gives the same path on any machine."""
+
+    @model_validator(mode="after")
+    def _iterations_for_sampling(self) -> PlanSpec:
+        if self.iterations is not None and self.method != "rrt_star":
+            raise ValueError("iterations: only method rrt_star takes iterations")
+        return self
+
+
+class PlannedSpec(Section):
+    """How planned waypoints were made: written by the planner so that a rerun needs no planning
+    and a reader sees where the path came from. Not read by the simulation."""
+
+    plan: PlanSpec
+    """The plan with every default resolved."""
+    herd_radius: NonNegative
+    """The herd's expected radius (m) the default clearance used."""
+    clearance: NonNegative | None = None
+    """Measured least distance (m) from the path to a danger region (none without regions)."""
+    fence_clearance: NonNegative | None = None
+    """Measured least distance (m) from the path to a fence's side (contact mode with fences)."""
+    length: NonNegative
+    tightest_turn: NonNegative | None = None
+    """Smallest turn radius (m) along the path; none for a straight path."""
+
+
+class PathSpec(Section):
+    """The path the herd should follow and the bound ``d`` either side of it: ``waypoints``
+    drawn by hand, or a ``plan`` that the loader turns into waypoints."""
+
+    waypoints: list[Vec2] = []
+    """At least two points; empty (or left out) when a ``plan`` makes them."""
+    plan: PlanSpec | None = None
+    planned: PlannedSpec | None = None
     bound: Positive
 
     @model_validator(mode="after")
     def _distinct(self) -> PathSpec:
+        if bool(self.waypoints) == (self.plan is not None):
+            raise ValueError("give exactly one of waypoints or plan")
+        if len(self.waypoints) == 1:
+            raise ValueError("waypoints: needs at least 2 entries, got 1")
+        if self.planned is not None and self.plan is not None:
+            raise ValueError("planned: records a finished plan and goes with waypoints, "
+                             "not with plan")
         for i in range(1, len(self.waypoints)):
             if self.waypoints[i] == self.waypoints[i - 1]:
                 raise ValueError(f"waypoints: entries {i - 1} and {i} are the same point")

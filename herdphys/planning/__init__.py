@@ -1,0 +1,189 @@
+"""Path planning: ``path: {plan: {...}, bound: d}`` becomes waypoints that keep out of danger.
+
+The path runs from the herd's start centre to the goal centre and keeps at least a clearance
+from every danger region and, in contact mode, from every fence (through a fence's gaps, its
+thickness counted). The default clearance is the bound plus the herd's expected radius
+(:func:`herdphys.spread.expected_herd_radius`): a herd whose centre stays within ``d`` of the
+path, and whose cows stay within that radius of its centre, keeps every cow out of danger.
+
+Steps: inflate the obstacles and take the free space (:mod:`.obstacles`), find a path in it
+(:mod:`.visibility`, the default, or :mod:`.sampling`'s RRT*), round its corners
+(:mod:`.smoothing`), round the waypoints to the millimetre and measure the clearance they
+keep. When no path exists, bisection finds the largest clearance that would have worked.
+
+The loader (:mod:`herdphys.loading`) calls :func:`plan_path` once, right after validation, and
+writes the waypoints and a record of how they were made (``path.planned``) into the world, so a
+run folder's ``world.yaml`` shows the path and reruns without planning. No matplotlib here.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from dataclasses import dataclass
+
+import shapely
+
+from herdphys.planning import obstacles as obs
+from herdphys.planning.sampling import PlannerMissing
+from herdphys.planning.smoothing import rounded, tightest_turn
+from herdphys.planning.visibility import shortest_path
+from herdphys.spread import expected_herd_radius
+from herdphys.world import PathSpec, PlannedSpec, PlanSpec, World
+
+RRT_ITERATIONS = 5000
+"""Default RRT* iterations: on the shipped maps its paths are then within a few per cent of
+the visibility graph's shortest path (docs/planning.md)."""
+
+__all__ = ["NoPath", "PlanResult", "PlannerMissing", "herd_start_centre", "plan_path",
+           "planned_world", "resolved_plan"]
+
+
+class NoPath(Exception):
+    """No path keeps the clearance; ``str()`` is the one-line reason."""
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """A planned path and how it was made."""
+
+    waypoints: list[tuple[float, float]]
+    plan: PlanSpec
+    herd_radius: float
+    clearance: float | None
+    """Measured least distance to a danger region (None without regions)."""
+    fence_clearance: float | None
+    length: float
+    tightest_turn: float | None
+    seconds: float
+
+    @property
+    def record(self) -> PlannedSpec:
+        return PlannedSpec(plan=self.plan, herd_radius=_mm(self.herd_radius),
+                           clearance=None if self.clearance is None else _mm(self.clearance),
+                           fence_clearance=(None if self.fence_clearance is None
+                                            else _mm(self.fence_clearance)),
+                           length=_mm(self.length),
+                           tightest_turn=(None if self.tightest_turn is None
+                                          else _mm(self.tightest_turn)))
+
+
+def herd_start_centre(world: World) -> tuple[float, float]:
+    herd = world.herd
+    if herd.start is not None:
+        return (float(herd.start.center[0]), float(herd.start.center[1]))
+    points = herd.positions or []
+    return (sum(p[0] for p in points) / len(points), sum(p[1] for p in points) / len(points))
+
+
+def resolved_plan(world: World) -> tuple[PlanSpec, float]:
+    """The world's plan with every default filled in, and the herd radius behind them."""
+    assert world.path is not None and world.path.plan is not None
+    spec = world.path.plan
+    radius = expected_herd_radius(world)
+    clearance = spec.clearance if spec.clearance is not None else world.path.bound + radius
+    return spec.model_copy(update={
+        "clearance": _mm(clearance),
+        "fence_clearance": _mm(spec.fence_clearance if spec.fence_clearance is not None
+                               else clearance),
+        "turn_radius": spec.turn_radius if spec.turn_radius is not None else world.path.bound,
+        "iterations": ((spec.iterations or RRT_ITERATIONS) if spec.method == "rrt_star"
+                       else None),
+    }), radius
+
+
+def plan_path(world: World) -> PlanResult:
+    """Plan the world's path; raises :class:`NoPath` or :class:`PlannerMissing`."""
+    began = time.perf_counter()
+    if world.goal is None:
+        raise NoPath("needs a goal section: the planned path ends at the goal centre")
+    spec, radius = resolved_plan(world)
+    assert spec.clearance is not None and spec.fence_clearance is not None
+    assert spec.turn_radius is not None
+    start = herd_start_centre(world)
+    goal = (float(world.goal.center[0]), float(world.goal.center[1]))
+    if math.dist(start, goal) < 1e-3:
+        raise NoPath("the herd starts at the goal centre; there is no path to plan")
+    field = obs.Obstacles.from_world(world)
+    clearance, fence_clearance = spec.clearance, spec.fence_clearance
+    piece = obs.component_with(field.free_space(clearance, fence_clearance), start)
+    if piece is None or not piece.covers(obs.Point(goal)):
+        raise NoPath(_no_path_message(field, start, goal, clearance, fence_clearance))
+
+    if spec.method == "rrt_star":
+        from herdphys.planning.sampling import rrt_star_path
+
+        assert spec.iterations is not None
+        raw = rrt_star_path(piece, (world.map.width, world.map.height), start, goal,
+                            spec.iterations, world.seed)
+        if raw is None:
+            raise NoPath(f"rrt_star found no path in {spec.iterations} iterations, though one "
+                         "exists; raise path.plan.iterations or use method visibility")
+    else:
+        raw = shortest_path(piece, start, goal)
+        if raw is None:     # the free space is connected, so this is a degenerate geometry
+            raise NoPath("the visibility graph found no path though start and goal are "
+                         "connected; try method rrt_star")
+
+    shapely.prepare(piece)
+
+    def clear(points: list[tuple[float, float]]) -> bool:
+        return bool(piece.covers(obs.LineString(points)))
+
+    smooth = rounded(raw, spec.turn_radius, clear)
+    waypoints = _distinct([(_mm(x), _mm(y)) for x, y in smooth])
+    waypoints[0], waypoints[-1] = (_mm(start[0]), _mm(start[1])), (_mm(goal[0]), _mm(goal[1]))
+    danger, fence = obs.measured_clearance(field, waypoints)
+    length = sum(math.dist(a, b) for a, b in itertools.pairwise(waypoints))
+    return PlanResult(
+        waypoints=waypoints, plan=spec, herd_radius=radius,
+        clearance=danger if math.isfinite(danger) else None,
+        fence_clearance=fence, length=length, tightest_turn=tightest_turn(waypoints),
+        seconds=time.perf_counter() - began)
+
+
+def planned_world(world: World, result: PlanResult) -> World:
+    """The world with its path's waypoints filled in and the plan recorded."""
+    assert world.path is not None
+    path = PathSpec(waypoints=result.waypoints, bound=world.path.bound, planned=result.record)
+    return world.model_copy(update={"path": path})
+
+
+def _no_path_message(field: obs.Obstacles, start: tuple[float, float],
+                     goal: tuple[float, float], clearance: float, fence_clearance: float) -> str:
+    ends = f"from the herd start {_xy(start)} to the goal {_xy(goal)}"
+    keeps = f"keeps {clearance:g} m from danger"
+    if field.fences:
+        keeps += f" and {fence_clearance:g} m from fences"
+    scale = obs.largest_workable(field, start, goal, clearance, fence_clearance)
+    if scale is None:
+        for name, point in (("herd start", start), ("goal", goal)):
+            what = field.blocking(point, 0.0, 0.0)
+            if what is not None:
+                return f"no path {ends}: the {name} is inside {what}"
+        return f"no path {ends} even touching the obstacles: fences or regions close it off"
+    workable = math.floor(scale * clearance * 10.0) / 10.0
+    text = f"no path {ends} {keeps}; the largest clearance that works is {workable:g} m"
+    if field.fences and fence_clearance != clearance:
+        fence_workable = math.floor(scale * fence_clearance * 10.0) / 10.0
+        text += f" with fence clearance {fence_workable:g} m"
+        return text + (f" (set path.plan.clearance: {workable:g} and "
+                       f"path.plan.fence_clearance: {fence_workable:g})")
+    return text + f" (set path.plan.clearance: {workable:g})"
+
+
+def _distinct(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    out = [points[0]]
+    for p in points[1:]:
+        if p != out[-1]:
+            out.append(p)
+    return out
+
+
+def _mm(x: float) -> float:
+    return round(float(x), 3)
+
+
+def _xy(p: tuple[float, float]) -> str:
+    return f"({p[0]:g}, {p[1]:g})"

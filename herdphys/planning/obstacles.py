@@ -1,0 +1,176 @@
+"""The world's obstacles as shapely shapes: inflated by a clearance, the free space, and the
+clearance a finished path really keeps.
+
+Inflating is shapely's ``buffer`` with round joins, so an inflated corner is an arc about the
+corner (the shortest path around it turns along that arc, never sharper than the clearance).
+shapely puts an arc's vertices on the true circle, so its chords cut inside it; every buffer
+here is enlarged by ``1 / cos(5 degrees)`` (its steps are at most 10 degrees) so that the
+chords lie on or outside the circle and a path in the free space really keeps the clearance.
+What a path keeps is then measured exactly (:func:`measured_clearance`: circles by their
+centre and radius, polygons and fence centre lines by shapely's distance), not from the
+inflated polygons.
+
+Fences are obstacles only in contact mode (in paper mode cows pass through them); a fence is
+its centre line widened by half its thickness, so the thickness counts. The map's rectangle
+bounds the free space: a path stays on the map, but keeps no clearance from its edge (the
+edge is drawn, not a wall).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import shapely
+from shapely.geometry import LineString, Point, Polygon, box
+from shapely.geometry.base import BaseGeometry
+
+from herdphys.world import World
+
+CIRCLE_SEGS = 9
+"""Chords per quarter circle of an inflated circle: 36 equal steps of 10 degrees, so a path
+wrapping it turns 10 degrees at each vertex."""
+
+BUFFER_SEGS = 14
+"""shapely's ``quad_segs`` for inflated polygons and fences. GEOS splits a corner's arc into
+``round(angle / quantum)`` equal steps (quantum ``90 / quad_segs`` degrees), so a step can be
+1.5 quanta; 14 keeps every step under 10 degrees (at most 9.6)."""
+
+MAX_STEP = math.radians(10.0)
+_CHORD = 1.0 / math.cos(MAX_STEP / 2.0)
+"""Radius factor that puts the chords of arcs with steps up to :data:`MAX_STEP` on or outside
+the true circle."""
+
+MARGIN = 0.01
+"""Metres added to every clearance while planning, so that rounding the waypoints to the
+millimetre and floating-point error never leave a path short of the clearance asked for."""
+
+
+@dataclass(frozen=True)
+class Region:
+    """A danger region: a circle (centre, radius) or a polygon."""
+
+    name: str
+    shape: BaseGeometry
+    center: tuple[float, float] | None = None
+    radius: float = 0.0
+
+    def inflated(self, clearance: float) -> BaseGeometry:
+        if self.center is not None:
+            disc = Point(self.center).buffer(self.radius + clearance, quad_segs=CIRCLE_SEGS)
+            return shapely.affinity.scale(disc, _CHORD, _CHORD, origin=self.center)
+        return self.shape.buffer(clearance * _CHORD, quad_segs=BUFFER_SEGS)
+
+    def distance(self, geometry: BaseGeometry) -> float:
+        if self.center is not None:
+            return max(0.0, float(shapely.distance(Point(self.center), geometry)) - self.radius)
+        return float(shapely.distance(self.shape, geometry))
+
+
+@dataclass(frozen=True)
+class Fence:
+    """A fence's centre line and half its thickness."""
+
+    line: LineString
+    half_thickness: float
+
+    def inflated(self, clearance: float) -> BaseGeometry:
+        return self.line.buffer((self.half_thickness + clearance) * _CHORD,
+                                quad_segs=BUFFER_SEGS)
+
+    def distance(self, geometry: BaseGeometry) -> float:
+        return max(0.0, float(shapely.distance(self.line, geometry)) - self.half_thickness)
+
+
+@dataclass(frozen=True)
+class Obstacles:
+    """What a path must keep clear of, and the map it must stay on."""
+
+    regions: tuple[Region, ...]
+    fences: tuple[Fence, ...]
+    area: Polygon
+
+    @classmethod
+    def from_world(cls, world: World) -> Obstacles:
+        regions = []
+        for d in world.danger:
+            if d.circle is not None:
+                centre = (float(d.circle.center[0]), float(d.circle.center[1]))
+                regions.append(Region(d.name, Point(centre).buffer(d.circle.radius), centre,
+                                      float(d.circle.radius)))
+            else:
+                assert d.polygon is not None
+                regions.append(Region(d.name, Polygon(d.polygon)))
+        fences = []
+        if world.physics.collisions:
+            fences = [Fence(LineString(f.points), f.thickness / 2.0) for f in world.fences]
+        return cls(tuple(regions), tuple(fences), box(0.0, 0.0, world.map.width,
+                                                      world.map.height))
+
+    def inflated(self, clearance: float, fence_clearance: float) -> BaseGeometry:
+        """Every obstacle grown by its clearance (plus :data:`MARGIN`), as one shape."""
+        parts = [r.inflated(clearance + MARGIN) for r in self.regions]
+        parts += [f.inflated(fence_clearance + MARGIN) for f in self.fences]
+        return shapely.unary_union(parts) if parts else Polygon()
+
+    def free_space(self, clearance: float, fence_clearance: float) -> BaseGeometry:
+        """The part of the map a path keeping these clearances may use."""
+        return self.area.difference(self.inflated(clearance, fence_clearance))
+
+    def blocking(self, point: Sequence[float], clearance: float, fence_clearance: float
+                 ) -> str | None:
+        """What keeps ``point`` out of the free space: a region's name, "a fence", or None."""
+        p = Point(point)
+        for r in self.regions:
+            if r.inflated(clearance + MARGIN).contains(p):
+                return f"danger region '{r.name}'"
+        for f in self.fences:
+            if f.inflated(fence_clearance + MARGIN).contains(p):
+                return "a fence"
+        return None
+
+
+def component_with(free: BaseGeometry, point: Sequence[float]) -> Polygon | None:
+    """The connected piece of the free space that holds ``point`` (None if it is outside)."""
+    p = Point(point)
+    for part in getattr(free, "geoms", [free]):
+        if isinstance(part, Polygon) and not part.is_empty and part.covers(p):
+            return part
+    return None
+
+
+def connected(obstacles: Obstacles, start: Sequence[float], goal: Sequence[float],
+              clearance: float, fence_clearance: float) -> bool:
+    """Whether any path from start to goal keeps these clearances."""
+    piece = component_with(obstacles.free_space(clearance, fence_clearance), start)
+    return piece is not None and piece.covers(Point(goal))
+
+
+def largest_workable(obstacles: Obstacles, start: Sequence[float], goal: Sequence[float],
+                     clearance: float, fence_clearance: float, tolerance: float = 0.01
+                     ) -> float | None:
+    """The largest fraction ``s`` of both clearances for which a path exists (bisection),
+    None if there is none even at zero clearance. Feasibility only shrinks as the clearance
+    grows, so bisection finds the edge."""
+    if not connected(obstacles, start, goal, 0.0, 0.0):
+        return None
+    lo, hi = 0.0, 1.0
+    top = max(clearance, fence_clearance, tolerance)
+    while (hi - lo) * top > tolerance:
+        mid = 0.5 * (lo + hi)
+        if connected(obstacles, start, goal, mid * clearance, mid * fence_clearance):
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def measured_clearance(obstacles: Obstacles, points: Sequence[Sequence[float]]
+                       ) -> tuple[float, float | None]:
+    """The least distance from the polyline to a danger region (inf without regions) and to a
+    fence's side (None without fences), measured on the regions themselves."""
+    line = LineString(points)
+    danger = min((r.distance(line) for r in obstacles.regions), default=math.inf)
+    fence = min((f.distance(line) for f in obstacles.fences), default=None)
+    return danger, fence
