@@ -225,10 +225,16 @@ def plan_world_path(world: World, fail: Any) -> Any:
         raise fail(("path", "plan"), str(exc)) from None
 
 
-def plan_for(world: World, source: str) -> Any:
-    """:func:`plan_world_path` with errors naming ``source``."""
-    return plan_world_path(world, lambda loc, message: WorldError(source, _format_loc(loc),
-                                                                  message))
+def plan_for(world: World, source: str, overrides: Sequence[str] = ()) -> Any:
+    """:func:`plan_world_path` with errors naming ``source``, or ``--set`` where one of the
+    ``overrides`` set the key, as the loader names them."""
+    set_paths = [_parse_key(text.partition("=")[0].strip()) for text in overrides]
+
+    def fail(loc: tuple[str | int, ...], message: str) -> WorldError:
+        label = SET_SOURCE if any(loc[: len(p)] == p for p in set_paths) else source
+        return WorldError(label, _format_loc(loc), message)
+
+    return plan_world_path(world, fail)
 
 
 def _validate_controller(raw: Any, fail: Any) -> BaseModel:

@@ -9,6 +9,7 @@ it stands. No feasible path is the loader's one-line error naming ``path.plan``,
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 from pathlib import Path
 from typing import Any
@@ -43,7 +44,7 @@ def main(args: argparse.Namespace) -> int:
                          "bound: D}})")
     if world.path.plan is not None:
         given = world.path.plan
-        result = plan_for(world, args.world)
+        result = plan_for(world, args.world, args.overrides)
         world = planned_world(world, result)
         lines = planned_lines(result, given, world.path.bound if world.path else 0.0)
     else:
@@ -95,7 +96,7 @@ def measured_lines(world: Any) -> list[str]:
 
     path = world.path
     points = path.waypoints
-    length = sum(math.dist(a, b) for a, b in zip(points, points[1:], strict=False))
+    length = sum(math.dist(a, b) for a, b in itertools.pairwise(points))
     danger, fence = obs.measured_clearance(obs.Obstacles.from_world(world), points)
     made = (f"planned earlier with method {path.planned.plan.method} (path.planned)"
             if path.planned is not None else "drawn by hand (path.waypoints)")

@@ -152,25 +152,53 @@ def planned_world(world: World, result: PlanResult) -> World:
 
 def _no_path_message(field: obs.Obstacles, start: tuple[float, float],
                      goal: tuple[float, float], clearance: float, fence_clearance: float) -> str:
+    """Why there is no path, and the largest clearance that would have given one.
+
+    With one number in play (no fences, no regions, or the fence clearance equal to the
+    danger clearance, as by default) that number is searched. With two different ones, the
+    one that blocks is searched with the other kept; if both block, both shrink together."""
     ends = f"from the herd start {_xy(start)} to the goal {_xy(goal)}"
-    keeps = f"keeps {clearance:g} m from danger"
+    kept = []
+    if field.regions:
+        kept.append(f"{clearance:g} m from danger")
     if field.fences:
-        keeps += f" and {fence_clearance:g} m from fences"
-    scale = obs.largest_workable(field, start, goal, clearance, fence_clearance)
-    if scale is None:
+        kept.append(f"{fence_clearance:g} m from fences")
+    keeps = f"keeps {' and '.join(kept)}" if kept else "exists"
+    if not obs.connected(field, start, goal, 0.0, 0.0):
         for name, point in (("herd start", start), ("goal", goal)):
             what = field.blocking(point, 0.0, 0.0)
             if what is not None:
                 return f"no path {ends}: the {name} is inside {what}"
         return f"no path {ends} even touching the obstacles: fences or regions close it off"
-    workable = math.floor(scale * clearance * 10.0) / 10.0
-    text = f"no path {ends} {keeps}; the largest clearance that works is {workable:g} m"
-    if field.fences and fence_clearance != clearance:
-        fence_workable = math.floor(scale * fence_clearance * 10.0) / 10.0
-        text += f" with fence clearance {fence_workable:g} m"
-        return text + (f" (set path.plan.clearance: {workable:g} and "
-                       f"path.plan.fence_clearance: {fence_workable:g})")
-    return text + f" (set path.plan.clearance: {workable:g})"
+    one = not field.fences or not field.regions or fence_clearance == clearance
+    if one:
+        scale = obs.largest_workable(field, start, goal, clearance, fence_clearance)
+        assert scale is not None
+        key = "fence_clearance" if not field.regions else "clearance"
+        asked = fence_clearance if not field.regions else clearance
+        workable = _floor(scale * asked)
+        label = "fence clearance" if not field.regions else "clearance"
+        return (f"no path {ends} {keeps}; the largest {label} that works is {workable:g} m "
+                f"(set path.plan.{key}: {workable:g})")
+    fences_only = obs.connected(field, start, goal, clearance, 0.0)
+    danger_only = obs.connected(field, start, goal, 0.0, fence_clearance)
+    scale = obs.largest_workable(field, start, goal, clearance, fence_clearance,
+                                 scale_danger=not fences_only, scale_fences=not danger_only)
+    assert scale is not None
+    danger = clearance if fences_only else _floor(scale * clearance)
+    fence = fence_clearance if danger_only else _floor(scale * fence_clearance)
+    changes = []
+    if not fences_only:
+        changes.append(f"path.plan.clearance: {danger:g}")
+    if not danger_only:
+        changes.append(f"path.plan.fence_clearance: {fence:g}")
+    return (f"no path {ends} {keeps}; it works with clearance {danger:g} m and fence "
+            f"clearance {fence:g} m (set {' and '.join(changes)})")
+
+
+def _floor(x: float) -> float:
+    """Rounded down to 0.1 m: a clearance that still works."""
+    return math.floor(x * 10.0 + 1e-9) / 10.0
 
 
 def _distinct(points: list[tuple[float, float]]) -> list[tuple[float, float]]:

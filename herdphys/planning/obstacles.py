@@ -148,18 +148,24 @@ def connected(obstacles: Obstacles, start: Sequence[float], goal: Sequence[float
 
 
 def largest_workable(obstacles: Obstacles, start: Sequence[float], goal: Sequence[float],
-                     clearance: float, fence_clearance: float, tolerance: float = 0.01
-                     ) -> float | None:
-    """The largest fraction ``s`` of both clearances for which a path exists (bisection),
-    None if there is none even at zero clearance. Feasibility only shrinks as the clearance
-    grows, so bisection finds the edge."""
-    if not connected(obstacles, start, goal, 0.0, 0.0):
+                     clearance: float, fence_clearance: float, scale_danger: bool = True,
+                     scale_fences: bool = True, tolerance: float = 0.01) -> float | None:
+    """The largest fraction ``s`` of the clearances (each scaled only if asked, else kept as
+    given) for which a path exists, by bisection; None if there is none even at ``s = 0``.
+    Feasibility only shrinks as a clearance grows, so bisection finds the edge."""
+
+    def works(s: float) -> bool:
+        return connected(obstacles, start, goal, s * clearance if scale_danger else clearance,
+                         s * fence_clearance if scale_fences else fence_clearance)
+
+    if not works(0.0):
         return None
     lo, hi = 0.0, 1.0
-    top = max(clearance, fence_clearance, tolerance)
+    top = max(clearance if scale_danger else 0.0, fence_clearance if scale_fences else 0.0,
+              tolerance)
     while (hi - lo) * top > tolerance:
         mid = 0.5 * (lo + hi)
-        if connected(obstacles, start, goal, mid * clearance, mid * fence_clearance):
+        if works(mid):
             lo = mid
         else:
             hi = mid

@@ -1,0 +1,305 @@
+"""Path planning: ``path: {plan: ...}`` becomes waypoints that keep their clearance, or one line."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+from shapely.geometry import LineString, Point, Polygon
+
+from herdphys import cli
+from herdphys.errors import WorldError
+from herdphys.loading import dump_world, load_world, parse_world, read_yaml
+from herdphys.planning import sampling
+from herdphys.planning.smoothing import MAX_KINK, rounded, tightest_turn, turn_angles
+from herdphys.run import run_world
+from herdphys.spread import expected_herd_radius
+from tests.conftest import minimal_world
+
+CIRCLE = {"name": "C", "circle": {"center": [150.0, 100.0], "radius": 20.0}}
+TRIANGLE = {"name": "T", "polygon": [[230.0, 0.0], [270.0, 0.0], [250.0, 120.0]]}
+
+
+def field(**sections: Any) -> dict[str, Any]:
+    """A 400 x 200 m field: the herd at (30, 100), the goal at (370, 100), a small herd."""
+    raw = minimal_world(
+        map={"width": 400.0, "height": 200.0},
+        herd={"count": 6, "start": {"center": [30.0, 100.0], "radius": 5.0}},
+        robots={"count": 1, "start": {"center": [40.0, 100.0], "radius": 0.0}},
+        path={"plan": {"clearance": 25.0}, "bound": 10.0},
+        danger=[CIRCLE, TRIANGLE],
+        goal={"center": [370.0, 100.0], "radius": 10.0},
+        controller={"method": "fixed_gain"},
+    )
+    raw.update(sections)
+    return raw
+
+
+def distance_to(region: dict[str, Any], line: LineString) -> float:
+    if "circle" in region:
+        return Point(region["circle"]["center"]).distance(line) - region["circle"]["radius"]
+    return Polygon(region["polygon"]).distance(line)
+
+
+def test_a_planned_path_runs_from_the_herd_start_to_the_goal_and_keeps_its_clearance():
+    world = parse_world(field(), "field.yaml")
+    points = world.path.waypoints
+    assert points[0] == (30.0, 100.0) and points[-1] == (370.0, 100.0)
+    line = LineString(points)
+    for region in (CIRCLE, TRIANGLE):
+        assert distance_to(region, line) >= 25.0
+    assert all(0 <= x <= 400 and 0 <= y <= 200 for x, y in points)
+    assert world.path.planned.clearance >= 25.0
+    assert world.path.planned.length == pytest.approx(line.length, abs=0.01)
+
+
+def test_the_straight_line_is_the_plan_when_nothing_is_in_the_way():
+    world = parse_world(field(danger=[]), "field.yaml")
+    assert world.path.waypoints == [(30.0, 100.0), (370.0, 100.0)]
+    assert world.path.planned.clearance is None and world.path.planned.tightest_turn is None
+
+
+def test_the_planned_path_is_the_shortest_way_around():
+    """Around one disc the shortest path is two tangents and an arc of radius r + c."""
+    world = parse_world(field(danger=[CIRCLE]), "field.yaml")
+    r = 20.0 + 25.0
+    a, c = math.hypot(120.0, 0.0), math.hypot(220.0, 0.0)
+    tangents = math.sqrt(a * a - r * r) + math.sqrt(c * c - r * r)
+    arc = r * (math.pi - math.acos(r / a) - math.acos(r / c))
+    assert world.path.planned.length == pytest.approx(tangents + arc, rel=3e-3)
+
+
+def test_the_default_clearance_is_the_bound_plus_the_herds_expected_radius():
+    raw = field(path={"plan": {}, "bound": 10.0}, danger=[CIRCLE])
+    unplanned = parse_world(raw, "field.yaml", plan=False)
+    world = parse_world(raw, "field.yaml")
+    expected = 10.0 + expected_herd_radius(unplanned)
+    assert world.path.planned.plan.clearance == pytest.approx(expected, abs=1e-3)
+    assert world.path.planned.herd_radius == pytest.approx(expected - 10.0, abs=1e-3)
+    assert distance_to(CIRCLE, LineString(world.path.waypoints)) >= expected - 1e-3
+    assert world.path.planned.plan.turn_radius == 10.0
+
+
+def test_the_herds_expected_radius_grows_with_the_herd_and_with_bodies():
+    def radius(count: int, contact: bool, noise: float = 0.0122) -> float:
+        raw = minimal_world(herd={"count": count, "start": {"center": [100, 100], "radius": 50},
+                                  "model": {"noise_var": noise}},
+                            physics={"collisions": contact})
+        return expected_herd_radius(parse_world(raw, "w"))
+
+    assert radius(10, False) < radius(30, False) < radius(300, False)
+    assert radius(30, True) > radius(30, False)
+    assert radius(30, False, noise=0.0) == pytest.approx(0.0732 / 0.0225)   # theta2 / theta1
+
+
+GATED = [{"polyline": [[200.0, 0.0], [200.0, 120.0]], "thickness": 1.0},
+         {"polyline": [[200.0, 180.0], [200.0, 200.0]], "thickness": 1.0}]
+
+
+def test_in_contact_mode_the_path_goes_through_the_fence_gate_and_keeps_clear_of_its_posts():
+    raw = field(danger=[], fences=GATED, physics={"collisions": True},
+                path={"plan": {"clearance": 25.0, "fence_clearance": 20.0}, "bound": 10.0})
+    world = parse_world(raw, "field.yaml")
+    line = LineString(world.path.waypoints)
+    crossing = line.intersection(LineString([(200.0, 0.0), (200.0, 200.0)]))
+    assert 120.0 < crossing.y < 180.0
+    for fence in GATED:
+        assert LineString(fence["polyline"]).distance(line) - 0.5 >= 20.0
+    assert world.path.planned.fence_clearance >= 20.0
+
+
+def test_in_paper_mode_fences_do_not_bend_the_path():
+    world = parse_world(field(danger=[], fences=GATED), "field.yaml")
+    assert world.path.waypoints == [(30.0, 100.0), (370.0, 100.0)]
+
+
+def test_a_gate_too_narrow_for_the_clearance_names_the_fence_clearance_that_fits():
+    raw = field(danger=[], fences=GATED, physics={"collisions": True},
+                path={"plan": {"clearance": 25.0, "fence_clearance": 40.0}, "bound": 10.0})
+    with pytest.raises(WorldError) as caught:
+        parse_world(raw, "field.yaml")
+    message = str(caught.value)
+    assert message.startswith("field.yaml: path.plan: no path from the herd start (30, 100)")
+    assert "keeps 40 m from fences; the largest fence clearance that works is " in message
+    workable = float(message.split("works is ")[1].split(" m")[0])
+    # The gate is 60 m between posts 0.5 m thick: 29.5 m either side of its middle.
+    assert 29.0 < workable <= 29.5
+    assert message.endswith(f"(set path.plan.fence_clearance: {workable:g})")
+
+
+def test_with_two_clearances_the_one_that_blocks_is_named():
+    """The gate blocks 40 m of fence clearance; the 25 m from the disc are kept."""
+    raw = field(danger=[CIRCLE], fences=GATED, physics={"collisions": True},
+                path={"plan": {"clearance": 25.0, "fence_clearance": 40.0}, "bound": 10.0})
+    with pytest.raises(WorldError) as caught:
+        parse_world(raw, "field.yaml")
+    assert "keeps 25 m from danger and 40 m from fences; it works with clearance 25 m and " \
+        "fence clearance 29.3 m (set path.plan.fence_clearance: 29.3)" in str(caught.value)
+
+
+def blocked(clearance: float) -> dict[str, Any]:
+    """A wall of two discs across the field leaves a 60 m gap: 30 m of clearance fits."""
+    wall = [{"name": "N", "circle": {"center": [200.0, 180.0], "radius": 50.0}},
+            {"name": "S", "circle": {"center": [200.0, 20.0], "radius": 50.0}}]
+    return field(danger=wall, path={"plan": {"clearance": clearance}, "bound": 10.0})
+
+
+def test_a_blocked_goal_is_one_line_naming_path_plan_and_the_clearance_that_works(
+        write_world, capsys):
+    path = write_world(blocked(45.0), "blocked.yaml")
+    code = cli.main(["plan", str(path)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith(f"error: {path}: path.plan: no path from the herd start (30, 100) "
+                          "to the goal (370, 100) keeps 45 m from danger; the largest "
+                          "clearance that works is ")
+    workable = float(err.split("works is ")[1].split(" m")[0])
+    assert 29.0 < workable < 30.0          # the gap is 60 m wide
+    assert err.endswith(f"(set path.plan.clearance: {workable:g})\n")
+    assert parse_world(blocked(workable), "w").path.planned.clearance >= workable
+    with pytest.raises(WorldError):
+        parse_world(blocked(workable + 0.2), "w")
+
+
+def test_a_goal_inside_a_danger_region_says_so():
+    raw = field(goal={"center": [150.0, 100.0], "radius": 5.0})
+    with pytest.raises(WorldError, match=r"path\.plan: .*: the goal is inside danger region 'C'"):
+        parse_world(raw, "field.yaml")
+
+
+def test_a_plan_needs_a_goal():
+    raw = field()
+    del raw["goal"]
+    with pytest.raises(WorldError, match=r"path\.plan: needs a goal section"):
+        parse_world(raw, "field.yaml")
+
+
+@pytest.mark.parametrize("path", [
+    {"bound": 10.0},
+    {"waypoints": [[30, 100], [370, 100]], "plan": {}, "bound": 10.0},
+])
+def test_a_path_has_exactly_one_of_waypoints_or_plan(path):
+    with pytest.raises(WorldError, match="path: give exactly one of waypoints or plan"):
+        parse_world(field(path=path), "field.yaml")
+
+
+def test_iterations_belong_to_rrt_star_only():
+    raw = field(path={"plan": {"iterations": 100}, "bound": 10.0})
+    with pytest.raises(WorldError, match=r"path\.plan\.iterations: only method rrt_star"):
+        parse_world(raw, "field.yaml")
+
+
+def test_the_resolved_world_reloads_to_the_same_world_without_planning(monkeypatch):
+    world = parse_world(field(), "field.yaml")
+    text = dump_world(world)
+
+    def no_planning(*args: Any) -> Any:
+        raise AssertionError("a resolved world was planned again")
+
+    monkeypatch.setattr("herdphys.planning.plan_path", no_planning)
+    again = parse_world(read_yaml(text, "again"), "again")
+    assert again == world
+    assert dump_world(again) == text
+
+
+def test_a_run_folder_records_the_planned_waypoints_and_how_they_were_made(tmp_path):
+    world = parse_world(field(time={"dt": 1.0, "duration": 20.0}), "field.yaml")
+    run_world(world, out=tmp_path / "run")
+    saved = yaml.safe_load((tmp_path / "run" / "world.yaml").read_text())
+    assert [tuple(p) for p in saved["path"]["waypoints"]] == world.path.waypoints
+    assert saved["path"]["plan"] is None
+    assert saved["path"]["planned"]["plan"]["method"] == "visibility"
+    assert load_world(tmp_path / "run" / "world.yaml") == world
+
+
+def test_the_plan_command_prints_the_plan_and_draws_it(write_world, tmp_path, capsys):
+    path = write_world(field(), "field.yaml")
+    out = tmp_path / "plan.png"
+    assert cli.main(["plan", str(path), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    world = parse_world(field(), "field.yaml")
+    assert "method: visibility" in printed
+    assert f"length: {world.path.planned.length:.1f} m" in printed
+    assert f"clearance from danger: {world.path.planned.clearance:.2f} m (asked 25 m)" in printed
+    assert "planning time: " in printed
+    assert f"waypoints ({len(world.path.waypoints)}):" in printed
+    assert "  [30, 100]" in printed and "  [370, 100]" in printed
+    assert out.read_bytes().startswith(b"\x89PNG")
+
+
+def test_the_plan_command_measures_a_path_drawn_by_hand(write_world, capsys):
+    raw = field(path={"waypoints": [[30, 100], [150, 170], [370, 100]], "bound": 10.0})
+    assert cli.main(["plan", str(write_world(raw))]) == 0
+    printed = capsys.readouterr().out
+    assert "path: drawn by hand (path.waypoints)" in printed
+    line = LineString([(30, 100), (150, 170), (370, 100)])
+    kept = min(distance_to(CIRCLE, line), distance_to(TRIANGLE, line))
+    assert f"clearance from danger: {kept:.2f} m" in printed
+    assert "tightest turn: a sharp corner" in printed
+
+
+def test_a_plan_command_with_a_bad_out_suffix_is_one_line(write_world, capsys):
+    assert cli.main(["plan", str(write_world(field())), "--out", "plan.jpg"]) == 2
+    assert "--out plan.jpg: must end in .png or .svg" in capsys.readouterr().err
+
+
+def test_a_sharp_corner_is_rounded_to_the_turn_radius_where_it_is_free():
+    corner = [(0.0, 0.0), (100.0, 0.0), (100.0, 100.0)]
+    path = rounded(corner, 30.0, lambda points: True)
+    assert np.degrees(turn_angles(np.array(path))).max() <= math.degrees(MAX_KINK) + 1e-6
+    assert tightest_turn(path) == pytest.approx(30.0, rel=0.01)
+    assert path[0] == (0.0, 0.0) and path[-1] == (100.0, 100.0)
+
+
+def test_a_rounded_corner_shrinks_where_the_full_arc_would_cut_the_clearance():
+    corner = [(0.0, 0.0), (100.0, 0.0), (100.0, 100.0)]
+    post = Point(85.0, 15.0)        # 15 m from the legs; the full 30 m arc passes 8.8 m off
+    path = rounded(corner, 30.0, lambda points: LineString(points).distance(post) >= 12.0)
+    radius = tightest_turn(path)
+    assert 0.0 < radius < 30.0
+    assert LineString(path).distance(post) >= 12.0
+
+
+def test_rrt_star_without_ompl_is_one_line_with_the_install_command(monkeypatch, write_world,
+                                                                    capsys):
+    def missing() -> Any:
+        raise sampling.PlannerMissing(sampling.INSTALL)
+
+    monkeypatch.setattr(sampling, "_ompl", missing)
+    raw = field(path={"plan": {"method": "rrt_star"}, "bound": 10.0})
+    path = write_world(raw, "sampled.yaml")
+    assert cli.main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err == (f"error: {path}: path.plan.method: rrt_star needs OMPL: "
+                   "pip install 'herdphys[planning]'\n")
+
+
+needs_ompl = pytest.mark.skipif(not sampling.available(), reason="OMPL is not installed")
+
+
+@needs_ompl
+def test_rrt_star_keeps_the_clearance_and_gives_the_same_path_for_the_same_seed():
+    raw = field(path={"plan": {"method": "rrt_star", "clearance": 25.0, "iterations": 1500},
+                      "bound": 10.0})
+    first = parse_world(raw, "field.yaml")
+    line = LineString(first.path.waypoints)
+    for region in (CIRCLE, TRIANGLE):
+        assert distance_to(region, line) >= 25.0
+    assert parse_world(raw, "field.yaml").path.waypoints == first.path.waypoints
+    other = parse_world({**raw, "seed": 2}, "field.yaml")
+    assert other.path.waypoints != first.path.waypoints
+    shortest = parse_world(field(), "field.yaml").path.planned.length
+    assert shortest <= first.path.planned.length < 1.1 * shortest
+
+
+def test_the_shipped_planned_world_keeps_its_herd_out_of_danger_for_a_while():
+    world = load_world(Path(__file__).parent.parent / "worlds" / "planned-s-bend.yaml",
+                       ["time.duration=1500", "herd.count=10"])
+    assert world.path.planned.clearance >= world.path.planned.plan.clearance
+    metrics = run_world(world).metrics
+    assert metrics["danger_entries"] == 0
