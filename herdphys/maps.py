@@ -9,7 +9,8 @@ goal, so Method 3 runs too.
 Solvable means the planner finds a path with its default clearance in both modes (contact
 mode adds the fences and the cows' bodies, so it is the stricter). Candidates are drawn from
 one generator seeded by the seed until one is solvable, so the seed alone fixes the result.
-The first region is put on the straight line from start to goal, so a path must bend.
+The first region is put on the straight line from start to goal, so a path must bend; fences
+keep 5 m off every region.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from typing import Any
 
 import numpy as np
 import yaml
+from shapely.geometry import LineString, Point
 
 from herdphys.loading import parse_world
 from herdphys.planning import (
@@ -180,6 +182,8 @@ def _candidate(rng: np.random.Generator, o: MapOptions) -> dict[str, Any] | None
         else:
             return None
     fences = _fences(rng, o, start, goal) if o.fences else []
+    if fences and _fences_cross_regions(fences, circles):
+        return None
     contact = o.fences if o.contact is None else o.contact
     lead = (goal - start) / np.hypot(*(goal - start))
     robots = start + ROBOT_LEAD * lead
@@ -240,6 +244,14 @@ def _fences(rng: np.random.Generator, o: MapOptions, start: np.ndarray, goal: np
         out.append({"polyline": [at(y_gate + width / 2), at(h)],
                     "thickness": FENCE_THICKNESS})
     return out
+
+
+def _fences_cross_regions(fences: list[dict[str, Any]],
+                          circles: list[tuple[np.ndarray, float]]) -> bool:
+    """Whether a fence passes within 5 m of a region (of the disc that holds it)."""
+    lines = [LineString(f["polyline"]) for f in fences]
+    return any(line.distance(Point(*centre)) < radius + 5.0
+               for line in lines for centre, radius in circles)
 
 
 def _herd_radius(o: MapOptions) -> float:

@@ -1,4 +1,4 @@
-"""Generated maps: ``herdphys map random`` writes valid, solvable worlds, the same bytes per seed."""
+"""Generated maps: ``herdphys map random`` writes valid, solvable worlds, alike per seed."""
 
 from __future__ import annotations
 

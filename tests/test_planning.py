@@ -303,3 +303,15 @@ def test_the_shipped_planned_world_keeps_its_herd_out_of_danger_for_a_while():
     assert world.path.planned.clearance >= world.path.planned.plan.clearance
     metrics = run_world(world).metrics
     assert metrics["danger_entries"] == 0
+
+
+def test_a_planned_turn_tighter_than_asked_is_a_warning():
+    from herdphys.commands.common import world_warnings
+
+    world = parse_world(field(path={"plan": {"clearance": 5.0, "turn_radius": 60.0},
+                                    "bound": 10.0}), "field.yaml")
+    assert world.path.planned.tightest_turn < 60.0
+    (warning,) = list(world_warnings(world, "field.yaml"))
+    assert warning.startswith("field.yaml: the planned path has a turn of radius ")
+    assert "tighter than path.plan.turn_radius 60 m" in warning
+    assert list(world_warnings(parse_world(field(), "field.yaml"), "field.yaml")) == []

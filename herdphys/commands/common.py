@@ -52,5 +52,14 @@ def world_warnings(world: World, source: str) -> Iterator[str]:
     if world.fences and not mode_class(world).enforces_fences:
         yield (f"{source}: fences are not enforced in paper mode (physics.collisions: false); "
                "cows and robots pass through them")
+    planned = world.path.planned if world.path is not None else None
+    if planned is not None and planned.tightest_turn is not None and \
+            planned.plan.turn_radius is not None and \
+            planned.tightest_turn < planned.plan.turn_radius - 1e-3:
+        turn = ("a sharp corner" if planned.tightest_turn == 0.0
+                else f"a turn of radius {planned.tightest_turn:g} m")
+        yield (f"{source}: the planned path has {turn}, tighter than path.plan.turn_radius "
+               f"{planned.plan.turn_radius:g} m, where a rounder turn would cut the clearance; "
+               "a herd may stray there (see herdphys plan)")
     for text in world.controller.world_warnings(world):
         yield f"{source}: {text}"
