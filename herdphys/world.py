@@ -186,7 +186,7 @@ class PlanSpec(Section):
 
     method: Literal["visibility", "rrt_star"] = "visibility"
     """``visibility``: the shortest path around the inflated obstacles; ``rrt_star``: OMPL's
-    sampling-based RRT* (install ``herdphys[planning]``)."""
+    sampling-based RRT* (the ``planning`` extra: OMPL 2)."""
     clearance: NonNegative | None = None
     """Least distance (m) from the path to any danger region; default the bound plus the herd's
     expected radius."""

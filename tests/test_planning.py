@@ -276,7 +276,7 @@ def test_rrt_star_without_ompl_is_one_line_with_the_install_command(monkeypatch,
     assert cli.main(["check", str(path)]) == 2
     err = capsys.readouterr().err
     assert err == (f"error: {path}: path.plan.method: rrt_star needs OMPL: "
-                   "pip install 'herdphys[planning]'\n")
+                   "pip install 'ompl>=2.0,<3' (herdphys's planning extra)\n")
 
 
 needs_ompl = pytest.mark.skipif(not sampling.available(), reason="OMPL is not installed")

@@ -16,7 +16,8 @@ It prints, per approach, the median and largest time, how often it failed (an ex
 no path where one exists), and how far its path length is from the other's. With
 ``--rrt-star`` it also runs OMPL's RRT* (the option ``method: rrt_star``) and reports its time
 and its length over the shortest. Last, the whole ``plan_path`` (the default method with
-corner rounding and clearance measurement), as the loader runs it.
+corner rounding and clearance measurement), as the loader runs it, and the time to generate
+a map (candidates drawn until one is solvable in both modes).
 """
 
 from __future__ import annotations
@@ -90,11 +91,16 @@ def main() -> None:
     failures: dict[str, int] = dict.fromkeys(names, 0)
     ratios: dict[str, list[float]] = {k: [] for k in names}
     vertices = []
+    generation: list[float] = []
+    attempts: list[int] = []
     # Warm up the compiled parts so that the first map does not carry their start-up.
     warm = random_map(MapOptions(seed=10_000, **options))
     plan_path(parse_world({**warm.raw, "physics": {"collisions": True}}, "warm", plan=False))
     for seed in range(args.maps):
+        began = time.perf_counter()
         made = random_map(MapOptions(seed=seed, **options))
+        generation.append(time.perf_counter() - began)
+        attempts.append(made.attempts)
         world = parse_world({**made.raw, "physics": {"collisions": True}}, "bench", plan=False)
         spec, _ = resolved_plan(world)
         assert spec.clearance is not None and spec.fence_clearance is not None
@@ -141,8 +147,12 @@ def main() -> None:
         spread = (f"{statistics.median(r):.4f}, {max(r):.4f}" if r else "-")
         print(f"{name:22} {statistics.median(t):9.3f} {max(t):7.3f} "
               f"{failures.get(name, 0):7d} {spread:>32}")
+    print(f"generating a map (herdphys.maps.random_map): median "
+          f"{statistics.median(generation):.2f} s, max {max(generation):.2f} s; "
+          f"candidates drawn: median "
+          f"{statistics.median(attempts):.0f}, max {max(attempts)}")
     if args.rrt_star and not ompl_available():
-        print("(OMPL is not installed: pip install 'herdphys[planning]')")
+        print("(OMPL is not installed: pip install 'ompl>=2.0,<3')")
 
 
 if __name__ == "__main__":

@@ -55,7 +55,7 @@ def world_warnings(world: World, source: str) -> Iterator[str]:
     planned = world.path.planned if world.path is not None else None
     if planned is not None and planned.tightest_turn is not None and \
             planned.plan.turn_radius is not None and \
-            planned.tightest_turn < planned.plan.turn_radius - 1e-3:
+            not _turns_as_asked(planned.tightest_turn, planned.plan.turn_radius):
         turn = ("a sharp corner" if planned.tightest_turn == 0.0
                 else f"a turn of radius {planned.tightest_turn:g} m")
         yield (f"{source}: the planned path has {turn}, tighter than path.plan.turn_radius "
@@ -63,3 +63,9 @@ def world_warnings(world: World, source: str) -> Iterator[str]:
                "a herd may stray there (see herdphys plan)")
     for text in world.controller.world_warnings(world):
         yield f"{source}: {text}"
+
+
+def _turns_as_asked(tightest: float, turn_radius: float) -> bool:
+    from herdphys.planning.smoothing import turns_as_asked  # shapely, only for planned paths
+
+    return turns_as_asked(tightest, turn_radius)

@@ -127,8 +127,10 @@ def _clearance_line(label: str, kept: float | None, asked: float, note: str) -> 
 def _turn_line(turn: float | None, asked: float, note: str) -> str:
     if turn is None:
         return "tightest turn: straight path"
-    short = "" if turn >= asked - 1e-6 else "; tighter where a rounder turn would cut the " \
-        "clearance"
+    from herdphys.planning.smoothing import turns_as_asked
+
+    short = "" if turns_as_asked(turn, asked) else "; tighter where a rounder turn would cut " \
+        "the clearance"
     return f"tightest turn: {_corner(turn)} (asked {asked:g} m{note}{short})"
 
 

@@ -1,4 +1,4 @@
-"""A sampling-based path: OMPL's RRT* in the free space (the optional ``herdphys[planning]``).
+"""A sampling-based path: OMPL's RRT* in the free space (the optional ``planning`` extra).
 
 RRT* grows a tree of random collision-free motions and rewires it toward the shortest path;
 OMPL's path simplifier then shortcuts the answer. Two choices make it repeatable and exact:
@@ -19,7 +19,7 @@ import numpy as np
 import shapely
 from shapely.geometry import LineString, Polygon
 
-INSTALL = "pip install 'herdphys[planning]'"
+INSTALL = "pip install 'ompl>=2.0,<3' (herdphys's planning extra)"
 
 
 class PlannerMissing(Exception):
@@ -27,10 +27,16 @@ class PlannerMissing(Exception):
 
 
 def _ompl() -> tuple[Any, Any, Any]:
+    """OMPL's modules; 2.x only (1.x had other Python bindings, with another API)."""
+    from importlib import metadata
+
     try:
         from ompl import base, geometric, util
-    except ImportError:
+        major = int(metadata.version("ompl").split(".")[0])
+    except (ImportError, metadata.PackageNotFoundError, ValueError):
         raise PlannerMissing(INSTALL) from None
+    if major != 2:
+        raise PlannerMissing(f"{INSTALL}; found OMPL {metadata.version('ompl')}")
     return base, geometric, util
 
 

@@ -83,6 +83,13 @@ def tightest_turn(points: Sequence[Sequence[float]]) -> float | None:
     return float(min(radii)) if radii else None
 
 
+def turns_as_asked(tightest: float | None, turn_radius: float) -> bool:
+    """Whether a path whose :func:`tightest_turn` is ``tightest`` turns no tighter than asked,
+    to within 1 %: the measure reads a sampled arc of radius ``rho`` as ``rho cos(step / 2)``
+    (0.4 % less), and millimetre waypoints move short chords' angles a little more."""
+    return tightest is None or tightest >= 0.99 * turn_radius - 1e-3
+
+
 def rounded(points: Sequence[Sequence[float]], turn_radius: float,
             clear: Callable[[list[Point]], bool]) -> list[Point]:
     """The polyline with each corner sharper than :data:`MAX_KINK` filleted (see the module).
