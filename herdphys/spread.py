@@ -54,14 +54,21 @@ def expected_herd_radius(world: World) -> float:
     herd = world.herd
     model = herd.model
     m = herd.size
-    body = herd.radius if world.physics.collisions else 0.0
+    contact = _has_contacts(world)
+    body = herd.radius if contact else 0.0
     lam = noise_length(world)
     if not math.isfinite(lam):
         return _start_spread(world) + body
     spacing = model.theta2 / model.theta1
     noise = NOISE_FACTOR * lam * math.log(m) if m > 1 else 0.0
-    packed = herd.radius * math.sqrt(m / PACKING) if world.physics.collisions else 0.0
+    packed = herd.radius * math.sqrt(m / PACKING) if contact else 0.0
     return max(spacing, noise, packed) + body
+
+
+def _has_contacts(world: World) -> bool:
+    from herdphys.modes import mode_class  # pymunk; only when an estimate is asked for
+
+    return mode_class(world).has_contacts
 
 
 def _start_spread(world: World) -> float:

@@ -102,8 +102,10 @@ class Obstacles:
             else:
                 assert d.polygon is not None
                 regions.append(Region(d.name, Polygon(d.polygon)))
+        from herdphys.modes import mode_class
+
         fences = []
-        if world.physics.collisions:
+        if mode_class(world).enforces_fences:
             fences = [Fence(LineString(f.points), f.thickness / 2.0) for f in world.fences]
         return cls(tuple(regions), tuple(fences), box(0.0, 0.0, world.map.width,
                                                       world.map.height))
