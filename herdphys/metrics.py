@@ -22,8 +22,9 @@ Definitions (per simulation step, after the bodies moved):
 * Contact mode (0 in paper mode, where nothing touches; see :mod:`herdphys.contacts` for when
   a contact begins and how closing speed is measured): ``robot_cow_contacts`` robot-cow
   contacts begun; ``robot_cow_strikes`` those begun closing faster than
-  ``metrics.strike_speed``; ``robot_cow_impulse_max`` / ``_total`` the largest robot-cow
-  impulse of one read and their sum (N s); ``robot_fence_contacts`` robot-fence contacts
+  ``metrics.strike_speed``; ``robot_cow_impulse_max`` the impact impulse of the hardest of
+  them and ``robot_cow_impulse_total`` the robots' push on cows summed over the run (N s);
+  ``robot_fence_contacts`` robot-fence contacts
   begun; ``cow_fence_seconds`` cow-seconds in contact with a fence; ``leader_blocked_seconds``
   (and ``robot_blocked_seconds``, summed over robots) the time a robot achieved less than
   ``metrics.blocked_ratio`` of the velocity its drive would have reached without contacts.
@@ -48,7 +49,15 @@ from typing import Any
 
 import numpy as np
 
-from herdphys.contacts import BEGUN_ROBOT_COW, BEGUN_ROBOT_FENCE, COWS_ON_FENCES, STRIKES
+from herdphys.contacts import (
+    BEGUN_ROBOT_COW,
+    BEGUN_ROBOT_FENCE,
+    COWS_ON_FENCES,
+    IMPACT_MAX,
+    N_EVENTS,
+    PUSH,
+    STRIKES,
+)
 from herdphys.geometry import CIRCLE, project, region_contains, region_distance
 from herdphys.kernels import njit
 
@@ -78,11 +87,15 @@ ROBOTS_BLOCKED = 11
 IMPULSE_TOTAL = 12
 IMPULSE_MAX = 13
 COW_FENCE_SECONDS = 14
-TELEMETRY = 15
+ROBOT_COW_CONTACTS = 15      # counts, kept as floats (exact to 2**53)
+ROBOT_COW_STRIKES = 16
+ROBOT_FENCE_CONTACTS = 17
+TELEMETRY = 18
 FIRST_SUM = MAX_DEVIATION   # floats[FIRST_SUM:TELEMETRY + t] accumulate over steps
-# Rows of the integer accumulator, one column per danger region; then the contact counts.
+# Rows of the integer accumulator, one column per danger region.
 COUNTS, ENTRIES, INSIDE_STEPS, TOUCHES = 0, 1, 2, 3
-ROBOT_COW_CONTACTS, ROBOT_COW_STRIKES, ROBOT_FENCE_CONTACTS = 0, 1, 2
+# Planes of the per-cow marks: whether each cow is inside / touching each region.
+INSIDE, TOUCHING = 0, 1
 # Slots of observe's params.
 P_BOUND, P_GOAL_X, P_GOAL_Y, P_GOAL_R, P_COW_R, P_COW_V2, P_ROBOT_V2 = 0, 1, 2, 3, 4, 5, 6
 P_X_LO, P_X_HI, P_Y_LO, P_Y_HI, P_DT, P_RIGID = 7, 8, 9, 10, 11, 12
@@ -93,18 +106,18 @@ N_PARAMS = 13
 def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
             path_points: np.ndarray, path_cum: np.ndarray,
             kinds: np.ndarray, circles: np.ndarray, verts: np.ndarray, offsets: np.ndarray,
-            params: np.ndarray, inside: np.ndarray, touching: np.ndarray, ints: np.ndarray,
-            contact_ints: np.ndarray, floats: np.ndarray, telemetry: np.ndarray,
-            slots: np.ndarray, blocked: np.ndarray, events: np.ndarray,
-            impulses: np.ndarray) -> int:
+            params: np.ndarray, marks: np.ndarray, ints: np.ndarray, floats: np.ndarray,
+            telemetry: np.ndarray, slots: np.ndarray, blocked: np.ndarray,
+            events: np.ndarray) -> int:
     """One step's observation and metric update, in one compiled call.
 
     ``params`` is laid out by the ``P_*`` slots (a goal radius < 0: no goal; a cow radius < 0:
-    no touches, as in paper mode). ``floats``, ``ints`` and ``contact_ints`` are the
-    accumulators laid out by the slot constants; ``floats`` ends with the telemetry sums and
-    then each region's closest approach of the herd centre. ``slots`` are the followers'
-    offsets from the leader (rigid formation), ``blocked`` which robots were blocked, ``events``
-    and ``impulses`` the contact sensor's tally of the step. The arguments are packed because
+    no touches, as in paper mode). ``marks`` (2, m, k) says which cows were inside and
+    touching which region. ``floats`` and ``ints`` are the accumulators laid out by the slot
+    constants; ``floats`` ends with the telemetry sums and then each region's closest approach
+    of the herd centre. ``slots`` are the followers' offsets from the leader (rigid
+    formation), ``blocked`` which robots were blocked, ``events`` the contact sensor's tally of
+    the step (:mod:`herdphys.contacts`). The arguments are packed because
     passing an array to a compiled function costs about 0.1 us, a lot at 30 cows.
     Returns OK, GOAL or a fault (NOT_FINITE, TOO_FAST, FAR_AWAY).
     """
@@ -163,13 +176,13 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
         for i in range(n):
             if blocked[i]:
                 floats[ROBOTS_BLOCKED] += dt
-    contact_ints[ROBOT_COW_CONTACTS] += events[BEGUN_ROBOT_COW]
-    contact_ints[ROBOT_COW_STRIKES] += events[STRIKES]
-    contact_ints[ROBOT_FENCE_CONTACTS] += events[BEGUN_ROBOT_FENCE]
+    floats[ROBOT_COW_CONTACTS] += events[BEGUN_ROBOT_COW]
+    floats[ROBOT_COW_STRIKES] += events[STRIKES]
+    floats[ROBOT_FENCE_CONTACTS] += events[BEGUN_ROBOT_FENCE]
     floats[COW_FENCE_SECONDS] += events[COWS_ON_FENCES] * dt
-    floats[IMPULSE_TOTAL] += impulses[0]
-    if impulses[1] > floats[IMPULSE_MAX]:
-        floats[IMPULSE_MAX] = impulses[1]
+    floats[IMPULSE_TOTAL] += events[PUSH]
+    if events[IMPACT_MAX] > floats[IMPULSE_MAX]:
+        floats[IMPULSE_MAX] = events[IMPACT_MAX]
 
     n_regions = kinds.shape[0]
     cow_r = params[P_COW_R]
@@ -193,17 +206,17 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
                     now_in or region_distance(kinds, circles, verts, offsets, k, x, y) < cow_r)
             if now_in:
                 ints[COUNTS, k] += 1
-                if inside[i, k] == 0:
+                if marks[INSIDE, i, k] == 0:
                     ints[ENTRIES, k] += 1
-                inside[i, k] = 1
+                marks[INSIDE, i, k] = 1
             else:
-                inside[i, k] = 0
+                marks[INSIDE, i, k] = 0
             if now_touching:
-                if touching[i, k] == 0:
+                if marks[TOUCHING, i, k] == 0:
                     ints[TOUCHES, k] += 1
-                touching[i, k] = 1
+                marks[TOUCHING, i, k] = 1
             else:
-                touching[i, k] = 0
+                marks[TOUCHING, i, k] = 0
     closest = TELEMETRY + telemetry.shape[0]
     for k in range(n_regions):
         ints[INSIDE_STEPS, k] += ints[COUNTS, k]
@@ -238,10 +251,10 @@ class Metrics:
         self.dt = dt
         self.contact = contact
         k = len(danger_names)
-        self.inside = np.zeros((cows, k), dtype=np.uint8)
-        self.touching = np.zeros((cows, k), dtype=np.uint8)
+        self.marks = np.zeros((2, cows, k), dtype=np.uint8)
         self.ints = np.zeros((4, k), dtype=np.int64)
-        self.contact_ints = np.zeros(3, dtype=np.int64)
+        self.no_events = np.zeros(N_EVENTS)
+        """The contact events of a mode where nothing touches."""
         t = len(telemetry_names)
         self.floats = np.zeros(TELEMETRY + t + k)
         self.floats[TELEMETRY + t:] = np.inf
@@ -269,7 +282,7 @@ class Metrics:
 
     @property
     def strikes_so_far(self) -> int:
-        return int(self.contact_ints[ROBOT_COW_STRIKES])
+        return int(self.floats[ROBOT_COW_STRIKES])
 
     @property
     def leader_blocked_so_far(self) -> float:
@@ -282,7 +295,6 @@ class Metrics:
     def clear_counts(self) -> None:
         """Zero what accumulates over steps (the start state is observed, not counted)."""
         self.ints[ENTRIES:] = 0
-        self.contact_ints[:] = 0
         self.floats[FIRST_SUM:TELEMETRY + len(self.telemetry_names)] = 0.0
 
     def see_closest_cows(self, distance: float) -> None:
@@ -351,7 +363,7 @@ def _float(slot: int) -> Callable[[Metrics], float]:
 
 
 def _count(slot: int) -> Callable[[Metrics], int]:
-    return lambda mx: int(mx.contact_ints[slot])
+    return lambda mx: int(mx.floats[slot])
 
 
 REPORTERS: tuple[Reporter, ...] = (
@@ -388,9 +400,10 @@ REPORTERS: tuple[Reporter, ...] = (
              "of those, begun closing faster than metrics.strike_speed",
              _count(ROBOT_COW_STRIKES)),
     Reporter("robot_cow_impulse_max", "robot-cow impulse max", " N s",
-             "largest robot-cow impulse of one contact read (N s)", _float(IMPULSE_MAX)),
+             "impact impulse of the hardest robot-cow contact begun (N s)",
+             _float(IMPULSE_MAX)),
     Reporter("robot_cow_impulse_total", "robot-cow impulse total", " N s",
-             "robot-cow impulses summed over the run (N s)", _float(IMPULSE_TOTAL)),
+             "the robots' push on cows, summed over the run (N s)", _float(IMPULSE_TOTAL)),
     Reporter("robot_fence_contacts", "robot-fence contacts", "",
              "robot-fence contacts begun", _count(ROBOT_FENCE_CONTACTS)),
     Reporter("cow_fence_seconds", "cow-fence contact", " cow s",

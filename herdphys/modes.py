@@ -11,56 +11,21 @@ mode a world is in; it asks the mode (``has_contacts``, ``enforces_fences``).
 * :class:`RigidBodies` (``physics.collisions: true``): cows and robots are circles, fences solid
   segments; a robot is a dynamic body driven toward its command by a bounded force
   (:func:`herdphys.robots.drive_forces`), so cows and fences can block it. Contacts are read in
-  bulk (:mod:`herdphys.contacts`).
+  bulk at the end of each step (:mod:`herdphys.contacts`).
 """
 
 from __future__ import annotations
 
-import math
 from typing import ClassVar
 
 import numpy as np
 
 from herdphys.contacts import ContactSensor
-from herdphys.kernels import njit
 from herdphys.mapgeometry import MapGeometry
 from herdphys.physics import BodyTable, build_space, substep_force_scale
 from herdphys.robots import drive_forces, update_blocked
 from herdphys.state import SimState
 from herdphys.world import World
-
-
-@njit(cache=True)
-def robots_in_reach(positions: np.ndarray, velocities: np.ndarray, m: int, reach_radius: float,
-                    max_speed: float, dt: float, fence_gaps: np.ndarray) -> bool:
-    """Whether any robot could touch a cow or a fence within the coming step.
-
-    A robot and a cow can close at most ``dt * (robot speed + cow speed + 1 m/s)`` in one step
-    (a robot's speed stays below ``max(its speed, max_speed)``; the 1 m/s covers what a push can
-    add to either): a pair nearer than that, surface to surface, is in reach.
-    """
-    n = positions.shape[0] - m
-    fastest_cow = 0.0
-    for i in range(m):
-        v2 = velocities[i, 0] * velocities[i, 0] + velocities[i, 1] * velocities[i, 1]
-        if v2 > fastest_cow:
-            fastest_cow = v2
-    fastest_cow = math.sqrt(fastest_cow)
-    for j in range(n):
-        r = m + j
-        speed = math.sqrt(velocities[r, 0] * velocities[r, 0]
-                          + velocities[r, 1] * velocities[r, 1])
-        robot_reach = dt * (max(speed, max_speed) + 1.0)
-        if fence_gaps[j] < robot_reach:
-            return True
-        reach = reach_radius + robot_reach + dt * fastest_cow
-        reach2 = reach * reach
-        for i in range(m):
-            dx = positions[i, 0] - positions[r, 0]
-            dy = positions[i, 1] - positions[r, 1]
-            if dx * dx + dy * dy < reach2:
-                return True
-    return False
 
 
 class Mode:
@@ -119,7 +84,9 @@ class PointMasses(Mode):
         for _ in range(self.substeps - 1):
             table.write_forces(forces)
             space.step(h)
-        self.read(state)
+        table.read(state.positions, state.velocities)
+        if self._fences is not None and state.n:
+            state.robot_fence.update(self._fences, state.robots, self.robot_radius)
 
 
 class RigidBodies(Mode):
@@ -139,15 +106,10 @@ class RigidBodies(Mode):
         self.max_force = world.robots.mass * world.robots.drive.max_accel
         self.blocked_ratio = world.metrics.blocked_ratio
         self.blocked_min_speed = world.metrics.blocked_min_speed
-        self.reach_radius = world.herd.radius + world.robots.radius
         b = self.bodies
-        self.sensor = ContactSensor(self.space, b.cows, b.robots, b.fences,
+        self.sensor = ContactSensor(self.space, b.cows, b.robots, b.fences, self.substeps,
                                     world.metrics.strike_speed)
-        total = len(b.cows) + len(b.robots)
         self._free = np.zeros((len(b.robots), 2))
-        # Positions and velocities at the read before and at this substep, swapped as they go.
-        self._before = np.zeros((2, total, 2))
-        self._now = np.zeros((2, total, 2))
 
     def attach(self, state: SimState) -> None:
         state.contacts = self.sensor.contacts
@@ -156,30 +118,15 @@ class RigidBodies(Mode):
         m = state.m
         sensor = self.sensor
         sensor.begin_step()
-        watch = state.n > 0 and robots_in_reach(
-            state.positions, state.velocities, m, self.reach_radius, self.max_speed, self.dt,
-            state.robot_fence.gaps)
         drive_forces(commands, state.robot_velocities, self.damping, self.robot_force_per_dv,
-                     self.max_speed, self.max_force, forces[m:], self._free)
-        state.commands[:] = commands
-        table, space, h = self.table, self.space, self.h
-        before = self._before
-        if watch:
-            before[:] = state.kinematics
+                     self.max_speed, self.max_force, forces[m:], self._free, state.commands)
+        table, space, h, t = self.table, self.space, self.h, state.t
         for k in range(self.substeps):
+            sensor.now = t + (k + 1) * h
             table.write_forces(forces)
             space.step(h)
-            if watch and k < self.substeps - 1:
-                now = self._now
-                table.read(now[0], now[1])
-                sensor.read(before, state.t + (k + 1) * self.h, end_of_step=False)
-                self._before, self._now = now, before
-                before = now
         self.read(state)
-        # Without a robot in reach no robot contact can begin, so the state before is only
-        # needed when watching (a contact the reach did not foresee is measured after).
-        sensor.read(before if watch else state.kinematics, state.t + self.dt,
-                    end_of_step=True)
+        sensor.read()
         if state.n:
             update_blocked(self._free, state.robot_velocities, self.blocked_ratio,
                            self.blocked_min_speed, self.dt, state.blocked, state.blocked_seconds)

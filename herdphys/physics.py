@@ -26,6 +26,7 @@ import pymunk
 import pymunk.autogeometry
 import pymunk.batch as batch
 
+from herdphys.bulk import BulkReader
 from herdphys.kernels import njit
 from herdphys.world import World
 
@@ -95,9 +96,8 @@ class BodyTable:
         self.rows = np.array([row_of[b.id] for b in bodies], dtype=np.intp)
         engine_rows = len(engine_ids)
 
-        read = batch.get_body_layout(_READ)
-        self._read = batch.Buffer()
-        self._read_stride = read.float_stride
+        self._reader = BulkReader(space, _READ)
+        read = self._reader.layout
         self._pos_col = read[batch.BodyFields.POSITION][0]
         self._vel_col = read[batch.BodyFields.VELOCITY][0]
 
@@ -116,9 +116,7 @@ class BodyTable:
 
     def read(self, positions: np.ndarray, velocities: np.ndarray) -> None:
         """Fill (N, 2) arrays with every body's position and velocity, in our order."""
-        self._read.clear()
-        batch.get_space_bodies(self.space, _READ, self._read)
-        table = np.frombuffer(self._read.float_buf()).reshape(-1, self._read_stride)
+        _, table = self._reader.read()
         _unpack(table, self.rows, self._pos_col, self._vel_col, positions, velocities)
 
     def write(self, velocities: np.ndarray, forces: np.ndarray) -> None:

@@ -101,6 +101,7 @@ class Simulation:
             model.damping, self.mode.substeps) / self.dt
         self.commands = np.zeros((n, 2))
         self.forces = np.zeros((m + n, 2))
+        self._cow_forces = self.forces[:m]
 
         self.formation = Formation(world.robots.formation, robots0, self.theta1, self.theta2,
                                    self.dt)
@@ -140,11 +141,13 @@ class Simulation:
             self.controller.command(state, self.commands)
         except Exception as exc:
             raise self._controller_error("command", exc) from exc
-        m = self.m
         forces = self.forces
-        self.metrics.see_closest_cows(herd_forces(
-            state.cows, state.robots, self.theta1, self.theta2, self.noise.draw(),
-            self.noise.sigma, self.cow_force_per_dv, forces[:m]))
+        metrics = self.metrics
+        closest = herd_forces(state.cows, state.robots, self.theta1, self.theta2,
+                              self.noise.draw(), self.noise.sigma, self.cow_force_per_dv,
+                              self._cow_forces)
+        if closest < metrics.min_cow_distance:   # Metrics.see_closest_cows, inlined: hot
+            metrics.min_cow_distance = closest
         self.mode.advance(state, self.commands, forces)
         state.step += 1
         state.t = state.step * self.dt
@@ -192,16 +195,14 @@ class Simulation:
         params[P_RIGID] = 1.0 if self.formation.rigid else 0.0
         regions = geometry.regions
         sensor = self.sensor
-        events = sensor.events if sensor is not None else np.zeros(4, dtype=np.int64)
-        impulses = sensor.impulses if sensor is not None else np.zeros(2)
+        events = sensor.events if sensor is not None else metrics.no_events
         return (
             self.state.positions, self.state.velocities, self.m,
             path.points if path is not None else np.zeros((0, 2)),
             path.cum if path is not None else np.zeros(0),
             regions.kinds, regions.circles, regions.verts, regions.offsets,
-            params, metrics.inside, metrics.touching, metrics.ints, metrics.contact_ints,
-            metrics.floats, self.controller.telemetry, self.formation.offsets,
-            self.state.blocked, events, impulses,
+            params, metrics.marks, metrics.ints, metrics.floats, self.controller.telemetry,
+            self.formation.offsets, self.state.blocked, events,
         )
 
     def _raise_fault(self, status: int) -> None:
