@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
@@ -18,6 +19,8 @@ from herdphys.errors import HerdphysError, UsageError
 COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("herdphys.commands.run", "run a world file (the default: herdphys WORLD ...)"),
     "check": ("herdphys.commands.check", "validate world files without running them"),
+    "check-controller": ("herdphys.commands.check_controller",
+                         "check that a controller or layer conforms to the interface"),
     "schema": ("herdphys.commands.schema", "print the world file schema (JSON Schema)"),
     "sweep": ("herdphys.commands.sweep", "run a grid of world values times seeds, one table"),
     "calibrate": ("herdphys.commands.calibrate", "refit the herd prediction model v_n (paper V.A)"),
@@ -79,3 +82,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # The reader went away (``herdphys plan W | head``): stop writing, quietly.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141

@@ -14,9 +14,10 @@ solved, and it catches contacts that begin and end within one step.
 Events of a step (:mod:`herdphys.metrics` sums them over the run):
 
 * a robot-cow contact *begins* when pymunk first sees the two touch; it is a *strike* when the
-  robot and the cow were then closing faster than ``strike_speed`` along the contact normal,
-  and its *impact impulse* is what stops that closing speed in an inelastic collision,
-  ``m_robot m_cow / (m_robot + m_cow) * closing speed`` (N s);
+  robot was then moving toward the cow faster than ``strike_speed`` (its own velocity along the
+  contact normal: a cow that walks into a robot is not struck by it), and its *impact impulse*
+  is what stops the two bodies' closing speed in an inelastic collision,
+  ``m_robot m_cow / (m_robot + m_cow) * (v_robot - v_cow) . normal`` (N s);
 * the robot-cow *push*: the impulses of the robot-cow pairs touching at the end of the step, in
   its last substep, times the substeps (the step's impulse at that rate; N s);
 * a robot-fence contact begins when a robot touches a fence it did not touch at the end of the
@@ -218,16 +219,16 @@ class ContactSensor:
 
     def _robot_meets_cow(self, arbiter: pymunk.Arbiter, space: pymunk.Space,
                          data: object) -> None:
-        """pymunk's ``begin`` for robot-cow pairs: the closing speed before the impact."""
+        """pymunk's ``begin`` for robot-cow pairs: the speeds just before the impact."""
         robot_shape, cow_shape = arbiter.shapes
-        normal = arbiter.normal                  # from the first shape to the second
+        normal = arbiter.normal                  # from the first shape (robot) to the cow
         robot, cow = robot_shape.body, cow_shape.body
         assert robot is not None and cow is not None   # shapes of bodies in the space
-        closing = (robot.velocity - cow.velocity).dot(normal)
         self.begun += 1
-        if closing > self.strike_speed:
+        if robot.velocity.dot(normal) > self.strike_speed:
             self.strikes += 1
             self.last_strike[self._cow_of[cow.id]] = self.now
+        closing = (robot.velocity - cow.velocity).dot(normal)
         self.impact = max(self.impact, self._reduced_mass * closing)
 
     def read(self) -> None:

@@ -80,6 +80,44 @@ def nearest_fence(segments: np.ndarray, half: np.ndarray, owner: np.ndarray, xy:
         fence[i] = owner[bk]
 
 
+@njit(cache=True)
+def _point_segment2(px: float, py: float, ax: float, ay: float, bx: float, by: float
+                    ) -> float:
+    dx = bx - ax
+    dy = by - ay
+    length2 = dx * dx + dy * dy
+    u = ((px - ax) * dx + (py - ay) * dy) / length2 if length2 > 0.0 else 0.0
+    u = min(max(u, 0.0), 1.0)
+    ex = ax + u * dx - px
+    ey = ay + u * dy - py
+    return ex * ex + ey * ey
+
+
+@njit(cache=True)
+def line_hits_fence(segments: np.ndarray, half: np.ndarray, px: float, py: float, qx: float,
+                    qy: float, radius: float) -> bool:
+    """Whether a body of ``radius`` moving straight from p to q would touch a fence."""
+    for k in range(segments.shape[0]):
+        ax = segments[k, 0]
+        ay = segments[k, 1]
+        bx = segments[k, 2]
+        by = segments[k, 3]
+        reach = half[k] + radius
+        d1 = (qx - px) * (ay - py) - (qy - py) * (ax - px)
+        d2 = (qx - px) * (by - py) - (qy - py) * (bx - px)
+        d3 = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+        d4 = (bx - ax) * (qy - ay) - (by - ay) * (qx - ax)
+        if d1 * d2 < 0.0 and d3 * d4 < 0.0:
+            return True
+        near = min(_point_segment2(px, py, ax, ay, bx, by),
+                   _point_segment2(qx, qy, ax, ay, bx, by),
+                   _point_segment2(ax, ay, px, py, qx, qy),
+                   _point_segment2(bx, by, px, py, qx, qy))
+        if near < reach * reach:
+            return True
+    return False
+
+
 @dataclass(frozen=True)
 class Fences:
     """Every fence as straight segments: ``segments[k] = (ax, ay, bx, by)``, ``half[k]`` its half
@@ -105,6 +143,11 @@ class Fences:
 
     def __len__(self) -> int:
         return int(self.owner[-1]) + 1 if len(self.owner) else 0
+
+    def blocks(self, p: np.ndarray, q: np.ndarray, radius: float = 0.0) -> bool:
+        """Whether a body of ``radius`` going straight from p to q would touch a fence."""
+        return bool(line_hits_fence(self.segments, self.half, float(p[0]), float(p[1]),
+                                    float(q[0]), float(q[1]), float(radius)))
 
     def nearest(self, xy: np.ndarray, radius: float = 0.0) -> FenceProximity:
         """The nearest fence surface of each point (N, 2), for a body of ``radius``."""

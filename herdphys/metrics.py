@@ -21,9 +21,10 @@ Definitions (per simulation step, after the bodies moved):
 * ``reached_goal`` / ``time_to_goal``: whether and when the herd centre entered the goal.
 * Contact mode (0 in paper mode, where nothing touches; see :mod:`herdphys.contacts` for when
   a contact begins and how closing speed is measured): ``robot_cow_contacts`` robot-cow
-  contacts begun; ``robot_cow_strikes`` those begun closing faster than
-  ``metrics.strike_speed``; ``robot_cow_impulse_max`` the impact impulse of the hardest of
-  them and ``robot_cow_impulse_total`` the robots' push on cows summed over the run (N s);
+  contacts begun; ``robot_cow_strikes`` those begun with the robot moving toward the cow
+  faster than ``metrics.strike_speed``; ``robot_cow_impulse_max`` the impact impulse of the
+  hardest of them and ``robot_cow_impulse_total`` the robots' push on cows summed over the
+  run (N s);
   ``robot_fence_contacts`` robot-fence contacts
   begun; ``cow_fence_seconds`` cow-seconds in contact with a fence; ``leader_blocked_seconds``
   (and ``robot_blocked_seconds``, summed over robots) the time a robot achieved less than
@@ -397,7 +398,8 @@ REPORTERS: tuple[Reporter, ...] = (
     Reporter("robot_cow_contacts", "robot-cow contacts", "",
              "robot-cow contacts begun (contact mode)", _count(ROBOT_COW_CONTACTS)),
     Reporter("robot_cow_strikes", "robot-cow strikes", "",
-             "of those, begun closing faster than metrics.strike_speed",
+             "of those, begun with the robot moving at the cow faster than "
+             "metrics.strike_speed",
              _count(ROBOT_COW_STRIKES)),
     Reporter("robot_cow_impulse_max", "robot-cow impulse max", " N s",
              "impact impulse of the hardest robot-cow contact begun (N s)",

@@ -20,7 +20,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from herdphys.contacts import ContactSensor
+from herdphys.contacts import COWS_ON_FENCES, ContactSensor
 from herdphys.mapgeometry import MapGeometry
 from herdphys.physics import BodyTable, build_space, substep_force_scale
 from herdphys.robots import drive_forces, update_blocked
@@ -127,6 +127,7 @@ class RigidBodies(Mode):
             space.step(h)
         self.read(state)
         sensor.read()
+        state.cows_on_fences = int(sensor.events[COWS_ON_FENCES])
         if state.n:
             update_blocked(self._free, state.robot_velocities, self.blocked_ratio,
                            self.blocked_min_speed, self.dt, state.blocked, state.blocked_seconds)

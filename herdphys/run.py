@@ -49,13 +49,16 @@ def run_world(
     record: bool = True,
     observers: Sequence[Observer] = (),
     progress: Callable[[int], None] | None = None,
+    simulation: Simulation | None = None,
 ) -> RunResult:
     """Run ``world`` to its end; write the run folder if ``out`` is given.
 
     ``record=False`` skips the trajectory (metrics only, for sweeps). ``progress`` is called
-    with the number of steps done, every few hundred steps.
+    with the number of steps done, every few hundred steps. ``simulation`` is the world's
+    simulation, if it is built already (to wrap its controller, say).
     """
-    sim = Simulation(world, source)      # may still reject the world (say, a crowded start)
+    # Building may still reject the world (say, a crowded start).
+    sim = simulation if simulation is not None else Simulation(world, source)
     if out is not None:
         prepare_run_folder(out, force)
         atomic_write_text(out / "world.yaml", dump_world(world))

@@ -8,7 +8,8 @@ top of positions and velocities it carries what the last step sensed:
   ``robot_velocities`` what it achieved; ``blocked`` says which robots got less than
   ``metrics.blocked_ratio`` of the velocity their drive would have given them without contacts,
   and ``blocked_seconds`` for how long in a row;
-* ``contacts``: every touching pair of bodies at the end of the last step (:class:`Contacts`);
+* ``contacts``: every touching pair of bodies at the end of the last step (:class:`Contacts`),
+  and ``cows_on_fences``, how many cows touch a fence then;
 * ``robot_fence``: each robot's nearest fence surface
   (:class:`~herdphys.mapgeometry.FenceProximity`);
 * ``geometry``: the map's built geometry (:class:`~herdphys.mapgeometry.MapGeometry`).
@@ -114,4 +115,5 @@ class SimState:
         self.blocked = np.zeros(robots, dtype=bool)
         self.blocked_seconds = np.zeros(robots)
         self.contacts = Contacts()
+        self.cows_on_fences = 0
         self.robot_fence = FenceProximity.empty(robots)

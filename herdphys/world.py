@@ -332,7 +332,8 @@ class MetricsSpec(Section):
     """Thresholds of the contact metrics (see :mod:`herdphys.metrics`)."""
 
     strike_speed: NonNegative = 0.3
-    """A robot-cow contact that begins closing faster than this (m/s) is a strike."""
+    """A robot-cow contact that begins with the robot moving toward the cow faster than this
+    (m/s, along the line of their centres) is a strike."""
     blocked_ratio: Fraction = 0.5
     """A robot achieving less than this share of its drive's free velocity is blocked."""
     blocked_min_speed: NonNegative = 0.05

@@ -20,6 +20,10 @@ from herdphys.controllers.base import (
 
 build = build_controller
 
+# The shipped layers register themselves as any plugin would; imported last, they see the
+# interface complete.
+from herdphys import layers  # noqa: E402
+
 __all__ = ["CONTROLLERS", "LAYERS", "Context", "Controller", "Layer", "RegistrationError",
-           "adaptive_gain", "build", "fixed_gain", "hold", "potential_field", "register",
-           "register_layer"]
+           "adaptive_gain", "build", "fixed_gain", "hold", "layers", "potential_field",
+           "register", "register_layer"]

@@ -1,0 +1,34 @@
+"""``herdphys check-controller NAME [--world W] [--plugin X]``: does a controller conform?
+
+See :mod:`herdphys.conformance` for the checks. Exit 0 when it conforms, 1 naming the check
+that failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from herdphys.errors import UsageError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("name", metavar="NAME",
+                        help="a controller method (fixed_gain, ...) or a layer (gentle, ...)")
+    parser.add_argument("--world", default=None, metavar="WORLD",
+                        help="world to check it on (default: a small world with a path, a "
+                             "goal, a danger region and a fence)")
+    parser.add_argument("--layers", default="", metavar="L1,L2",
+                        help="layers to stack on the controller while checking it")
+    parser.add_argument("--steps", type=int, default=200,
+                        help="steps per run (default 200)")
+
+
+def main(args: argparse.Namespace) -> int:
+    from herdphys.conformance import check_controller
+
+    if args.steps < 1:
+        raise UsageError(f"--steps {args.steps}: must be >= 1")
+    layers = [x.strip() for x in args.layers.split(",") if x.strip()]
+    report = check_controller(args.name, args.world, args.steps, layers)
+    print("\n".join(report.lines()))
+    return 0 if report.conforms else 1
