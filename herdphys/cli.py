@@ -27,6 +27,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "render": ("herdphys.commands.render", "render a saved run folder to video or PNG frames"),
     "plot": ("herdphys.commands.plot", "the paper's figures for a run folder (PNG and SVG)"),
     "paper": ("herdphys.commands.paper", "regenerate the paper's figures and the collision study"),
+    "layer-study": ("herdphys.commands.layer_study",
+                    "every method with and without each collision-aware layer, paired by seed"),
     "plan": ("herdphys.commands.plan", "plan a world's path and show it, without running"),
     "map": ("herdphys.commands.map", "write a generated, solvable world: map random --seed N ..."),
 }

@@ -62,13 +62,15 @@ def with_mode(setup: Setup, mode: str) -> Setup:
                  (*setup.overrides, collisions_override(mode)))
 
 
-def worlds_folder(given: str | Path | None = None) -> Path:
-    """The folder of the paper's world files: ``given``, else ``worlds/`` in the current
-    folder, else the one beside the package (an editable install of the repository).
+def worlds_folder(given: str | Path | None = None, names: tuple[str, ...] | None = None
+                  ) -> Path:
+    """The folder of the paper's world files (or of ``names``): ``given``, else ``worlds/``
+    in the current folder, else the one beside the package (an editable install of the
+    repository).
 
     A folder without the paper's worlds is a one-line usage error.
     """
-    names = (FIXED_GAIN, ADAPTIVE_GAIN, FIELD_A, FIELD_WEST, FENCED_LANE, CALIBRATION)
+    names = names or (FIXED_GAIN, ADAPTIVE_GAIN, FIELD_A, FIELD_WEST, FENCED_LANE, CALIBRATION)
     if given is None:
         candidates = [Path("worlds"), Path(__file__).resolve().parents[2] / "worlds"]
         for folder in candidates:

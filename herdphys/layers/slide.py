@@ -24,6 +24,8 @@ import numpy as np
 from pydantic import Strict
 
 from herdphys.controllers.base import Context, Layer, register_layer
+from herdphys.kernels import njit
+from herdphys.mapgeometry import line_hits_fence
 from herdphys.state import SimState
 from herdphys.world import LayerSpec, Positive
 
@@ -41,6 +43,60 @@ class SlideSpec(LayerSpec):
     """Distance (m) between the points of the leader's trail."""
 
 
+@njit(cache=True)
+def slide_followers(robots: np.ndarray, offsets: np.ndarray, reform: bool,
+                    segments: np.ndarray, half: np.ndarray, radius: float, trail: np.ndarray,
+                    trail_count: int, on_trail: np.ndarray, gaps: np.ndarray,
+                    normals: np.ndarray, margin: float, max_speed: float, dt: float,
+                    commands: np.ndarray, counts: np.ndarray) -> None:
+    """Both rules of the module's docs for every follower, in place; ``counts`` gets how many
+    followers slide and how many follow the trail."""
+    n = robots.shape[0]
+    sliding = 0
+    following = 0
+    for i in range(1, n):
+        x = robots[i, 0]
+        y = robots[i, 1]
+        if reform:
+            sx = robots[0, 0] + offsets[i, 0]
+            sy = robots[0, 1] + offsets[i, 1]
+            if not line_hits_fence(segments, half, x, y, sx, sy, radius):
+                on_trail[i] = -1
+            else:
+                start = on_trail[i]
+                if start < 0:   # newly cut off: join the trail where it passes nearest
+                    best = np.inf
+                    for k in range(trail_count):
+                        d2 = (trail[k, 0] - x) ** 2 + (trail[k, 1] - y) ** 2
+                        if d2 < best:
+                            best = d2
+                            start = k
+                target = start
+                for k in range(min(trail_count - 1, start + _LOOK_AHEAD), start, -1):
+                    if not line_hits_fence(segments, half, x, y, trail[k, 0], trail[k, 1],
+                                           radius):
+                        target = k
+                        break
+                on_trail[i] = target
+                following += 1
+                dx = trail[target, 0] - x
+                dy = trail[target, 1] - y
+                dist = math.sqrt(dx * dx + dy * dy)
+                if dist > 0.0:
+                    speed = math.sqrt(commands[i, 0] ** 2 + commands[i, 1] ** 2)
+                    speed = min(max(speed, 0.5), max_speed, dist / dt)
+                    commands[i, 0] = dx / dist * speed
+                    commands[i, 1] = dy / dist * speed
+        if gaps[i] < margin:
+            into = commands[i, 0] * normals[i, 0] + commands[i, 1] * normals[i, 1]
+            if into < 0.0:
+                commands[i, 0] -= into * normals[i, 0]
+                commands[i, 1] -= into * normals[i, 1]
+                sliding += 1
+    counts[0] = sliding
+    counts[1] = following
+
+
 class Slide(Layer):
     """See the module's docs. Telemetry ``sliding`` and ``on_trail``: how many followers."""
 
@@ -52,63 +108,37 @@ class Slide(Layer):
         world = context.world
         self.radius = world.robots.radius
         self.max_speed = world.robots.drive.max_speed
-        self.trail: list[tuple[float, float]] = []
+        self.trail = np.zeros((1024, 2))
+        self.trail_count = 0
         self.on_trail = np.full(world.robots.size, -1, dtype=np.int64)
         """Per robot: the trail index it follows (-1: its slot is in sight)."""
+        self.reform = bool(spec.reform and self.formation.rigid)
+        self._counts = np.zeros(2)
 
     def reset(self, state: SimState) -> None:
         if state.n:
-            self.trail = [(float(state.robots[0, 0]), float(state.robots[0, 1]))]
+            self.trail[0] = state.robots[0]
+            self.trail_count = 1
 
     def adjust(self, state: SimState, commands: np.ndarray) -> None:
-        n = state.n
-        if n < 2 or not len(self.fences):
-            self.telemetry[:] = 0.0
+        if state.n < 2 or not len(self.fences):
             return
         self._extend_trail(state.robots[0])
-        if self.spec.reform and self.formation.rigid:
-            self._reform(state, commands)
-        sliding = 0
-        gaps, normals = state.robot_fence.gaps, state.robot_fence.normals
-        for i in range(1, n):
-            if gaps[i] >= self.spec.margin:
-                continue
-            into = commands[i, 0] * normals[i, 0] + commands[i, 1] * normals[i, 1]
-            if into < 0.0:
-                commands[i, 0] -= into * normals[i, 0]
-                commands[i, 1] -= into * normals[i, 1]
-                sliding += 1
-        self.telemetry[0] = sliding
-        self.telemetry[1] = int(np.count_nonzero(self.on_trail[1:] >= 0))
+        fences = self.fences
+        slide_followers(state.robots, self.formation.offsets, self.reform, fences.segments,
+                        fences.half, self.radius, self.trail, self.trail_count, self.on_trail,
+                        state.robot_fence.gaps, state.robot_fence.normals, self.spec.margin,
+                        self.max_speed, self.dt, commands, self._counts)
+        self.telemetry[:] = self._counts
 
     def _extend_trail(self, leader: np.ndarray) -> None:
-        x, y = float(leader[0]), float(leader[1])
-        lx, ly = self.trail[-1]
-        if math.hypot(x - lx, y - ly) >= self.spec.trail_spacing:
-            self.trail.append((x, y))
-
-    def _reform(self, state: SimState, commands: np.ndarray) -> None:
-        slots = self.formation.slots(state.robots)
-        trail = np.asarray(self.trail)
-        for i in range(1, state.n):
-            here = state.robots[i]
-            if not self.fences.blocks(here, slots[i], self.radius):
-                self.on_trail[i] = -1
-                continue
-            start = self.on_trail[i]
-            if start < 0:   # newly cut off: join the trail where it passes nearest
-                start = int(np.argmin(np.hypot(*(trail - here).T)))
-            target = start
-            for k in range(min(len(trail) - 1, start + _LOOK_AHEAD), start, -1):
-                if not self.fences.blocks(here, trail[k], self.radius):
-                    target = k
-                    break
-            self.on_trail[i] = target
-            dx, dy = trail[target] - here
-            dist = math.hypot(dx, dy)
-            if dist > 0.0:
-                speed = min(max(math.hypot(*commands[i]), 0.5), self.max_speed, dist / self.dt)
-                commands[i] = (dx / dist * speed, dy / dist * speed)
+        last = self.trail[self.trail_count - 1]
+        if math.hypot(leader[0] - last[0], leader[1] - last[1]) < self.spec.trail_spacing:
+            return
+        if self.trail_count == len(self.trail):
+            self.trail = np.concatenate([self.trail, np.zeros_like(self.trail)])
+        self.trail[self.trail_count] = leader
+        self.trail_count += 1
 
 
 register_layer(SlideSpec, Slide)
