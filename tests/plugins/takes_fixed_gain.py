@@ -1,0 +1,13 @@
+"""Test plugin: registers a name that is already taken."""
+
+from typing import Literal
+
+from herdphys.controllers import Controller, register
+from herdphys.world import ControllerSpec
+
+
+class FixedGainAgainSpec(ControllerSpec):
+    method: Literal["fixed_gain"] = "fixed_gain"
+
+
+register(FixedGainAgainSpec, Controller)
