@@ -67,6 +67,10 @@ from herdphys.robots import Formation
 from herdphys.state import SimState
 from herdphys.world import World
 
+CONTROLLER_STREAM = 1
+"""The controllers' generator is the world seed's child stream 1 (placement and the herd's
+noise use the seed's own stream), so a controller drawing numbers never changes the herd."""
+
 
 class Simulation:
     """A world brought to life. ``Simulation(world)`` is ready to :meth:`step`.
@@ -105,7 +109,9 @@ class Simulation:
 
         self.formation = Formation(world.robots.formation, robots0, self.theta1, self.theta2,
                                    self.dt)
-        self.context = Context(world, self.geometry, self.formation, self.mode.has_contacts)
+        self.context = Context(world, self.geometry, self.formation, self.mode.has_contacts,
+                               np.random.default_rng(np.random.SeedSequence(
+                                   world.seed, spawn_key=(CONTROLLER_STREAM,))))
         self.controller: Controller = controllers.build(world, self.context)
         self.metrics = Metrics(self.geometry.regions.names, m, n, self.geometry.path is not None,
                                self.controller.telemetry_names, self.dt,

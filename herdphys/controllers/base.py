@@ -61,6 +61,9 @@ class Context:
     """How followers move when only the leader is commanded, and where their slots are."""
     has_contacts: bool
     """Whether bodies touch (contact mode): contacts and blocked robots can occur."""
+    rng: np.random.Generator
+    """The controllers' own random generator, derived from the world's seed (never use
+    Python's or numpy's global one: a run must repeat bit for bit)."""
 
     @property
     def dt(self) -> float:
@@ -172,7 +175,7 @@ LAYERS: dict[str, Registration] = {}
 def _origin(cls: type) -> str:
     try:
         return inspect.getsourcefile(cls) or cls.__module__
-    except TypeError:
+    except (TypeError, OSError):   # defined where there is no file (python -c, a notebook)
         return cls.__module__
 
 
