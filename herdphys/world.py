@@ -11,6 +11,7 @@ accelerations, so mass only matters for collisions).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
 
 from pydantic import (
@@ -84,7 +85,8 @@ class TimeSpec(Section):
     dt: Positive = 1.0
     duration: Positive = 30000.0
     substeps: Count | Literal["auto"] = "auto"
-    """pymunk steps per ``dt``; ``auto`` is 1 in paper mode (exact) and 8 in contact mode."""
+    """pymunk steps per ``dt``; ``auto`` is 1 in paper mode (exact) and, in contact mode, enough
+    that no body can pass through a fence or another body (:func:`safe_substeps`, 8 or more)."""
 
 
 class PhysicsSpec(Section):
@@ -405,9 +407,10 @@ class World(Section):
 
     @property
     def substeps(self) -> int:
-        """pymunk steps per dt, with ``auto`` resolved for the mode."""
+        """pymunk steps per dt, with ``auto`` resolved: 1 in paper mode (exact), in contact
+        mode :func:`safe_substeps` (at least ``MIN_CONTACT_SUBSTEPS``)."""
         if self.time.substeps == "auto":
-            return 8 if self.physics.collisions else 1
+            return safe_substeps(self).substeps if self.physics.collisions else 1
         return int(self.time.substeps)
 
     @property
@@ -417,3 +420,58 @@ class World(Section):
     @property
     def max_steps(self) -> int:
         return max(1, round(self.time.duration / self.time.dt))
+
+
+SAFE_TRAVEL = 0.5
+"""The share of the thinnest obstacle a body may cross in one substep: pymunk (Chipmunk) has
+no continuous collision detection, so a body that moves further than its own radius plus the
+obstacle's half-width in one substep can pass through it (tunnelling)."""
+MIN_CONTACT_SUBSTEPS = 8
+"""Contact mode's least substeps: 30 packed cows overlapped by up to 1.07 m at one substep,
+0.06 m at four and 0.01 m at ten (docs/DESIGN notes)."""
+FASTEST_COW_SIGMAS = 4.0
+"""A cow's plausible top speed on its own: this many times the herd noise's speed spread."""
+
+
+@dataclass(frozen=True)
+class SubstepNeed:
+    """Why contact mode needs the substeps it does: the body that needs most of them."""
+
+    substeps: int
+    body: str
+    """``robots`` or ``cows``."""
+    speed: float
+    """Its plausible top speed (m/s)."""
+    obstacle: float
+    """The thinnest obstacle it can meet: its radius plus the thinnest half-width (m)."""
+
+
+def safe_substeps(world: World) -> SubstepNeed:
+    """The fewest substeps (at least ``MIN_CONTACT_SUBSTEPS``) at which no body travels more
+    than ``SAFE_TRAVEL`` of the thinnest obstacle it can meet in one substep.
+
+    Robots move at most ``robots.drive.max_speed``. A cow moves at ``FASTEST_COW_SIGMAS`` times
+    the herd's speed spread on its own, and as fast as a robot when one pushes it. The thinnest
+    obstacle is the body's radius plus the thinnest of half a fence, another cow or a robot.
+    """
+    import math
+
+    from herdphys.herd import stationary_speed_spread
+
+    fence = min((f.thickness / 2.0 for f in world.fences), default=math.inf)
+    cow_r, robot_r = world.herd.radius, world.robots.radius
+    robots = world.robots.size
+    model = world.herd.model
+    robot_speed = world.robots.drive.max_speed if robots else 0.0
+    cow_speed = max(FASTEST_COW_SIGMAS * stationary_speed_spread(model.damping, model.noise_var)
+                    * math.sqrt(2.0), robot_speed)
+    needs = [("cows", cow_speed, cow_r + min(fence, cow_r, robot_r if robots else math.inf))]
+    if robots:
+        needs.append(("robots", robot_speed,
+                      robot_r + min(fence, cow_r, robot_r if robots > 1 else math.inf)))
+    best = SubstepNeed(MIN_CONTACT_SUBSTEPS, "cows", cow_speed, needs[0][2])
+    for body, speed, obstacle in needs:
+        k = math.ceil(speed * world.time.dt / (SAFE_TRAVEL * obstacle) - 1e-9)
+        if k > best.substeps:
+            best = SubstepNeed(k, body, speed, obstacle)
+    return best

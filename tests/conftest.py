@@ -65,5 +65,26 @@ def run_cli(*args: str | Path, cwd: Path | None = None, display: bool = True
         env.pop("SDL_VIDEODRIVER")
     return subprocess.run(
         [sys.executable, "-m", "herdphys", *map(str, args)],
-        capture_output=True, text=True, cwd=cwd or ROOT, env=env, timeout=600,
+        capture_output=True, text=True, cwd=cwd or ROOT, env=env,
     )
+
+
+def cpu_seconds(pid: int) -> float:
+    """CPU time a process has used (Linux /proc): progress that a busy machine cannot fake."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def wait_for(condition: Callable[[], bool], proc: subprocess.Popen[str]) -> None:
+    """Poll until ``condition`` holds or the process ends (no wall-clock deadline)."""
+    import time
+
+    while not condition() and proc.poll() is None:
+        time.sleep(0.05)
+
+
+def let_it_work(proc: subprocess.Popen[str], cpu: float) -> None:
+    """Wait until the process has done ``cpu`` more seconds of work (or ended)."""
+    start = cpu_seconds(proc.pid)
+    wait_for(lambda: cpu_seconds(proc.pid) - start >= cpu, proc)
+

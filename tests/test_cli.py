@@ -35,5 +35,5 @@ def test_check_describes_the_world_it_validated():
 @pytest.mark.skipif(shutil.which("herdphys") is None, reason="console script not on PATH")
 def test_the_console_script_is_python_dash_m_herdphys():
     done = subprocess.run(["herdphys", "check", str(PAPER_WORLD)], capture_output=True,
-                          text=True, timeout=120)
+                          text=True)
     assert done.returncode == 0 and done.stdout.startswith("ok: ")

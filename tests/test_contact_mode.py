@@ -7,7 +7,7 @@ import pytest
 
 from herdphys.loading import parse_world
 from herdphys.run import run_world
-from tests.conftest import minimal_world
+from tests.conftest import ROOT, minimal_world, run_cli
 
 
 def closest_pairs(cows: np.ndarray) -> np.ndarray:
@@ -125,3 +125,38 @@ def test_a_concave_danger_polygon_is_a_sensor_in_either_winding(clockwise):
     )
     yard = run_world(parse_world(world, "yard")).metrics["danger"]["yard"]
     assert yard["entries"] > 0 and yard["touches"] >= yard["entries"] // 2
+
+
+def fast_robot_world(substeps: object) -> dict:
+    """A quad-bike robot (10 m/s) driving east at a 0.2 m fence, a cow in front of a second."""
+    return minimal_world(
+        map={"width": 300, "height": 200},
+        time={"dt": 1.0, "duration": 12, "substeps": substeps},
+        physics={"collisions": True},
+        herd={"positions": [[101.0, 60.0]], "model": {"noise_var": 0.0}},
+        robots={"positions": [[60.6, 100], [99.7, 60.0]],
+                "drive": {"max_speed": 10.0, "max_accel": 20.0}},
+        fences=[{"polyline": [[120, 20], [120, 180]], "thickness": 0.2}],
+        controller={"method": "drive", "velocity": [10.0, 0.0]},
+        output={"record_every": 1},
+        plugins=[str(ROOT / "tests" / "plugins" / "drive.py")],
+    )
+
+
+def test_auto_substeps_keep_a_fast_robot_and_the_cow_it_pushes_on_the_near_side_of_a_fence():
+    world = parse_world(fast_robot_world("auto"), "fast")
+    assert world.substeps >= 30
+    arrays = run_world(world, record=True).recorder.arrays()
+    assert arrays["robots"][..., 0].max() < 120 - 0.1 - 0.5 + 0.05
+    assert arrays["cows"][..., 0].max() < 120 - 0.1 - 0.75 + 0.05
+    assert arrays["robots"][-1, 0, 0] > 115          # it did drive up to the fence
+
+
+def test_too_few_substeps_let_the_fast_robot_through_and_check_warns_with_the_safe_number(
+        write_world):
+    arrays = run_world(parse_world(fast_robot_world(8), "fast"), record=True).recorder.arrays()
+    assert arrays["robots"][-1, 0, 0] > 120          # tunnelled: why the warning matters
+    done = run_cli("check", write_world(fast_robot_world(8)))
+    assert done.returncode == 0
+    assert "time.substeps: 8 lets robots at 10 m/s travel 1.2 m in a substep" in done.stdout
+    assert "use 34 or more" in done.stdout

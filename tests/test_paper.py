@@ -1,6 +1,8 @@
 """``herdphys paper``: the paper's figures from simulation, with a report of claims and numbers.
 
-One quick run (3 seeds, a reduced gain grid) is shared by the tests that read its output.
+One quick run (3 seeds, a reduced gain grid) is shared by the tests that read its output. It
+takes a minute or more on two cores, and what it checks are findings over seeds, so those tests
+are ``slow``: ``python -m pytest -m slow`` runs them (CI does, after the suite).
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ def quick(tmp_path_factory):
     return out, json.loads((out / "report.json").read_text())
 
 
+@pytest.mark.slow
 def test_quick_writes_every_figure_as_an_image(quick):
     out, _ = quick
     for name in FIGURES:
@@ -42,6 +45,7 @@ def test_quick_writes_every_figure_as_an_image(quick):
     assert not list((out / "figures").glob(".*")), "no temporary file is left behind"
 
 
+@pytest.mark.slow
 def test_the_report_shows_each_figure_beside_the_claim_the_number_and_a_verdict(quick):
     out, report = quick
     text = (out / "report.md").read_text()
@@ -56,6 +60,7 @@ def test_the_report_shows_each_figure_beside_the_claim_the_number_and_a_verdict(
     assert "by construction" in text     # Fig. 4's agreement is owed to the choice of d
 
 
+@pytest.mark.slow
 def test_the_calibration_refits_the_papers_prediction_model(quick):
     """The quick run's calibration is the calibrate command's own protocol (n = 1..8, 5 runs):
     its slope scatters by about 10% over base seeds, so 12% is the honest tolerance."""
@@ -66,11 +71,13 @@ def test_the_calibration_refits_the_papers_prediction_model(quick):
     assert cal["all_reached_stop"] and cal["runs_per_n"] == 5
 
 
+@pytest.mark.slow
 def test_the_pair_force_changes_sign_at_theta2_over_theta1(quick):
     _, report = quick
     assert report["findings"]["fig1"]["zero_m"] == pytest.approx(0.0732 / 0.0225, abs=1e-6)
 
 
+@pytest.mark.slow
 def test_method1_keeps_the_herd_in_at_a_low_gain_and_lets_it_out_at_a_high_one(quick):
     _, report = quick
     fig4 = report["findings"]["fig4"]
@@ -83,6 +90,7 @@ def test_method1_keeps_the_herd_in_at_a_low_gain_and_lets_it_out_at_a_high_one(q
     assert fig4["lead_high"]["mean"] > fig4["lead_low"]["mean"] + 40
 
 
+@pytest.mark.slow
 def test_method2_waits_at_the_turns_and_keeps_the_herd_in_better_than_method1(quick):
     _, report = quick
     fig10 = report["findings"]["fig10"]
@@ -92,6 +100,7 @@ def test_method2_waits_at_the_turns_and_keeps_the_herd_in_better_than_method1(qu
     assert fig10["turn_speed_ratio_method2"] < 0.8 < 0.9 < fig10["turn_speed_ratio_method1"]
 
 
+@pytest.mark.slow
 def test_method3_reaches_b_from_both_starts_without_its_centre_entering_danger(quick):
     _, report = quick
     for start in report["findings"]["fig13"]["starts"].values():
@@ -100,6 +109,7 @@ def test_method3_reaches_b_from_both_starts_without_its_centre_entering_danger(q
             assert start[mode]["closest_approach_min"] > 0
 
 
+@pytest.mark.slow
 def test_the_study_has_every_method_in_both_modes_on_the_same_seeds(quick):
     out, report = quick
     table = report["study"]["table"]
@@ -110,6 +120,7 @@ def test_the_study_has_every_method_in_both_modes_on_the_same_seeds(quick):
         assert (out / "sweeps" / name / "summary.csv").is_file()
 
 
+@pytest.mark.slow
 def test_point_mass_cows_overlap_and_bodies_do_not(quick):
     _, report = quick
     for row in report["study"]["table"]:
@@ -121,6 +132,7 @@ def test_point_mass_cows_overlap_and_bodies_do_not(quick):
             assert gap > 1.2 and overlap == 0.0, row["label"]
 
 
+@pytest.mark.slow
 def test_the_fenced_lane_holds_the_herd_only_when_fences_are_bodies(quick):
     _, report = quick
     lane = {r["mode"]: r["metrics"] for r in report["study"]["table"]
@@ -129,6 +141,7 @@ def test_the_fenced_lane_holds_the_herd_only_when_fences_are_bodies(quick):
     assert lane["paper"]["max_path_deviation"]["mean"] > 30
 
 
+@pytest.mark.slow
 def test_the_report_names_the_command_that_made_it(quick):
     out, report = quick
     assert shlex.split(report["command"]) == ["python", "-m", "herdphys", "paper", "--out",

@@ -21,7 +21,7 @@ def loaded_after(code: str) -> set[str]:
     """Top-level package names imported by running ``code`` in a fresh interpreter."""
     script = code + "\nimport sys\nprint(' '.join(sorted({m.split('.')[0] for m in sys.modules})))"
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                          cwd=ROOT, timeout=120)
+                          cwd=ROOT)
     assert done.returncode == 0, done.stderr
     return set(done.stdout.split())
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tests.conftest import PAPER_WORLD, run_cli
+from tests.conftest import PAPER_WORLD, let_it_work, run_cli, wait_for
 
 SHORT = ("--set", "time.duration=200")
 # 200 s at 20 sim s per video second and 10 fps: a frame every 2 s, t = 0, 2, ..., 200.
@@ -157,7 +157,6 @@ def test_ctrl_c_during_a_run_still_finishes_the_video_with_the_last_recorded_row
     import signal
     import subprocess
     import sys
-    import time
 
     from herdphys.record import load_trajectory
     from herdphys.render.timeline import frame_count
@@ -170,12 +169,10 @@ def test_ctrl_c_during_a_run_still_finishes_the_video_with_the_last_recorded_row
          "--video", str(video), "--size", "320", "--fps", "30", "--speed", "3000"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
         start_new_session=True)
-    deadline = time.monotonic() + 60
-    while not list(tmp_path.glob(".run.partial-*.mp4")) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(2.0)   # well past the first frames, even on a loaded machine
+    wait_for(lambda: bool(list(tmp_path.glob(".run.partial-*.mp4"))), proc)
+    let_it_work(proc, 1.0)   # well past the first frames, however busy the machine is
     os.killpg(proc.pid, signal.SIGINT)
-    _, stderr = proc.communicate(timeout=60)
+    _, stderr = proc.communicate()
     assert proc.returncode == 130, stderr
     t = load_trajectory(out)["t"]
     count, _ = imageio_ffmpeg.count_frames_and_secs(str(video))

@@ -10,7 +10,7 @@ import yaml
 
 from herdphys.loading import load_world, parse_world
 from herdphys.run import run_world
-from tests.conftest import PAPER_WORLD, minimal_world, run_cli
+from tests.conftest import PAPER_WORLD, let_it_work, minimal_world, run_cli, wait_for
 
 METRICS = ("reached_goal", "time_to_goal", "steps", "sim_time", "max_path_deviation",
            "fraction_outside_bounds", "mean_lead_distance", "danger", "min_cow_distance",
@@ -122,8 +122,6 @@ def test_ctrl_c_ends_a_cli_run_with_exit_130_and_an_incomplete_folder(tmp_path):
     import signal
     import subprocess
     import sys
-    import time
-
     out = tmp_path / "run"
     env = {**os.environ}
     env.pop("DISPLAY", None)
@@ -131,12 +129,10 @@ def test_ctrl_c_ends_a_cli_run_with_exit_130_and_an_incomplete_folder(tmp_path):
         [sys.executable, "-m", "herdphys", str(PAPER_WORLD), "--headless", "--out", str(out),
          "--set", "goal=null", "--set", "time.duration=100000000"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
-    deadline = time.monotonic() + 60
-    while not (out / "world.yaml").exists() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(2.0)   # past the first step, which loads the compiled kernels (slow under load)
+    wait_for(lambda: (out / "world.yaml").exists(), proc)
+    let_it_work(proc, 1.0)   # past the first steps, however busy the machine is
     proc.send_signal(signal.SIGINT)
-    _, stderr = proc.communicate(timeout=60)
+    _, stderr = proc.communicate()
     assert proc.returncode == 130
     assert "Traceback" not in stderr and "interrupted" in stderr
     metrics = json.loads((out / "metrics.json").read_text())

@@ -349,8 +349,7 @@ def test_a_sweep_needs_no_dask_unless_asked(tmp_path):
         f" 'time.duration=200', '--workers', '2', '--quiet', '--out', {str(tmp_path)!r}]))\n")
     import subprocess
 
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          timeout=120)
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert len(load_results(tmp_path)) == 2
 

@@ -61,6 +61,16 @@ def world_warnings(world: World, source: str) -> Iterator[str]:
         yield (f"{source}: the planned path has {turn}, tighter than path.plan.turn_radius "
                f"{planned.plan.turn_radius:g} m, where a rounder turn would cut the clearance; "
                "a herd may stray there (see herdphys plan)")
+    if world.physics.collisions and world.time.substeps != "auto":
+        from herdphys.world import SAFE_TRAVEL, safe_substeps
+
+        need = safe_substeps(world)
+        if world.substeps < need.substeps:
+            travel = need.speed * world.time.dt / world.substeps
+            yield (f"{source}: time.substeps: {world.substeps} lets {need.body} at "
+                   f"{need.speed:g} m/s travel {travel:.2g} m in a substep, more than "
+                   f"{SAFE_TRAVEL:g} of the thinnest obstacle they can meet ({need.obstacle:g} "
+                   f"m), so they can pass through it; use {need.substeps} or more (or auto)")
     for text in world.controller.world_warnings(world):
         yield f"{source}: {text}"
 
