@@ -4,9 +4,6 @@ The simulation core (this package without :mod:`herdphys.render`) never imports 
 matplotlib.
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("herdphys")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0+unknown"
+__version__ = "0.1.0"
+"""The one place the version is written (pyproject.toml reads it from here): asking the
+installed package's metadata for it costs an import of importlib.metadata at every start."""

@@ -307,8 +307,10 @@ class Metrics:
         if self.time_to_goal is None:
             self.time_to_goal = t
 
-    def summary(self, steps: int, sim_time: float, wall_time: float,
-                complete: bool) -> dict[str, Any]:
+    def summary(self, steps: int, sim_time: float, wall_time: float, complete: bool,
+                timed: tuple[float, int] | None = None) -> dict[str, Any]:
+        """``metrics.json``: ``timed`` is (seconds, steps) of the loop after its first step,
+        which ``steps_per_second`` is measured on (the first step loads the kernels)."""
         danger: dict[str, dict[str, Any]] = {}
         for k, name in enumerate(self.danger_names):
             danger[name] = {
@@ -332,7 +334,8 @@ class Metrics:
         for k, name in enumerate(self.telemetry_names):
             out[f"mean_{name}"] = float(self.telemetry_sums[k] / self.observed_steps)
         out["wall_time_s"] = wall_time
-        out["steps_per_second"] = steps / wall_time if wall_time > 0 else None
+        seconds, timed_steps = timed if timed is not None and timed[1] > 0 else (wall_time, steps)
+        out["steps_per_second"] = timed_steps / seconds if seconds > 0 else None
         out["complete"] = complete
         return out
 

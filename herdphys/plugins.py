@@ -21,8 +21,6 @@ from __future__ import annotations
 
 import hashlib
 import importlib
-import importlib.metadata
-import importlib.util
 import re
 import sys
 import traceback
@@ -159,6 +157,8 @@ def _last_line(exc: BaseException) -> str:
 
 def load_entry_points() -> None:
     """Import the modules installed packages registered under ``herdphys.controllers``."""
+    import importlib.metadata   # not at import: it costs a noticeable share of start-up
+
     global _entry_points_loaded
     if _entry_points_loaded:
         return

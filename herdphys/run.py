@@ -75,6 +75,9 @@ def run_world(
         return all(obs(row, sim) is not False for obs in observers)
 
     start = time.perf_counter()
+    warm: tuple[float, int] | None = None
+    """When the first step ended, and at which step: the first one pays for loading the
+    compiled kernels, which steps_per_second leaves out."""
     try:
         keep_going = notify() if recorder is not None else True
         if not keep_going:
@@ -83,6 +86,8 @@ def run_world(
         while keep_going and not sim.goal_reached and sim.state.step < max_steps:
             step()
             n = sim.state.step
+            if warm is None:
+                warm = (time.perf_counter(), n)
             if recorder is not None and n % every == 0 and not notify():
                 end_reason = "stopped"
                 break
@@ -97,7 +102,9 @@ def run_world(
     except SimulationError as exc:
         error = exc
         end_reason = "fault"
-    wall = time.perf_counter() - start
+    end = time.perf_counter()
+    wall = end - start
+    timed = (end - warm[0], sim.state.step - warm[1]) if warm is not None else (wall, 0)
     if progress is not None:
         progress(sim.state.step)
 
@@ -108,7 +115,7 @@ def run_world(
         for obs in observers:
             obs(row, sim)
     complete = end_reason in ("goal", "duration")
-    metrics = sim.metrics.summary(sim.state.step, sim.state.t, wall, complete)
+    metrics = sim.metrics.summary(sim.state.step, sim.state.t, wall, complete, timed)
     metrics = {
         "world": world.name,
         "method": world.controller.method,

@@ -69,7 +69,10 @@ Name = Annotated[str, Strict(), Field(min_length=1)]
 class Section(BaseModel):
     """Base of every world section: frozen, unknown keys rejected, no NaN or infinity."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False,
+                              defer_build=True)
+    """``defer_build``: a section's validator is built when first used, so the specs of
+    controllers and layers a world does not use cost nothing at start-up."""
 
 
 class MapSpec(Section):

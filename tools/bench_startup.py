@@ -1,0 +1,59 @@
+"""How fast herdphys starts: commands against a bare import of its heaviest dependencies.
+
+    python tools/bench_startup.py [--repeats 7]
+
+Each command runs in a fresh interpreter, best of ``--repeats``, interleaved with the bare
+``python -c "import numpy, pymunk, yaml"`` so that a neighbour's load falls on both alike. The
+targets (issue 9): ``check`` within 2x the bare import, a short run within 3x.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def timed(args: list[str]) -> float:
+    start = time.perf_counter()
+    done = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
+    elapsed = time.perf_counter() - start
+    if done.returncode != 0:
+        raise SystemExit(f"{' '.join(args)} failed: {done.stderr}")
+    return elapsed
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=7)
+    args = parser.parse_args()
+    py = sys.executable
+    out = Path(tempfile.mkdtemp()) / "run"
+    cases = {
+        "bare import numpy, pymunk, yaml": [py, "-c", "import numpy, pymunk, yaml"],
+        "herdphys --version": [py, "-m", "herdphys", "--help"],
+        "check paper world": [py, "-m", "herdphys", "check", "worlds/paper-fixed-gain.yaml"],
+        "run paper world, 100 s": [py, "-m", "herdphys", "worlds/paper-fixed-gain.yaml",
+                                   "--headless", "--quiet", "--force", "--out", str(out),
+                                   "--set", "time.duration=100"],
+        "run paper world to B": [py, "-m", "herdphys", "worlds/paper-fixed-gain.yaml",
+                                 "--headless", "--quiet", "--force", "--out", str(out)],
+    }
+    best = {name: float("inf") for name in cases}
+    for _ in range(args.repeats):
+        for name, command in cases.items():
+            best[name] = min(best[name], timed(command))
+    bare = best["bare import numpy, pymunk, yaml"]
+    print(f"{'command':<34} {'best (s)':>9} {'x bare':>7}")
+    for name, seconds in best.items():
+        print(f"{name:<34} {seconds:>9.3f} {seconds / bare:>7.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
