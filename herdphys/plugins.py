@@ -157,7 +157,7 @@ def _last_line(exc: BaseException) -> str:
 
 def load_entry_points() -> None:
     """Import the modules installed packages registered under ``herdphys.controllers``."""
-    import importlib.metadata   # not at import: it costs a noticeable share of start-up
+    import importlib.metadata  # not at import: it costs a noticeable share of start-up
 
     global _entry_points_loaded
     if _entry_points_loaded:
