@@ -49,3 +49,11 @@ def test_the_docs_code_blocks_run_in_order(doc):
     assert blocks
     done = run("\n\n".join(blocks), ROOT)
     assert done.returncode == 0, done.stderr
+
+
+def test_the_readme_explains_every_metric_a_run_reports():
+    from herdphys.metrics import REPORTERS
+
+    text = (ROOT / "README.md").read_text()
+    missing = [r.key for r in REPORTERS if f"`{r.key}`" not in text]
+    assert not missing, f"README lacks {missing}"

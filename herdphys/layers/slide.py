@@ -72,9 +72,12 @@ def slide_followers(robots: np.ndarray, offsets: np.ndarray, reform: bool,
                             best = d2
                             start = k
                 target = start
+                # The leader went along its trail, so a trail point counts as in sight when
+                # the straight line to it does not cross a fence (a trail that hugs a fence
+                # would look blocked to a body-wide test).
                 for k in range(min(trail_count - 1, start + _LOOK_AHEAD), start, -1):
                     if not line_hits_fence(segments, half, x, y, trail[k, 0], trail[k, 1],
-                                           radius):
+                                           0.0):
                         target = k
                         break
                 on_trail[i] = target
