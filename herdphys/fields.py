@@ -57,22 +57,73 @@ Repulsion = Literal["cutoff", "as_written"]
 K_GOAL = 1.0
 """Default goal constant (the unit: only ratios to it matter for the conical field)."""
 K_OBST = 3.0e6
-"""Default repulsion constant (m^3 per unit of k_goal). For a 30 m region with a 90 m influence
-radius it balances the conical goal pull of 1 about 76.5 m from the centre, 47 m outside the edge:
-a herd centre kept that far off keeps its stragglers (up to ~30 m out) out of the region."""
+"""The repulsion constant the paper worlds set (m^3 per unit of k_goal): for a 30 m region with
+a 90 m influence radius it balances the conical goal pull of 1 about 76.5 m from the centre, 47
+m outside the edge. Without such a setting each region gets its own constant (see
+:func:`balancing_constant`)."""
 ATTRACTION: Attraction = "conical"
 REPULSION: Repulsion = "cutoff"
+CLEARANCE_SPREAD = 1.5
+"""The default clearance is this many herd radii (see :func:`herd_clearance`)."""
 
 
 @dataclass(frozen=True)
 class FieldConstants:
     """The constants a field is built with (a controller that navigates by one supplies its
-    own through ``ControllerSpec.field_constants``)."""
+    own through ``ControllerSpec.field_constants``). ``None`` means: derive it from the map and
+    the herd when the field is built (:meth:`Field.from_world`)."""
 
     k_goal: float = K_GOAL
-    k_obst: float = K_OBST
+    k_obst: float | None = None
+    """One repulsion constant for every region that sets none; None: each region its own,
+    balancing the goal's pull ``clearance`` outside its edge."""
     attraction: Attraction = ATTRACTION
     repulsion: Repulsion = REPULSION
+    clearance: float | None = None
+    """How far (m) outside a region's edge its repulsion balances the goal's pull; None: the
+    herd's (:func:`herd_clearance`)."""
+    reach: float | None = None
+    """How far (m) beyond that balance a region's influence reaches; None: the leader's
+    regulated distance (:func:`regulated_distance`)."""
+    k_L: float = 3.0
+    """The leader's gain, for its regulated distance ``k_L / v``."""
+
+
+def herd_clearance(world: World) -> float:
+    """The default clearance (m): :data:`CLEARANCE_SPREAD` times the herd's expected radius R.
+
+    A herd centre held ``c`` outside a region's edge keeps its cows out while none strays more
+    than ``c`` from the centre toward the region. R is the expected farthest cow
+    (:func:`herdphys.spread.expected_herd_radius`); the tail beyond it is exponential with a
+    length about ``R / ln m`` times the model's noise factor, so the farthest cow of a long
+    passage (a run spends thousands of seconds beside the regions) lies well beyond R: 1.5 R
+    covers the largest stray measured (docs/methods.md)."""
+    from herdphys.spread import expected_herd_radius
+
+    return CLEARANCE_SPREAD * expected_herd_radius(world)
+
+
+def regulated_distance(world: World, k_L: float) -> float:
+    """The leader's regulated distance from the herd, ``k_L / v`` (m), ``v`` the herd's walking
+    speed (:func:`herdphys.spread.herd_walking_speed`); the herd's radius if it does not walk."""
+    from herdphys.spread import expected_herd_radius, herd_walking_speed
+
+    speed = herd_walking_speed(world)
+    if not 0.0 < speed < math.inf:
+        return expected_herd_radius(world)
+    return k_L / speed
+
+
+def balancing_constant(size: float, balance: float, influence: float, pull: float) -> float:
+    """The ``k`` whose repulsion equals ``pull`` at ``balance`` m from the region's centre.
+
+    With the cutoff, ``F_rep(d) = k (1/d - 1/r) / d^2`` falls from infinity at the centre to 0
+    at the influence radius ``r``, so it crosses any pull once: ``k = pull d^3 r / (r - d)``.
+    A balance at or beyond the influence radius cannot be had; the balance is then put halfway
+    from the region's edge (``size``) to ``r``."""
+    if balance >= influence:
+        balance = 0.5 * (max(size, 0.0) + influence)
+    return pull * balance ** 3 * influence / (influence - balance)
 
 
 @njit(cache=True)
@@ -137,6 +188,9 @@ class Field:
     k_obst: np.ndarray
     """(k,) repulsion constants k_obst,i."""
     names: tuple[str, ...] = ()
+    sizes: np.ndarray | Sequence[float] = ()
+    """(k,) each region's size (a circle's radius, a polygon's largest centroid-to-vertex
+    distance), for the balance's distance from its edge; zeros if not given."""
     k_goal: float = K_GOAL
     attraction: Attraction = ATTRACTION
     repulsion: Repulsion = REPULSION
@@ -156,6 +210,10 @@ class Field:
             raise ValueError("centers, influence and k_obst need one entry per region")
         if not self.names:
             object.__setattr__(self, "names", tuple(f"region {i}" for i in range(k)))
+        sizes = np.zeros(k) if len(self.sizes) == 0 else np.asarray(self.sizes, dtype=float)
+        if len(sizes) != k:
+            raise ValueError("sizes needs one entry per region")
+        object.__setattr__(self, "sizes", sizes)
 
     @classmethod
     def from_world(cls, world: World) -> Field:
@@ -163,8 +221,12 @@ class Field:
 
         The constants and options come from the world's controller when it navigates by a
         field (``field_constants()``: Method 3 and its subclasses), else the defaults of this
-        module. A region's ``influence`` and ``k_obst`` default to its size and the constants'
-        ``k_obst``.
+        module. Region i (size ``s_i``: a circle's radius, a polygon's largest centroid-to-vertex
+        distance) gets, unless it sets its own:
+
+        * ``influence`` ``r_i = s_i + clearance + reach``;
+        * ``k_obst`` the constants' ``k_obst`` if given, else :func:`balancing_constant`: the
+          repulsion equals the goal's pull at ``s_i + clearance`` from the centre.
         """
         from herdphys.geometry import Regions
 
@@ -172,19 +234,60 @@ class Field:
             raise ValueError(f"world {world.name!r} has no goal, so it has no potential field")
         consts = world.controller.field_constants() or FieldConstants()
         regions = Regions.of_danger(world.danger)
-        influence = [d.influence if d.influence is not None else float(regions.circles[i, 2])
-                     for i, d in enumerate(world.danger)]
-        k_obst = [d.k_obst if d.k_obst is not None else consts.k_obst for d in world.danger]
+        goal = (float(world.goal.center[0]), float(world.goal.center[1]))
+        sizes = regions.circles[:, 2]
+        influence = np.empty(len(sizes))
+        k_obst = np.empty(len(sizes))
+        if len(sizes):
+            clearance = (consts.clearance if consts.clearance is not None
+                         else herd_clearance(world))
+            reach = (consts.reach if consts.reach is not None
+                     else regulated_distance(world, consts.k_L))
+        for i, d in enumerate(world.danger):
+            size = float(sizes[i])
+            influence[i] = d.influence if d.influence is not None else size + clearance + reach
+            if d.k_obst is not None:
+                k_obst[i] = d.k_obst
+            elif consts.k_obst is not None:
+                k_obst[i] = consts.k_obst
+            else:
+                pull = consts.k_goal * (1.0 if consts.attraction == "conical" else math.dist(
+                    goal, regions.centers[i]))
+                k_obst[i] = balancing_constant(size, size + clearance, influence[i], pull)
         return cls(
-            goal=(float(world.goal.center[0]), float(world.goal.center[1])),
+            goal=goal,
             centers=regions.centers.copy(),
-            influence=np.array(influence, dtype=float),
-            k_obst=np.array(k_obst, dtype=float),
+            influence=influence,
+            k_obst=k_obst,
             names=regions.names,
+            sizes=sizes.copy(),
             k_goal=float(consts.k_goal),
             attraction=consts.attraction,
             repulsion=consts.repulsion,
         )
+
+    def balance_distances(self) -> np.ndarray:
+        """(k,) how far from each region's centre (m) its repulsion alone equals the goal's
+        pull (the pull's magnitude at the region's centre, for the quadratic field).
+
+        No field line of one region's field comes closer: nearer, the repulsion outweighs any
+        inward part of the pull, so the herd centre, which walks along the field, is pushed out.
+        """
+        out = np.empty(len(self.influence))
+        for i in range(len(out)):
+            centre = self.centers[i]
+            pull = self.k_goal * (1.0 if self.attraction == "conical" else math.dist(
+                self.goal, (float(centre[0]), float(centre[1]))))
+            r, k = float(self.influence[i]), float(self.k_obst[i])
+            lo, hi = 0.0, r
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                if k * (1.0 / mid - 1.0 / r) / (mid * mid) > pull:
+                    lo = mid
+                else:
+                    hi = mid
+            out[i] = 0.5 * (lo + hi)
+        return out
 
     def _args(self) -> tuple[float, float, float, bool, np.ndarray, np.ndarray, np.ndarray,
                              bool]:

@@ -79,3 +79,22 @@ def _start_spread(world: World) -> float:
     cx = sum(p[0] for p in points) / len(points)
     cy = sum(p[1] for p in points) / len(points)
     return max(math.hypot(p[0] - cx, p[1] - cy) for p in points)
+
+
+def herd_walking_speed(world: World) -> float:
+    """How fast (m/s) a herd walks after leaders it has not reached: ``n theta1 / (m (1 - a))``.
+
+    Each of the ``n`` robots pulls every cow with at most ``theta1`` per step, averaged over the
+    ``m`` herd members (the model's ``1/m``), and damping ``a`` turns a steady push into the
+    speed ``push / (1 - a)``: 0.053 m/s for 5 robots and 30 cows (the calibration measures
+    0.0100 n, a few per cent less, the repulsive term's share). It is the speed Method 1's and
+    Method 3's leaders settle at, so ``k_L`` over it is their regulated distance from the herd.
+    Zero without robots or attraction; infinite without damping.
+    """
+    model = world.herd.model
+    n, m = world.robots.size, world.herd.size
+    if n == 0 or model.theta1 == 0.0:
+        return 0.0
+    if model.damping == 1.0:
+        return math.inf
+    return n * model.theta1 / (m * (1.0 - model.damping))
