@@ -41,17 +41,18 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Literal
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from herdphys.geodesic import GeodesicGoal, carrot
 from herdphys.kernels import njit
 
 if TYPE_CHECKING:
     from herdphys.world import World
 
-Attraction = Literal["conical", "quadratic"]
+Attraction = Literal["conical", "quadratic", "geodesic"]
 Repulsion = Literal["cutoff", "as_written"]
 
 K_GOAL = 1.0
@@ -61,10 +62,8 @@ K_OBST = 3.0e6
 a 90 m influence radius it balances the conical goal pull of 1 about 76.5 m from the centre, 47
 m outside the edge. Without such a setting each region gets its own constant (see
 :func:`balancing_constant`)."""
-ATTRACTION: Attraction = "conical"
+ATTRACTION: Attraction = "geodesic"
 REPULSION: Repulsion = "cutoff"
-CLEARANCE_SPREAD = 1.5
-"""The default clearance is this many herd radii (see :func:`herd_clearance`)."""
 
 
 @dataclass(frozen=True)
@@ -81,7 +80,7 @@ class FieldConstants:
     repulsion: Repulsion = REPULSION
     clearance: float | None = None
     """How far (m) outside a region's edge its repulsion balances the goal's pull; None: the
-    herd's (:func:`herd_clearance`)."""
+    herd's (:func:`herdphys.spread.herd_clearance`)."""
     reach: float | None = None
     """How far (m) beyond that balance a region's influence reaches; None: the leader's
     regulated distance (:func:`regulated_distance`)."""
@@ -89,18 +88,12 @@ class FieldConstants:
     """The leader's gain, for its regulated distance ``k_L / v``."""
 
 
-def herd_clearance(world: World) -> float:
-    """The default clearance (m): :data:`CLEARANCE_SPREAD` times the herd's expected radius R.
-
-    A herd centre held ``c`` outside a region's edge keeps its cows out while none strays more
-    than ``c`` from the centre toward the region. R is the expected farthest cow
-    (:func:`herdphys.spread.expected_herd_radius`); the tail beyond it is exponential with a
-    length about ``R / ln m`` times the model's noise factor, so the farthest cow of a long
-    passage (a run spends thousands of seconds beside the regions) lies well beyond R: 1.5 R
-    covers the largest stray measured (docs/methods.md)."""
-    from herdphys.spread import expected_herd_radius
-
-    return CLEARANCE_SPREAD * expected_herd_radius(world)
+def _herd_start(world: World) -> tuple[float, float]:
+    herd = world.herd
+    if herd.start is not None:
+        return (float(herd.start.center[0]), float(herd.start.center[1]))
+    points = herd.positions or [(0.0, 0.0)]
+    return (sum(p[0] for p in points) / len(points), sum(p[1] for p in points) / len(points))
 
 
 def regulated_distance(world: World, k_L: float) -> float:
@@ -129,13 +122,17 @@ def balancing_constant(size: float, balance: float, influence: float, pull: floa
 @njit(cache=True)
 def _at(x: float, y: float, gx: float, gy: float, k_goal: float, conical: bool,
         centers: np.ndarray, influence: np.ndarray, k_obst: np.ndarray,
-        cutoff: bool) -> tuple[float, float, float]:
+        cutoff: bool, geodesic: bool, g_centers: np.ndarray, g_radii: np.ndarray,
+        g_verts: np.ndarray, g_to_goal: np.ndarray) -> tuple[float, float, float]:
     """(U, Fx, Fy) of the total field at (x, y)."""
+    rest = 0.0
+    if geodesic:
+        gx, gy, rest = carrot(x, y, gx, gy, g_centers, g_radii, g_verts, g_to_goal)
     dx = x - gx
     dy = y - gy
     dist = math.sqrt(dx * dx + dy * dy)
     if conical:
-        u = k_goal * dist
+        u = k_goal * (dist + rest)
         if dist > 0.0:
             fx = -k_goal * dx / dist
             fy = -k_goal * dy / dist
@@ -167,10 +164,12 @@ def _at(x: float, y: float, gx: float, gy: float, k_goal: float, conical: bool,
 @njit(cache=True)
 def _evaluate(xy: np.ndarray, gx: float, gy: float, k_goal: float, conical: bool,
               centers: np.ndarray, influence: np.ndarray, k_obst: np.ndarray, cutoff: bool,
+              geodesic: bool, g_centers: np.ndarray, g_radii: np.ndarray,
+              g_verts: np.ndarray, g_to_goal: np.ndarray,
               u_out: np.ndarray, f_out: np.ndarray) -> None:
     for j in range(xy.shape[0]):
         u, fx, fy = _at(xy[j, 0], xy[j, 1], gx, gy, k_goal, conical, centers, influence,
-                        k_obst, cutoff)
+                        k_obst, cutoff, geodesic, g_centers, g_radii, g_verts, g_to_goal)
         u_out[j] = u
         f_out[j, 0] = fx
         f_out[j, 1] = fy
@@ -192,12 +191,17 @@ class Field:
     """(k,) each region's size (a circle's radius, a polygon's largest centroid-to-vertex
     distance), for the balance's distance from its edge; zeros if not given."""
     k_goal: float = K_GOAL
-    attraction: Attraction = ATTRACTION
+    attraction: Attraction = "conical"
+    """How the goal pulls (a field built by hand is the paper's cone unless it says so)."""
     repulsion: Repulsion = REPULSION
+    geodesic: GeodesicGoal | None = None
+    """For the ``geodesic`` attraction: the discs the way to the goal goes round (None: the
+    regions' balance discs, built here)."""
 
     def __post_init__(self) -> None:
-        if self.attraction not in ("conical", "quadratic"):
-            raise ValueError(f"attraction must be conical or quadratic, not {self.attraction!r}")
+        if self.attraction not in ("conical", "quadratic", "geodesic"):
+            raise ValueError("attraction must be conical, quadratic or geodesic, not "
+                             f"{self.attraction!r}")
         if self.repulsion not in ("cutoff", "as_written"):
             raise ValueError(f"repulsion must be cutoff or as_written, not {self.repulsion!r}")
         k = len(self.influence)
@@ -214,6 +218,9 @@ class Field:
         if len(sizes) != k:
             raise ValueError("sizes needs one entry per region")
         object.__setattr__(self, "sizes", sizes)
+        if self.attraction == "geodesic" and self.geodesic is None:
+            object.__setattr__(self, "geodesic", GeodesicGoal.build(
+                self.goal, self.centers, self.balance_distances()))
 
     @classmethod
     def from_world(cls, world: World) -> Field:
@@ -239,6 +246,8 @@ class Field:
         influence = np.empty(len(sizes))
         k_obst = np.empty(len(sizes))
         if len(sizes):
+            from herdphys.spread import herd_clearance
+
             clearance = (consts.clearance if consts.clearance is not None
                          else herd_clearance(world))
             reach = (consts.reach if consts.reach is not None
@@ -251,10 +260,10 @@ class Field:
             elif consts.k_obst is not None:
                 k_obst[i] = consts.k_obst
             else:
-                pull = consts.k_goal * (1.0 if consts.attraction == "conical" else math.dist(
+                pull = consts.k_goal * (1.0 if consts.attraction != "quadratic" else math.dist(
                     goal, regions.centers[i]))
                 k_obst[i] = balancing_constant(size, size + clearance, influence[i], pull)
-        return cls(
+        field = cls(
             goal=goal,
             centers=regions.centers.copy(),
             influence=influence,
@@ -262,9 +271,14 @@ class Field:
             names=regions.names,
             sizes=sizes.copy(),
             k_goal=float(consts.k_goal),
-            attraction=consts.attraction,
+            attraction="conical" if consts.attraction == "geodesic" else consts.attraction,
             repulsion=consts.repulsion,
         )
+        if consts.attraction != "geodesic":
+            return field
+        around = GeodesicGoal.build(goal, field.centers, field.balance_distances(),
+                                    keep_out=(_herd_start(world),))
+        return replace(field, attraction="geodesic", geodesic=around)
 
     def balance_distances(self) -> np.ndarray:
         """(k,) how far from each region's centre (m) its repulsion alone equals the goal's
@@ -276,7 +290,7 @@ class Field:
         out = np.empty(len(self.influence))
         for i in range(len(out)):
             centre = self.centers[i]
-            pull = self.k_goal * (1.0 if self.attraction == "conical" else math.dist(
+            pull = self.k_goal * (1.0 if self.attraction != "quadratic" else math.dist(
                 self.goal, (float(centre[0]), float(centre[1]))))
             r, k = float(self.influence[i]), float(self.k_obst[i])
             lo, hi = 0.0, r
@@ -289,10 +303,18 @@ class Field:
             out[i] = 0.5 * (lo + hi)
         return out
 
-    def _args(self) -> tuple[float, float, float, bool, np.ndarray, np.ndarray, np.ndarray,
-                             bool]:
-        return (self.goal[0], self.goal[1], self.k_goal, self.attraction == "conical",
-                self.centers, self.influence, self.k_obst, self.repulsion == "cutoff")
+    def _args(self) -> tuple[Any, ...]:
+        cached = self.__dict__.get("_packed")
+        if cached is not None:
+            return cached  # type: ignore[no-any-return]
+        g = self.geodesic if self.attraction == "geodesic" else None
+        empty = np.zeros((0, 2))
+        packed = (self.goal[0], self.goal[1], self.k_goal, self.attraction != "quadratic",
+                  self.centers, self.influence, self.k_obst, self.repulsion == "cutoff",
+                  g is not None, g.centers if g else empty, g.radii if g else np.zeros(0),
+                  g.verts if g else empty, g.to_goal if g else np.zeros(0))
+        object.__setattr__(self, "_packed", packed)
+        return packed
 
     def evaluate(self, xy: np.ndarray | Sequence[Sequence[float]]
                  ) -> tuple[np.ndarray, np.ndarray]:

@@ -99,8 +99,8 @@ class GeneratedMap:
         kept = (f"{planned.clearance:g} m" if planned.clearance is not None else "-")
         header = [
             f"# A generated field: {options.command()}",
-            f"# Solvable with the default clearance (the bound plus the herd's expected radius, "
-            f"{planned.plan.clearance:g} m):",
+            "# Solvable with the default clearance (the bound plus 1.5 times the herd's expected "
+            f"radius, {planned.plan.clearance:g} m):",
             f"# the planned path is {planned.length:.0f} m long and keeps {kept} from danger.",
             "# Run it: python -m herdphys THIS.yaml --headless; "
             "see the plan: python -m herdphys plan THIS.yaml",
@@ -159,7 +159,7 @@ def _candidate(rng: np.random.Generator, o: MapOptions) -> dict[str, Any] | None
         return np.array([w - p[0] if flip_x else p[0], h - p[1] if flip_y else p[1]])
 
     start, goal = place(start), place(goal)
-    clearance = o.bound + _herd_radius(o)
+    clearance = o.bound + _herd_clearance(o)
     scale = min(w, h) / 400.0
     regions: list[dict[str, Any]] = []
     circles: list[tuple[np.ndarray, float]] = []
@@ -226,7 +226,7 @@ def _fences(rng: np.random.Generator, o: MapOptions, start: np.ndarray, goal: np
     """One or two fences across the map between start and goal, each with one gate wide
     enough for the herd at the default clearance."""
     h = o.height
-    gate = 2.0 * (o.bound + _herd_radius(o) + FENCE_THICKNESS / 2.0)
+    gate = 2.0 * (o.bound + _herd_clearance(o) + FENCE_THICKNESS / 2.0)
     lo, hi = sorted((start[0], goal[0]))
     count = int(rng.integers(1, 3))
     xs = np.sort(rng.uniform(lo + 0.25 * (hi - lo), hi - 0.25 * (hi - lo), count))
@@ -254,14 +254,14 @@ def _fences_cross_regions(fences: list[dict[str, Any]],
                for line in lines for centre, radius in circles)
 
 
-def _herd_radius(o: MapOptions) -> float:
-    """The herd radius the planner will use in contact mode (the larger of the two modes)."""
-    from herdphys.spread import expected_herd_radius
+def _herd_clearance(o: MapOptions) -> float:
+    """The herd clearance the planner will use in contact mode (the larger of the two modes)."""
+    from herdphys.spread import herd_clearance
 
     raw = {"name": "size", "herd": {"count": o.cows, "start": {"center": [0.0, 0.0],
                                                                 "radius": 1.0}},
            "physics": {"collisions": True}, "controller": {"method": "hold"}}
-    return expected_herd_radius(parse_world(raw, "size", plan=False))
+    return herd_clearance(parse_world(raw, "size", plan=False))
 
 
 def _solvable(raw: dict[str, Any], o: MapOptions) -> World | None:

@@ -36,6 +36,9 @@ NOISE_FACTOR = 2.25
 """Measured farthest-cow distance over ``lam ln m``: 2.3 to 2.4 for a walking herd of 10 to 30
 cows, 1.9 at 300 (a larger herd is estimated on the safe side)."""
 
+STRAY_FACTOR = 1.5
+"""The herd's clearance over its expected radius (see :func:`herd_clearance`)."""
+
 PACKING = 0.75
 """Area fraction of a noiseless herd of rigid cows packed about its centre (measured: 30 cows
 reach 4.3 m, 100 reach 8.3 m, 300 reach 14.9 m with 0.75 m cows)."""
@@ -63,6 +66,19 @@ def expected_herd_radius(world: World) -> float:
     noise = NOISE_FACTOR * lam * math.log(m) if m > 1 else 0.0
     packed = herd.radius * math.sqrt(m / PACKING) if contact else 0.0
     return max(spacing, noise, packed) + body
+
+
+def herd_clearance(world: World) -> float:
+    """How far (m) from the herd centre a cow may stray over a run: :data:`STRAY_FACTOR` times
+    the expected radius R, the room a herd needs from danger beyond where its centre goes.
+
+    R is the farthest cow of a moment, on average; a run lasts thousands of seconds beside the
+    regions, and the farthest cow of a whole passage lies well beyond R: the noise throws
+    single cows out 50 to 80 m (30 cows, R = 29.4 m) before the herd's pull brings them back.
+    On generated maps no planned path or field with R alone kept every cow out of danger;
+    with 1.5 R, 44 m for 30 cows, the centre's margin covers all but the rarest strays
+    (docs/maps.md: tools/bench_maps.py, and the seeds it was chosen on)."""
+    return STRAY_FACTOR * expected_herd_radius(world)
 
 
 def _has_contacts(world: World) -> bool:

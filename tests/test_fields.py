@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from herdphys.fields import Field, grid
+from herdphys.fields import Field, grid, regulated_distance
 from herdphys.loading import load_world
+from herdphys.spread import herd_clearance
 from tests.conftest import WORLDS
 
 
@@ -92,16 +93,20 @@ def test_a_world_gives_each_region_its_influence_and_constant():
                        ["danger[0].k_obst=5.0", "danger[1].influence=null"])
     field = Field.from_world(world)
     assert field.names == ("D1", "D2", "D3", "D4")
-    np.testing.assert_allclose(field.influence, [90, 30, 92, 95])    # D2: its own radius
+    # D2's influence defaults to its radius + the herd's clearance + the leader's distance
+    reach = 30.0 + herd_clearance(world) + regulated_distance(world, 3.0)
+    np.testing.assert_allclose(field.influence, [90, reach, 92, 95])
     np.testing.assert_allclose(field.k_obst, [5.0, 3e6, 3e6, 3e6])
     assert field.goal == (550.0, 340.0)
     assert (field.attraction, field.repulsion) == ("conical", "cutoff")
 
 
 def test_a_world_with_another_controller_gets_the_default_field():
-    field = Field.from_world(load_world(WORLDS / "paper-fixed-gain.yaml"))
-    np.testing.assert_allclose(field.influence, [30, 30, 32, 35])
-    assert field.k_goal == 1.0
+    world = load_world(WORLDS / "paper-fixed-gain.yaml")
+    field = Field.from_world(world)
+    extra = herd_clearance(world) + regulated_distance(world, 3.0)
+    np.testing.assert_allclose(field.influence, np.array([30, 30, 32, 35]) + extra)
+    assert field.k_goal == 1.0 and field.attraction == "geodesic"
 
 
 def test_a_polygon_region_repels_from_its_vertex_centroid():
@@ -109,7 +114,7 @@ def test_a_polygon_region_repels_from_its_vertex_centroid():
                        ["danger[0]={name: P, polygon: [[0, 0], [20, 0], [20, 10], [0, 10]]}"])
     field = Field.from_world(world)
     np.testing.assert_allclose(field.centers[0], [10.0, 5.0])
-    assert field.influence[0] == pytest.approx(math.hypot(10, 5))
+    assert field.sizes[0] == pytest.approx(math.hypot(10, 5))
 
 
 def test_bad_options_and_shapes_are_refused():

@@ -84,7 +84,8 @@ def test_as_written_the_regions_attract_beyond_their_radius_and_the_herd_misses_
 def test_a_region_that_repels_only_inside_itself_is_warned_about():
     from herdphys.commands.common import world_warnings
 
-    world = load_world(STARTS["A"], ["danger[2].influence=null"])
+    world = load_world(STARTS["A"], ["danger[2].influence=32"])
     warnings = list(world_warnings(world, "w.yaml"))
     assert len(warnings) == 1 and "danger[2] (D3)" in warnings[0]
+    assert "only inside it" in warnings[0]
     assert not list(world_warnings(load_world(STARTS["A"]), "w.yaml"))

@@ -73,13 +73,14 @@ def test_the_planned_path_is_the_shortest_way_around():
     assert world.path.planned.length == pytest.approx(tangents + arc, rel=3e-3)
 
 
-def test_the_default_clearance_is_the_bound_plus_the_herds_expected_radius():
+def test_the_default_clearance_is_the_bound_plus_one_and_a_half_expected_herd_radii():
     raw = field(path={"plan": {}, "bound": 10.0}, danger=[CIRCLE])
     unplanned = parse_world(raw, "field.yaml", plan=False)
     world = parse_world(raw, "field.yaml")
-    expected = 10.0 + expected_herd_radius(unplanned)
+    radius = expected_herd_radius(unplanned)
+    expected = 10.0 + 1.5 * radius
     assert world.path.planned.plan.clearance == pytest.approx(expected, abs=1e-3)
-    assert world.path.planned.herd_radius == pytest.approx(expected - 10.0, abs=1e-3)
+    assert world.path.planned.herd_radius == pytest.approx(radius, abs=1e-3)
     assert distance_to(CIRCLE, LineString(world.path.waypoints)) >= expected - 1e-3
     assert world.path.planned.plan.turn_radius == 10.0
 

@@ -3,13 +3,15 @@
     python tools/bench_maps.py [--maps 100] [--first-seed 0] [--modes paper contact]
                                [--methods fixed_gain adaptive_gain potential_field]
                                [--regions 4] [--fences] [--size 600x400] [--cows 30]
-                               [--set KEY=VALUE ...] [--workers N] [--rows FILE.jsonl]
+                               [--set [METHOD:]KEY=VALUE ...] [--workers N]
+                               [--rows FILE.jsonl]
 
 Map ``k`` is ``herdphys map random --seed K`` (``K = first seed + k``) with the given options;
 every map runs in each mode (``physics.collisions`` false and true) with each method: Methods
 1 and 2 on the path planned for that mode (``path: {plan: {}}``, planned when the world is
 loaded), Method 3 by its field (the path is then only measured against). Nothing is tuned per
-map: the world is the generated one with ``controller: {method: M}``, plus ``--set``.
+map: the world is the generated one with ``controller: {method: M}``, plus ``--set`` (``--set
+potential_field:controller.explore={}`` sets a key for one method only).
 
 A run **succeeds** when the herd centre reaches the goal, no cow's centre enters a danger region
 (``danger_entries`` 0), and no cow is left behind (``cows_left_behind`` 0: no cow apart from
@@ -68,7 +70,15 @@ def run_one(task: Task) -> dict[str, Any]:
     raw = dict(random_map(options).raw)
     raw["physics"] = {"collisions": task.mode == "contact"}
     raw["controller"] = {"method": task.method}
-    unplanned = parse_world(raw, f"map-{task.seed}", list(task.overrides), plan=False)
+    overrides = []
+    for text in task.overrides:
+        method, sep, rest = text.partition(":")
+        if sep and method in METHOD_LABELS:
+            if method == task.method:
+                overrides.append(rest)
+        else:
+            overrides.append(text)
+    unplanned = parse_world(raw, f"map-{task.seed}", overrides, plan=False)
     plan = plan_path(unplanned)
     world = planned_world(unplanned, plan)
     result = run_world(world, record=True)
@@ -162,7 +172,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--size", default="600x400", metavar="WxH")
     parser.add_argument("--cows", type=int, default=30)
     parser.add_argument("--set", dest="overrides", action="append", default=[],
-                        metavar="KEY=VALUE", help="applied to every world")
+                        metavar="[METHOD:]KEY=VALUE",
+                        help="applied to every world, or to one method's")
     parser.add_argument("--workers", type=int, default=None)
     parser.add_argument("--rows", default=None, metavar="FILE.jsonl",
                         help="write each run's numbers, one JSON object a line")

@@ -71,7 +71,7 @@ def main(args: argparse.Namespace) -> int:
 def planned_lines(result: Any, given: Any, bound: float) -> list[str]:
     """What the planner made; ``given`` is the plan as written (None where defaulted)."""
     spec = result.plan
-    default = (f": the bound {bound:g} m plus the herd's expected radius "
+    default = (f": the bound {bound:g} m plus 1.5 times the herd's expected radius "
                f"{result.herd_radius:.1f} m" if given.clearance is None else "")
     lines = [f"method: {spec.method}"
              + (f" ({spec.iterations} iterations)" if spec.iterations else ""),

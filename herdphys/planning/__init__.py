@@ -2,9 +2,10 @@
 
 The path runs from the herd's start centre to the goal centre and keeps at least a clearance
 from every danger region and, in contact mode, from every fence (through a fence's gaps, its
-thickness counted). The default clearance is the bound plus the herd's expected radius
-(:func:`herdphys.spread.expected_herd_radius`): a herd whose centre stays within ``d`` of the
-path, and whose cows stay within that radius of its centre, keeps every cow out of danger.
+thickness counted). The default clearance is the bound plus the herd's clearance, 1.5 times its
+expected radius (:func:`herdphys.spread.herd_clearance`): a herd whose centre stays within ``d``
+of the path, and whose cows stray no farther than that from its centre, keeps every cow out of
+danger.
 
 Steps: inflate the obstacles and take the free space (:mod:`.obstacles`), find a path in it
 (:mod:`.visibility`, the default, or :mod:`.sampling`'s RRT*), round its corners
@@ -29,7 +30,7 @@ from herdphys.planning import obstacles as obs
 from herdphys.planning.sampling import PlannerMissing
 from herdphys.planning.smoothing import rounded, tightest_turn
 from herdphys.planning.visibility import shortest_path
-from herdphys.spread import expected_herd_radius
+from herdphys.spread import expected_herd_radius, herd_clearance
 from herdphys.world import PathSpec, PlannedSpec, PlanSpec, World
 
 RRT_ITERATIONS = 5000
@@ -82,7 +83,8 @@ def resolved_plan(world: World) -> tuple[PlanSpec, float]:
     assert world.path is not None and world.path.plan is not None
     spec = world.path.plan
     radius = expected_herd_radius(world)
-    clearance = spec.clearance if spec.clearance is not None else world.path.bound + radius
+    clearance = (spec.clearance if spec.clearance is not None
+                 else world.path.bound + herd_clearance(world))
     return spec.model_copy(update={
         "clearance": _mm(clearance),
         "fence_clearance": _mm(spec.fence_clearance if spec.fence_clearance is not None
