@@ -39,7 +39,9 @@ ATTEMPTS = 500
 HERD_START_RADIUS = 20.0
 GOAL_RADIUS = 20.0
 ROBOT_LEAD = 30.0
-"""The robots start this far ahead of the herd, toward the goal, as in the paper's map."""
+"""The robots start this far ahead of the herd along the planned path, as in the paper's map
+(on the path: a herd gathering round robots beside a bending path would start outside its
+bounds, where Method 2's leader waits for good)."""
 FENCE_THICKNESS = 0.5
 HERD_SPEED = 0.025
 """m/s used to size ``time.duration``: half a herd's walking speed under Method 1 at k_L = 3
@@ -281,7 +283,19 @@ def _solvable(raw: dict[str, Any], o: MapOptions) -> World | None:
         except NoPath:
             return None
     raw["time"]["duration"] = max(_duration(r.length) for r in results)
+    raw["robots"]["start"]["center"] = _xy(_along(results[-1].waypoints, ROBOT_LEAD))
     return planned_world(parse_world(raw, "generated", plan=False), results[-1])
+
+
+def _along(points: list[tuple[float, float]], distance: float) -> np.ndarray:
+    """The point ``distance`` along a polyline (its end if it is shorter)."""
+    for a, b in zip(points, points[1:], strict=False):
+        step = math.dist(a, b)
+        if step >= distance:
+            t = distance / step
+            return np.array([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])])
+        distance -= step
+    return np.array(points[-1])
 
 
 def _yaml_lines(raw: dict[str, Any], width: int = 100) -> list[str]:

@@ -21,7 +21,8 @@ counted on the rows recorded every ``output.record_every`` (10) s.
 
 Printed per method and mode: successes, what failed (goal not reached, maps with a danger entry,
 maps with a split), time to goal (median over the runs that reached it), the mean leader-herd
-distance (straight, m), and the planning time (median and largest, per map and mode). The
+distance (straight, m), the planning time (median and largest, per map and mode), the farthest
+any cow strayed from the herd centre, and the longest any cow was apart from the herd. The
 seeds of failed runs are listed. Runs go to a pool of ``--workers`` processes (default: every
 core); each run's numbers can be kept with ``--rows``.
 """
@@ -121,8 +122,8 @@ def report(rows: list[dict[str, Any]], maps: int) -> str:
         groups[(row["method"], row["mode"])].append(row)
     lines = ["| method | mode | succeeded | goal not reached | maps with a danger entry | "
              "maps with a split | time to goal, median (s) | leader-herd distance (m) | "
-             "planning, median / max (s) |",
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+             "planning, median / max (s) | farthest cow, max (m) | longest apart, max (s) |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     failures = []
     for (method, mode), group in sorted(groups.items(), key=lambda kv: (
             list(METHOD_LABELS).index(kv[0][0]), kv[0][1])):
@@ -137,7 +138,9 @@ def report(rows: list[dict[str, Any]], maps: int) -> str:
             f"| {METHOD_LABELS.get(method, method)} | {mode} | {ok} of {len(group)} | {missed} "
             f"| {danger} | {split} | {_fmt(_median(times))} | "
             f"{_fmt(statistics.mean(sep) if sep else None, 1)} | "
-            f"{_fmt(_median(plans), 3)} / {_fmt(max(plans) if plans else None, 3)} |")
+            f"{_fmt(_median(plans), 3)} / {_fmt(max(plans) if plans else None, 3)} | "
+            f"{max(r['max_stray'] for r in group):.0f} | "
+            f"{max(r['longest_apart'] or 0.0 for r in group):.0f} |")
         for r in sorted(group, key=lambda r: r["seed"]):
             if not r["success"]:
                 why = []
