@@ -63,6 +63,9 @@ a 90 m influence radius it balances the conical goal pull of 1 about 76.5 m from
 m outside the edge. Without such a setting each region gets its own constant (see
 :func:`balancing_constant`)."""
 ATTRACTION: Attraction = "geodesic"
+COMPILE_ABOVE = 200_000
+"""Point-corner pairs of one :meth:`Field.evaluate` above which the kernels are compiled: a
+geodesic pull costs about 2 us per pair in plain Python, 100 times less compiled."""
 REPULSION: Repulsion = "cutoff"
 
 
@@ -323,9 +326,15 @@ class Field:
         if pts.shape[-1:] != (2,):
             raise ValueError(f"points must have shape (..., 2), got {pts.shape}")
         flat = np.ascontiguousarray(pts.reshape(-1, 2))
+        if self.geodesic is not None and self.attraction == "geodesic" and \
+                len(flat) * (len(self.geodesic.verts) + 1) > COMPILE_ABOVE:
+            from herdphys import kernels
+
+            kernels.compile_kernels()    # a grid for a figure: seconds in plain Python
         u = np.empty(len(flat))
         f = np.empty((len(flat), 2))
-        _evaluate(flat, *self._args(), u, f)
+        args = (flat, *self._args(), u, f)
+        _evaluate(*args)
         return u.reshape(pts.shape[:-1]), f.reshape(pts.shape)
 
     def potential(self, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:

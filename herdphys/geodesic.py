@@ -153,7 +153,7 @@ class GeodesicGoal:
             verts = np.ascontiguousarray(verts[~inside])
         to_goal = np.full(len(verts), np.inf)
         if len(verts):
-            graph = nx.Graph()
+            graph: nx.Graph[int] = nx.Graph()
             a, b = _visible_pairs(verts, centers, radii)
             lengths = np.hypot(*(verts[a] - verts[b]).T)
             graph.add_weighted_edges_from(zip(a.tolist(), b.tolist(), lengths.tolist(),

@@ -15,6 +15,7 @@ keep 5 m off every region.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -289,7 +290,7 @@ def _solvable(raw: dict[str, Any], o: MapOptions) -> World | None:
 
 def _along(points: list[tuple[float, float]], distance: float) -> np.ndarray:
     """The point ``distance`` along a polyline (its end if it is shorter)."""
-    for a, b in zip(points, points[1:], strict=False):
+    for a, b in itertools.pairwise(points):
         step = math.dist(a, b)
         if step >= distance:
             t = distance / step
