@@ -1,7 +1,8 @@
 """Method 3 that explores against plain Method 3, on the same generated maps and seeds.
 
     python tools/bench_explore.py [--maps 50] [--first-seed 0] [--modes paper contact]
-                                  [--explore '{}'] [--workers N]
+                                  [--size 600x400] [--regions 4] [--explore '{}']
+                                  [--workers N]
 
 Each map (``herdphys map random --seed K``) runs with ``controller: {method: potential_field}``
 and with ``explore`` added (default ``{}``: alpha 10, ramp auto), in each mode, with the same
@@ -30,6 +31,8 @@ class Task:
     seed: int
     mode: str
     explore: str | None
+    size: tuple[float, float] = (600.0, 400.0)
+    regions: int = 4
 
 
 def run_one(task: Task) -> dict[str, Any]:
@@ -41,7 +44,8 @@ def run_one(task: Task) -> dict[str, Any]:
     from herdphys.run import run_world
     from herdphys.split import split_of_rows
 
-    raw = dict(random_map(MapOptions(seed=task.seed)).raw)
+    raw = dict(random_map(MapOptions(seed=task.seed, width=task.size[0], height=task.size[1],
+                                     regions=task.regions)).raw)
     raw["physics"] = {"collisions": task.mode == "contact"}
     raw["controller"] = {"method": "potential_field"}
     overrides = [] if task.explore is None else [f"controller.explore={task.explore}"]
@@ -116,10 +120,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--modes", nargs="+", default=["paper", "contact"],
                         choices=["paper", "contact"])
+    parser.add_argument("--size", default="600x400", metavar="WxH")
+    parser.add_argument("--regions", type=int, default=4)
     parser.add_argument("--explore", default="{}", help="the explore option, as YAML")
     parser.add_argument("--workers", type=int, default=None)
     args = parser.parse_args(argv)
-    tasks = [Task(args.first_seed + k, mode, variant)
+    from herdphys.maps import parse_size
+
+    size = parse_size(args.size)
+    tasks = [Task(args.first_seed + k, mode, variant, size, args.regions)
              for k in range(args.maps) for mode in args.modes for variant in (None, args.explore)]
     workers = args.workers or available_cores()
     executor = SerialExecutor() if workers == 1 else ProcessExecutor(workers)
