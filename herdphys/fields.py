@@ -10,10 +10,13 @@ and the goal ``g`` attracts. Two places where the paper is loose are explicit op
 
 * ``attraction``: the paper calls the goal field conical and writes ``U_att = k_goal |p - g|``,
   but then gives ``F_att = -k_goal (p - g)``, the gradient of the quadratic bowl
-  ``1/2 k_goal |p - g|^2``. ``conical`` (the default, the potential as named and written) pulls
-  with the constant magnitude ``k_goal``, so the balance between attraction and repulsion is the
-  same everywhere on the map; ``quadratic`` uses the written force, whose pull grows with the
-  distance to the goal (far from the goal the regions then deflect the herd less).
+  ``1/2 k_goal |p - g|^2``. ``conical`` (the potential as named and written) pulls with the
+  constant magnitude ``k_goal``, so the balance between attraction and repulsion is the same
+  everywhere on the map; ``quadratic`` uses the written force, whose pull grows with the
+  distance to the goal (far from the goal the regions then deflect the herd less);
+  ``geodesic`` (Method 3's default) is the cone with the distance measured round the regions'
+  balance discs (:mod:`herdphys.geodesic`): the conical field wherever the goal is in view,
+  without the hollow in front of two close regions where the conical one holds a herd.
 * ``repulsion``: ``(1/d - 1/r)`` changes sign at ``d = r``, so as written a region *attracts*
   everything beyond its influence radius (weakly, tending to 0 far away). ``cutoff`` (the
   default, the usual rule) sets ``U_rep = F_rep = 0`` for ``d >= r``; both are continuous there.
@@ -21,7 +24,11 @@ and the goal ``g`` attracts. Two places where the paper is loose are explicit op
 
 ``d_i`` is measured from the region's centre, as in the paper (for a polygon, its vertex
 centroid), so the influence radius ``r_i`` (``danger[].influence`` in a world file) must exceed
-the region's own size for the herd to be repelled before it reaches the region.
+the region's own size for the herd to be repelled before it reaches the region. The paper gives
+no constants; unless a world sets them, :meth:`Field.from_world` derives them from the map and
+the herd: region i's repulsion balances the goal's pull the herd's clearance outside its edge
+(:func:`balancing_constant`, :func:`herdphys.spread.herd_clearance`) and reaches the leader's
+regulated distance beyond that (:func:`regulated_distance`); docs/maps.md gives the reasons.
 
 Only the direction of the total force steers the herd (the controller normalises it), so for
 the conical goal field only the ratios ``k_i / k_goal`` matter.

@@ -10,15 +10,16 @@ is **apart**. A cow apart for the **patience** time in a row has been **left beh
   is not walking with it. Fences count only where they hold: in paper mode cows walk through
   them, so a fence between two cows does not part them.
 * The patience is the time the herd takes to walk its own radius, ``R / v`` (``v``:
-  :func:`herdphys.spread.herd_walking_speed`; 555 s for 30 cows and 5 robots). The model's noise
+  :func:`herdphys.spread.herd_walking_speed`; 553 s for 30 cows and 5 robots). The model's noise
   throws single cows out past R now and then (the largest gap single linkage must bridge, the
-  longest edge of the cows' minimum spanning tree, reached 62 m on generated maps), but the
-  herd's pull, which does not fade with distance, brings them back within a few minutes (the
-  longest seen apart: 190 s; tools/herd_gap.py, docs/maps.md). A cow held behind a fence, or a
-  herd parted round a region, stays apart far longer.
+  longest edge of the cows' minimum spanning tree, reached 64 m on generated maps), but the
+  herd's pull, which does not fade with distance, brings them back within minutes (the
+  longest a cow was apart in 600 runs of tools/bench_maps.py: 300 s; docs/maps.md). A cow
+  held behind a fence, or a herd parted round a region, stays apart far longer.
 
-:class:`HerdSplit` keeps the numbers over a run, one state at a time (what ``metrics.json``
-reports); :func:`split_of_rows` computes them from recorded rows of cow positions:
+:class:`HerdSplit` keeps the numbers over a run, one state at a time (the per-step form, for a
+simulation's metrics); :func:`split_of_rows` computes them from recorded rows of cow positions
+(what tools/bench_maps.py does):
 
 * ``cows_left_behind``: the most cows left behind at once (0: the herd held together);
 * ``longest_apart``: the longest time (s) one cow was apart in a row;

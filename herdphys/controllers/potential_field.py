@@ -20,7 +20,9 @@ Decisions where the paper is loose:
 * ``d_fL`` in the speed law is floored at ``min_distance``, as in Methods 1 and 2.
 * Where the total force vanishes (at a balance point of the field) the last direction is kept.
 * The goal field and the repulsion beyond a region's influence radius are the options
-  ``attraction`` and ``repulsion``; see :mod:`herdphys.fields` for what each means.
+  ``attraction`` and ``repulsion``; see :mod:`herdphys.fields` for what each means. The default
+  goal field, ``geodesic``, measures the distance to the goal round the regions, so two regions
+  close together leave no hollow for the herd to stall in (the paper worlds keep ``conical``).
 * The paper gives no field constants. By default they come from the map and the herd
   (:meth:`herdphys.fields.Field.from_world`): each region's repulsion balances the goal's pull
   ``clearance`` outside its edge (1.5 herd radii), and reaches ``reach`` beyond that (the
