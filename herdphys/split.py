@@ -78,10 +78,12 @@ def main_group(cows: np.ndarray, link: float, segments: np.ndarray, member: np.n
             if dx * dx + dy * dy >= link2:
                 continue
             ri = i
-            while parent[ri] != ri:
+            while parent[ri] != ri:           # path halving keeps the trees flat
+                parent[ri] = parent[parent[ri]]
                 ri = parent[ri]
             rj = j
             while parent[rj] != rj:
+                parent[rj] = parent[parent[rj]]
                 rj = parent[rj]
             if ri == rj:
                 continue
