@@ -61,6 +61,7 @@ from herdphys.contacts import (
 )
 from herdphys.geometry import CIRCLE, project, region_contains, region_distance
 from herdphys.kernels import njit
+from herdphys.split import HerdSplit
 
 OK = 0
 GOAL = 1
@@ -241,8 +242,8 @@ class Metrics:
     """
 
     def __init__(self, danger_names: tuple[str, ...], cows: int, robots: int, has_path: bool,
-                 telemetry_names: tuple[str, ...], dt: float, contact: bool, rigid: bool
-                 ) -> None:
+                 telemetry_names: tuple[str, ...], dt: float, contact: bool, rigid: bool,
+                 split: HerdSplit | None = None, split_every: int = 1) -> None:
         self.danger_names = danger_names
         self.has_path = has_path
         self.has_leader = robots > 0
@@ -268,6 +269,10 @@ class Metrics:
         self.closest_approach = self.floats[TELEMETRY + t:]
         self.min_cow_distance = math.inf
         self.time_to_goal: float | None = None
+        self.split = split
+        """Whether the herd holds together (:mod:`herdphys.split`), observed every
+        ``split_every`` steps: grouping the cows costs about a herd-force pass."""
+        self.split_every = split_every
 
     @property
     def deviation_now(self) -> float:
@@ -297,6 +302,11 @@ class Metrics:
         """Zero what accumulates over steps (the start state is observed, not counted)."""
         self.ints[ENTRIES:] = 0
         self.floats[FIRST_SUM:TELEMETRY + len(self.telemetry_names)] = 0.0
+
+    def see_herd(self, step: int, cows: np.ndarray) -> None:
+        """The herd's grouping, every ``split_every`` steps (the simulation calls it)."""
+        if self.split is not None and step % self.split_every == 0:
+            self.split.observe(cows, self.split_every * self.dt)
 
     def see_closest_cows(self, distance: float) -> None:
         """The closest pair of cows of a state (the herd-force pass measures it)."""
@@ -366,6 +376,10 @@ def _float(slot: int) -> Callable[[Metrics], float]:
     return lambda mx: float(mx.floats[slot])
 
 
+def _split(mx: Metrics, key: str) -> Any:
+    return mx.split.summary()[key] if mx.split is not None else None
+
+
 def _count(slot: int) -> Callable[[Metrics], int]:
     return lambda mx: int(mx.floats[slot])
 
@@ -394,6 +408,16 @@ REPORTERS: tuple[Reporter, ...] = (
              "closest pair of cow centres seen (m)",
              lambda mx: (float(mx.min_cow_distance) if math.isfinite(mx.min_cow_distance)
                          else None)),
+    Reporter("cows_left_behind", "cows left behind", "",
+             "most cows apart from the main group at once for as long as the herd takes to "
+             "walk its radius (herdphys/split.py; 0: the herd held together)",
+             lambda mx: _split(mx, "cows_left_behind")),
+    Reporter("longest_apart", "longest apart", " s",
+             "the longest time one cow was apart from the main group (s)",
+             lambda mx: _split(mx, "longest_apart")),
+    Reporter("cows_apart_at_end", "cows apart at end", "",
+             "cows apart from the main group in the last observed state",
+             lambda mx: _split(mx, "cows_apart_at_end"), terminal=False),
     Reporter("formation_error_mean", "formation error", " m",
              "followers' mean distance from their formation slots (rigid formation, m)",
              lambda mx: (float(mx.floats[FORMATION_SUM] / mx.observed_steps)

@@ -64,6 +64,7 @@ from herdphys.modes import Mode, mode_class
 from herdphys.physics import substep_force_scale
 from herdphys.placement import herd_start, robots_start
 from herdphys.robots import Formation
+from herdphys.split import HerdSplit
 from herdphys.state import SimState
 from herdphys.world import World
 
@@ -115,7 +116,8 @@ class Simulation:
         self.controller: Controller = controllers.build(world, self.context)
         self.metrics = Metrics(self.geometry.regions.names, m, n, self.geometry.path is not None,
                                self.controller.telemetry_names, self.dt,
-                               self.mode.has_contacts, self.formation.rigid)
+                               self.mode.has_contacts, self.formation.rigid,
+                               HerdSplit.from_world(world), world.output.record_every)
         self.state.herd_center = self.metrics.center
         self._observe_args = self._observe_arguments()
 
@@ -162,6 +164,7 @@ class Simulation:
             if status < OK:
                 self._raise_fault(status)
             self._reach_goal()
+        metrics.see_herd(state.step, state.cows)
 
     def finish(self) -> None:
         """Include the last state in ``min_cow_distance`` (forces only saw the earlier ones)."""
