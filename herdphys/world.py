@@ -185,11 +185,16 @@ def _check_placement(
         raise ValueError("start: required with count (a disc {center, radius})")
 
 
+PlanMethod = Literal["visibility", "rrt_star"]
+SAMPLING: dict[str, bool] = {"visibility": False, "rrt_star": True}
+"""Whether each plan method samples (and so takes ``iterations``)."""
+
+
 class PlanSpec(Section):
     """How to plan the path from the herd's start centre to the goal centre (see
     :mod:`herdphys.planning` and docs/planning.md for the defaults' reasoning)."""
 
-    method: Literal["visibility", "rrt_star"] = "visibility"
+    method: PlanMethod = "visibility"
     """``visibility``: the shortest path around the inflated obstacles; ``rrt_star``: OMPL's
     sampling-based RRT* (the ``planning`` extra: OMPL 2)."""
     clearance: NonNegative | None = None
@@ -207,9 +212,14 @@ class PlanSpec(Section):
 
     @model_validator(mode="after")
     def _iterations_for_sampling(self) -> PlanSpec:
-        if self.iterations is not None and self.method != "rrt_star":
+        if self.iterations is not None and not self.samples:
             raise ValueError("iterations: only method rrt_star takes iterations")
         return self
+
+    @property
+    def samples(self) -> bool:
+        """Whether the planner samples (RRT*): it then takes ``iterations``."""
+        return SAMPLING[self.method]
 
 
 class PlannedSpec(Section):

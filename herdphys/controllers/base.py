@@ -70,13 +70,8 @@ class Context:
         return self.world.time.dt
 
 
-class Controller:
-    """Turns the state into every robot's velocity command (see the module's docs).
-
-    ``telemetry_names`` lists per-step values (the gain, say) the controller writes into
-    ``self.telemetry`` each step; they are recorded in the trajectory and averaged in the
-    metrics as ``mean_<name>``.
-    """
+class _Built:
+    """What controllers and layers share: built once with a :class:`Context`, with telemetry."""
 
     telemetry_names: tuple[str, ...] = ()
 
@@ -91,6 +86,15 @@ class Controller:
 
     def reset(self, state: SimState) -> None:
         """Called once with the initial state, before the first step."""
+
+
+class Controller(_Built):
+    """Turns the state into every robot's velocity command (see the module's docs).
+
+    ``telemetry_names`` lists per-step values (the gain, say) the controller writes into
+    ``self.telemetry`` each step; they are recorded in the trajectory and averaged in the
+    metrics as ``mean_<name>``.
+    """
 
     def leader_velocity(self, state: SimState) -> tuple[float, float]:
         """The leader's velocity command for this step (m/s)."""
@@ -104,26 +108,12 @@ class Controller:
         self.formation.commands(state.robots, ux, uy, out)
 
 
-class Layer:
+class Layer(_Built):
     """A collision-aware layer: adjusts, in place, the commands of the method below it.
 
     Like a controller it is built with a :class:`Context`, may keep state, and may expose
     ``telemetry_names`` (recorded as ``<layer name>_<value name>``).
     """
-
-    telemetry_names: tuple[str, ...] = ()
-
-    def __init__(self, spec: Any, context: Context) -> None:
-        self.spec = spec
-        self.context = context
-        self.world = context.world
-        self.geometry = context.geometry
-        self.formation = context.formation
-        self.dt = context.dt
-        self.telemetry = np.zeros(len(self.telemetry_names))
-
-    def reset(self, state: SimState) -> None:
-        """Called once with the initial state, before the first step."""
 
     def adjust(self, state: SimState, commands: np.ndarray) -> None:
         """Change ``commands`` (n, 2), the robot commands of the layers and method below."""

@@ -90,8 +90,7 @@ def resolved_plan(world: World) -> tuple[PlanSpec, float]:
         "fence_clearance": _mm(spec.fence_clearance if spec.fence_clearance is not None
                                else clearance),
         "turn_radius": spec.turn_radius if spec.turn_radius is not None else world.path.bound,
-        "iterations": ((spec.iterations or RRT_ITERATIONS) if spec.method == "rrt_star"
-                       else None),
+        "iterations": (spec.iterations or RRT_ITERATIONS) if spec.samples else None,
     }), radius
 
 
@@ -113,7 +112,7 @@ def plan_path(world: World) -> PlanResult:
     if piece is None or not piece.covers(obs.Point(goal)):
         raise NoPath(_no_path_message(field, start, goal, clearance, fence_clearance))
 
-    if spec.method == "rrt_star":
+    if spec.samples:
         from herdphys.planning.sampling import rrt_star_path
 
         assert spec.iterations is not None
