@@ -2,8 +2,9 @@
 
 Each subcommand lives in its own module under :mod:`herdphys.commands` with
 ``add_arguments(parser)`` and ``main(args) -> int``, imported only when used, so ``check`` does
-not pay for matplotlib. Errors a user can cause print one line on stderr and exit 2; a
-simulation fault exits 1; Ctrl-C exits 130.
+not pay for matplotlib. Errors a user can cause print one line on stderr (a world file with
+several problems, one ``error:`` line per problem) and exit 2; a simulation fault exits 1;
+Ctrl-C exits 130. ``herdphys --version`` prints the version.
 """
 
 from __future__ import annotations
@@ -48,6 +49,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         epilog="Run a world: herdphys WORLD.yaml --headless. Commands: "
         + ", ".join(COMMANDS),
     )
+    parser.add_argument("--version", action="version", version=version_text(),
+                        help="print the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, (module, help_text) in COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
@@ -60,8 +63,17 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def version_text() -> str:
+    from herdphys import __version__
+
+    return f"herdphys {__version__}"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args_list = list(sys.argv[1:] if argv is None else argv)
+    if args_list == ["--version"]:   # at once: no command module is imported for it
+        print(version_text())
+        return 0
     if args_list and args_list[0] not in COMMANDS and not args_list[0].startswith("-"):
         args_list.insert(0, "run")
     command = args_list[0] if args_list and args_list[0] in COMMANDS else None
@@ -79,7 +91,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         module = importlib.import_module(COMMANDS[args.command][0])
         return int(module.main(args))
     except HerdphysError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        for line in exc.lines():
+            print(f"error: {line}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)

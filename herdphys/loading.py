@@ -12,7 +12,8 @@ import math
 import re
 import types
 import typing
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
 from pathlib import Path as FilePath
 from typing import Any
 
@@ -20,8 +21,9 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from herdphys import controllers, plugins
-from herdphys.errors import WorldError
-from herdphys.world import World
+from herdphys.errors import Problem, WorldError
+from herdphys.world import Interval, World
+from herdphys.world_paths import FOLDERS
 
 SET_SOURCE = "--set"
 
@@ -35,6 +37,9 @@ def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: b
     seen: set[Any] = set()
     for key_node, _ in node.value:
         key = loader.construct_object(key_node, deep=deep)
+        if not isinstance(key, typing.Hashable):
+            raise yaml.constructor.ConstructorError(
+                None, None, "a key must be a name, not a list or mapping", key_node.start_mark)
         if key in seen:
             raise yaml.constructor.ConstructorError(
                 None, None, f"key '{key}' appears twice in one mapping", key_node.start_mark)
@@ -53,14 +58,49 @@ _UniqueKeyLoader.add_implicit_resolver(
 )
 
 
+MAX_DEPTH = 32
+"""Deepest nesting of lists and mappings a world may have (a world file needs about six)."""
+MAX_VALUES = 2_000_000
+"""Most values a world may hold once YAML aliases are expanded (each alias is a full copy)."""
+
+
 def read_yaml(text: str, source: str) -> Any:
     try:
-        return yaml.load(text, Loader=_UniqueKeyLoader)
+        data = yaml.load(text, Loader=_UniqueKeyLoader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         where = f"line {mark.line + 1}: " if mark is not None else ""
         raise WorldError(source, None, f"{where}invalid YAML: {problem}") from None
+    except RecursionError:
+        raise WorldError(source, None, f"nested more than {MAX_DEPTH} levels deep") from None
+    _check_shape(data, source)
+    return data
+
+
+def _check_shape(data: Any, source: str) -> None:
+    """Refuse what YAML allows but a world never needs: an alias that contains itself, very
+    deep nesting, or aliases that expand to millions of copies (each costs time to check)."""
+    sizes: dict[int, int] = {}
+
+    def size(value: Any, depth: int) -> int:
+        if not isinstance(value, dict | list):
+            return 1
+        known = sizes.get(id(value))
+        if known is not None:
+            return known
+        if depth >= MAX_DEPTH:
+            raise WorldError(source, None, f"nested more than {MAX_DEPTH} levels deep (or an "
+                                           "alias refers to a mapping or list it is inside)")
+        items = value.values() if isinstance(value, dict) else value
+        total = 1 + sum(size(item, depth + 1) for item in items)
+        if total > MAX_VALUES:
+            raise WorldError(source, None, f"holds more than {MAX_VALUES} values once its "
+                                           "YAML aliases are expanded")
+        sizes[id(value)] = total
+        return total
+
+    size(data, 0)
 
 
 def read_world_file(path: str | FilePath) -> dict[str, Any]:
@@ -84,25 +124,56 @@ def load_world(path: str | FilePath, overrides: Sequence[str] = (), seed: int | 
                plan: bool = True) -> World:
     """Load, override (``key.path=value`` strings) and validate a world file.
 
-    ``plan=False`` leaves a ``path.plan`` unplanned (no waypoints): for ``herdphys plan``."""
+    Paths inside the file (such as ``controller.prediction: calibration.json``) are read from
+    the file's folder; paths given with ``--set`` from the current folder. ``plan=False``
+    leaves a ``path.plan`` unplanned (no waypoints): for ``herdphys plan``."""
     raw = read_world_file(path)
     return parse_world(raw, str(path), overrides, seed, base=FilePath(path).parent, plan=plan)
 
 
 def parse_world(raw: dict[str, Any], source: str, overrides: Sequence[str] = (),
-                seed: int | None = None, base: FilePath | None = None, plan: bool = True
+                seed: int | None = None, base: str | FilePath | None = None, plan: bool = True
                 ) -> World:
     """Validate a raw world mapping with overrides; ``base`` is the folder relative paths in
-    it (plugins) are read from (default: the current folder). ``plan=False`` leaves a
-    ``path.plan`` unplanned."""
+    it (plugins, a calibration file) are read from: the world file's folder (default: the
+    current folder). ``plan=False`` leaves a ``path.plan`` unplanned."""
     raw = _deep_copy(raw)
+    method_before = _method_of(raw)
     set_paths = [apply_override(raw, text) for text in overrides]
     if seed is not None:
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise WorldError("--seed", None, "must be >= 0")
         raw["seed"] = seed
-    _load_plugins(raw, source, base)
-    return validate_world(raw, source, set_paths, plan)
+    _load_plugins(raw, source, None if base is None else FilePath(base))
+    _switch_method(raw, method_before, set_paths)
+    return validate_world(raw, source, set_paths, base, plan)
+
+
+def _method_of(raw: dict[str, Any]) -> Any:
+    controller = raw.get("controller")
+    return controller.get("method", "hold") if isinstance(controller, dict) else None
+
+
+def _switch_method(raw: dict[str, Any], before: Any, set_paths: Sequence[tuple[str | int, ...]]
+                   ) -> None:
+    """``--set controller.method=NEW``: the file's keys that NEW does not have go, so NEW's
+    defaults apply; keys given with ``--set`` stay (and are validated as NEW's)."""
+    controller = raw.get("controller")
+    if ("controller", "method") not in set_paths or not isinstance(controller, dict):
+        return
+    after = controller.get("method", "hold")
+    registration = _registered(controllers.CONTROLLERS, after)
+    if after == before or registration is None:
+        return
+    fields = registration.spec.model_fields
+
+    def given_with_set(key: str) -> bool:
+        return any(path == ("controller",) or path[:2] == ("controller", key)
+                   for path in set_paths)
+
+    for key in list(controller):
+        if key not in fields and not given_with_set(key):
+            del controller[key]
 
 
 def _load_plugins(raw: dict[str, Any], source: str, base: FilePath | None) -> None:
@@ -181,27 +252,53 @@ def _parse_key(key: str) -> tuple[str | int, ...]:
 
 
 def validate_world(raw: dict[str, Any], source: str,
-                   set_paths: Sequence[tuple[str | int, ...]] = (), plan: bool = True) -> World:
-    """Validate a raw world mapping; the first problem becomes a WorldError. A ``path.plan``
-    is then planned into waypoints (unless ``plan=False``)."""
+                   set_paths: Sequence[tuple[str | int, ...]] = (),
+                   base: str | FilePath | None = None, plan: bool = True) -> World:
+    """Validate a raw world mapping; every problem found goes into one WorldError. ``base``
+    is where relative paths in it start (default: the current folder). A ``path.plan`` is then
+    planned into waypoints (unless ``plan=False``)."""
+    problems: list[Problem] = []
 
-    def fail(loc: tuple[str | int, ...], message: str) -> WorldError:
-        label = SET_SOURCE if any(loc[: len(p)] == p for p in set_paths) else source
-        return WorldError(label, _format_loc(loc), message)
+    def from_set(loc: tuple[str | int, ...]) -> bool:
+        return any(loc[: len(p)] == p for p in set_paths)
+
+    def add(loc: tuple[str | int, ...], message: str) -> None:
+        label = SET_SOURCE if from_set(loc) else source
+        problems.append(Problem(label, _format_loc(loc) or None, message))
+
+    file_folder = FilePath.cwd() if base is None else FilePath(base)
+
+    def folder_of(key: str) -> FilePath:
+        """Where a relative path in controller key ``key`` starts."""
+        return FilePath.cwd() if from_set(("controller", key)) else file_folder
 
     raw = dict(raw)
     controller_raw = raw.get("controller", {"method": "hold"})
     if controller_raw is None:
         controller_raw = {"method": "hold"}
-    spec = _validate_controller(controller_raw, fail)
-    raw["controller"] = spec
+    spec = _validate_controller(controller_raw, add, folder_of)
+    # Without a valid controller the other sections are still checked, against a stand-in.
+    raw["controller"] = spec if spec is not None else controllers.hold.HoldSpec()
+    controller_problems = len(problems)
+    world: World | None = None
     try:
         world = World.model_validate(raw)
     except ValidationError as exc:
-        loc, message = _first_error(exc, World)
-        raise fail(loc, message) from None
-    _check_consistency(world, fail)
+        for loc, message in _problems(exc, World):
+            add(loc, message)
+    # In the order of a world file: the sections first, the controller (near its end) last.
+    problems[:] = [*problems[controller_problems:], *problems[:controller_problems]]
+    if world is not None and not problems:
+        _check_consistency(world, add)
+    if problems:
+        raise WorldError.of(problems)
+    assert world is not None
     if plan and world.path is not None and world.path.plan is not None:
+
+        def fail(loc: tuple[str | int, ...], message: str) -> WorldError:
+            return WorldError(SET_SOURCE if from_set(loc) else source, _format_loc(loc),
+                              message)
+
         world = planning_module().planned_world(world, plan_world_path(world, fail))
     return world
 
@@ -237,24 +334,32 @@ def plan_for(world: World, source: str, overrides: Sequence[str] = ()) -> Any:
     return plan_world_path(world, fail)
 
 
-def _validate_controller(raw: Any, fail: Any) -> BaseModel:
+def _validate_controller(raw: Any, add: Callable[[tuple[str | int, ...], str], None],
+                         folder_of: Callable[[str], FilePath]) -> BaseModel | None:
+    """The controller's spec, or None after adding its problems."""
     if not isinstance(raw, dict):
-        raise fail(("controller",), "must be a mapping with a method, e.g. {method: fixed_gain}")
+        add(("controller",), "must be a mapping with a method, e.g. {method: fixed_gain}")
+        return None
     method = raw.get("method", "hold")
     registration = _registered(controllers.CONTROLLERS, method)
     if registration is None:
         known = sorted(controllers.CONTROLLERS)
         hint = _did_you_mean(str(method), known)
-        raise fail(("controller", "method"),
-                   f"unknown method '{method}'{hint}; known: {', '.join(known)} (a plugin "
-                   "adds more: --plugin FILE or plugins: in the world)")
-    layers = _validate_layers(raw.get("collision_aware", []), fail)
+        add(("controller", "method"),
+            f"unknown method {_show(method)}{hint}; known: {', '.join(known)} (a plugin "
+            "adds more: --plugin FILE or plugins: in the world)")
+        return None
+    layers = _validate_layers(raw.get("collision_aware", []), add)
+    if layers is None:
+        return None
     spec_cls = registration.spec
     try:
-        return spec_cls.model_validate({**raw, "method": method, "collision_aware": layers})
+        return spec_cls.model_validate({**raw, "method": method, "collision_aware": layers},
+                                       context={FOLDERS: folder_of})
     except ValidationError as exc:
-        loc, message = _first_error(exc, spec_cls)
-        raise fail(("controller", *loc), message) from None
+        for loc, message in _problems(exc, spec_cls):
+            add(("controller", *loc), message)
+        return None
 
 
 def _registered(table: dict[str, Any], name: Any) -> Any:
@@ -266,58 +371,209 @@ def _registered(table: dict[str, Any], name: Any) -> Any:
     return table.get(name)
 
 
-def _validate_layers(raw: Any, fail: Any) -> list[BaseModel]:
-    """``controller.collision_aware``: layer names or ``{name: ..., parameters}``, in order."""
+def _validate_layers(raw: Any, add: Callable[[tuple[str | int, ...], str], None]
+                     ) -> list[BaseModel] | None:
+    """``controller.collision_aware``: layer names or ``{name: ..., parameters}``, in order;
+    None after adding the problems of any that is wrong."""
     where = ("controller", "collision_aware")
     if raw is None:
         return []
     if not isinstance(raw, list):
-        raise fail(where, "must be a list of layer names, e.g. [gentle, unblock]")
-    out = []
+        add(where, "must be a list of layer names, e.g. [gentle, unblock]")
+        return None
+    out: list[BaseModel] = []
+    ok = True
     for i, entry in enumerate(raw):
         entry = {"name": entry} if isinstance(entry, str) else entry
         if not isinstance(entry, dict) or "name" not in entry:
-            raise fail((*where, i), "must be a layer name or {name: ..., parameters}")
+            add((*where, i), "must be a layer name or {name: ..., parameters}")
+            ok = False
+            continue
         registration = _registered(controllers.LAYERS, entry["name"])
         if registration is None:
             known = sorted(controllers.LAYERS)
             hint = _did_you_mean(str(entry["name"]), known)
-            raise fail((*where, i, "name"), f"unknown layer '{entry['name']}'{hint}; known: "
-                                            f"{', '.join(known) or 'none'}")
+            add((*where, i, "name"), f"unknown layer {_show(entry['name'])}{hint}; known: "
+                                     f"{', '.join(known) or 'none'}")
+            ok = False
+            continue
         try:
             out.append(registration.spec.model_validate(entry))
         except ValidationError as exc:
-            loc, message = _first_error(exc, registration.spec)
-            raise fail((*where, i, *loc), message) from None
-    return out
+            for loc, message in _problems(exc, registration.spec):
+                add((*where, i, *loc), message)
+            ok = False
+    return out if ok else None
 
 
-def _first_error(exc: ValidationError, root: type[BaseModel]) -> tuple[tuple[str | int, ...], str]:
-    errors = exc.errors(include_url=False)
-    error = errors[0]
-    loc = tuple(error["loc"])
+Loc = tuple[str | int, ...]
+
+
+@dataclass(frozen=True)
+class _Located:
+    """A pydantic error with its location cleaned of pydantic's union-member tags."""
+
+    loc: Loc
+    error: Any
+    union_at: Loc | None = None
+    """Where a union of kinds (``'auto'`` or a number) is, if the error is one of its members'."""
+    tag: str | None = None
+
+
+def _problems(exc: ValidationError, root: type[BaseModel]) -> list[tuple[Loc, str]]:
+    """Every problem of a validation error as (key path, message), in words a user reads.
+
+    An unknown key comes before the rest, and a missing key that an unknown key was probably
+    meant to be (``hered`` for ``herd``) is not reported twice. The errors of a union (such as
+    ``substeps: auto | int``) become one message saying what is allowed.
+    """
+    located = [_locate(root, error) for error in exc.errors(include_url=False)]
+    unions: dict[Loc, list[_Located]] = {}
+    for item in located:
+        if item.union_at is not None:
+            unions.setdefault(item.union_at, []).append(item)
+    out: list[tuple[Loc, str, str]] = []
+    for item in located:
+        if item.union_at is None:
+            out.append((*_located_message(item, root), item.error["type"]))
+            continue
+        items = unions.pop(item.union_at, None)
+        if items is None:
+            continue   # the union's errors were reported with its first one
+        at = item.union_at
+        deepest = max(items, key=lambda x: len(x.loc))
+        if len(deepest.loc) > len(at):   # one kind got further (a mapping's own keys): its words
+            out += [(*_located_message(x, root), x.error["type"]) for x in items
+                    if x.tag == deepest.tag]
+        else:
+            out.append((at, _union_message(root, at, items[0].error.get("input")), "union"))
+    meant = set()
+    for loc, _, kind in out:
+        if kind == "extra_forbidden":
+            model = _model_at(root, loc[:-1])
+            close = _closest(str(loc[-1]), list(model.model_fields) if model else [])
+            if close is not None:
+                meant.add((*loc[:-1], close))
+    unknown_kinds = ("extra_forbidden", "invalid_key")
+    unknown = [(loc, message) for loc, message, kind in out if kind in unknown_kinds]
+    rest = [(loc, message) for loc, message, kind in out
+            if kind not in unknown_kinds and not (kind == "missing" and loc in meant)]
+    return [*unknown, *rest]
+
+
+def _locate(root: type[BaseModel], error: Any) -> _Located:
+    """Drop pydantic's union-member tags (``function-after[...]``, ``literal['auto']``, a model's
+    name) from an error's location: they name its internals, not the user's keys."""
+    current: Any = root
+    out: list[str | int] = []
+    union_at: Loc | None = None
+    tag: str | None = None
+    for token in error["loc"]:
+        members = _members(current)
+        if isinstance(token, str) and len(members) > 1:
+            models = [m for m in (_as_model(x) for x in members) if m is not None]
+            if not any(token in m.model_fields for m in models):
+                if union_at is None:
+                    union_at, tag = tuple(out), token
+                chosen = next((m for m in models if m.__name__ == token), None)
+                others = [x for x in members if _as_model(x) is None]
+                current = chosen if chosen is not None else (
+                    typing.Union[tuple(others)] if others else Any)   # noqa: UP007
+                continue
+        out.append(token)
+        current = _child(current, token)
+    return _Located(tuple(out), error, union_at, tag)
+
+
+def _child(annotation: Any, token: str | int) -> Any:
+    if isinstance(token, int):
+        return _element_type(annotation)
+    model = _as_model(annotation)
+    if model is None or token not in model.model_fields:
+        return Any
+    return model.model_fields[token].annotation
+
+
+def _annotation_at(root: type[BaseModel], loc: Loc) -> Any:
+    current: Any = root
+    for token in loc:
+        current = _child(current, token)
+    return current
+
+
+def _members(annotation: Any) -> list[Any]:
+    """The kinds a value may be (a union's members, None left out), keeping their checks."""
+    origin = typing.get_origin(annotation)
+    if origin is typing.Annotated:
+        inner = typing.get_args(annotation)[0]
+        if typing.get_origin(inner) in (typing.Union, types.UnionType):
+            return _members(inner)
+        return [annotation]
+    if origin in (typing.Union, types.UnionType):
+        return [m for arg in typing.get_args(annotation) for m in _members(arg)
+                if m is not type(None)]
+    return [annotation]
+
+
+def _describe(annotation: Any) -> str:
+    """A kind of value in words: ``a whole number >= 1``, ``'auto'``."""
+    origin = typing.get_origin(annotation)
+    if origin is typing.Annotated:
+        base, *extras = typing.get_args(annotation)
+        rules = [extra.func.rule for extra in extras
+                 if isinstance(getattr(extra, "func", None), Interval)]
+        return " ".join([_describe(base), *rules])
+    if origin is typing.Literal:
+        return " or ".join(repr(value) for value in typing.get_args(annotation))
+    if origin in (list, tuple):
+        return "a list"
+    if _as_model(annotation) is not None:
+        return "a mapping of keys"
+    words = {bool: "true or false", int: "a whole number", float: "a number", str: "text"}
+    return words.get(annotation, getattr(annotation, "__name__", str(annotation)))
+
+
+def _union_message(root: type[BaseModel], loc: Loc, value: Any) -> str:
+    members = _members(_annotation_at(root, loc))
+    literal_first = sorted(members, key=lambda m: typing.get_origin(m) is not typing.Literal)
+    return f"must be {' or '.join(_describe(m) for m in literal_first)}, got {_show(value)}"
+
+
+def _located_message(item: _Located, root: type[BaseModel]) -> tuple[Loc, str]:
+    error, loc = item.error, item.loc
     kind = error["type"]
-    message = _message(error, root)
+    if kind == "missing" and loc and isinstance(loc[-1], int):
+        return loc[:-1], _short_list_message(root, loc[:-1], error.get("input"))
+    if kind == "invalid_key":   # YAML reads `1:` or `null:` as a number or nothing, not a name
+        return loc[:-1], f"a key must be a name, got {_show(loc[-1])}"
+    message = _message(error, loc, root)
     if kind in {"value_error", "assertion_error"}:
         # Cross-field checks say which key they mean as "key: problem".
         head, sep, rest = message.partition(": ")
         model = _model_at(root, loc)
         if sep and model is not None and head in model.model_fields:
-            loc, message = (*loc, head), rest
-    more = len(errors) - 1
-    if more:
-        message += f" (and {more} more problem{'s' if more > 1 else ''})"
+            return (*loc, head), rest
     return loc, message
 
 
-def _message(error: Any, root: type[BaseModel]) -> str:
+def _short_list_message(root: type[BaseModel], loc: Loc, value: Any) -> str:
+    """A fixed-length list (a point) given too few entries."""
+    args = typing.get_args(_members(_annotation_at(root, loc))[0])
+    if len(args) == 2 and Ellipsis not in args:
+        return f"must be a point [x, y], got {_show(value)}"
+    return f"needs {len(args)} entries, got {_show(value)}"
+
+
+def _message(error: Any, loc: Loc, root: type[BaseModel]) -> str:
     kind = error["type"]
     value = error.get("input")
-    loc = tuple(error["loc"])
     if kind == "extra_forbidden":
         model = _model_at(root, loc[:-1])
-        known = list(model.model_fields) if model is not None else []
-        return f"unknown key '{loc[-1]}'{_did_you_mean(str(loc[-1]), known)}"
+        known = _keys_of(model) if model is not None else []
+        hint = _did_you_mean(str(loc[-1]), known)
+        if not hint and known:
+            hint = f"; known keys here: {', '.join(known)}"
+        return f"unknown key {_show(loc[-1])}{hint}"
     if kind == "missing":
         return "required key is missing"
     if kind in {"float_type", "float_parsing", "finite_number"}:
@@ -355,15 +611,38 @@ def _message(error: Any, root: type[BaseModel]) -> str:
     return str(error["msg"])
 
 
+def _keys_of(model: type[BaseModel]) -> list[str]:
+    """A model's keys, its own before those it shares with every model of its kind (a
+    controller's parameters before ``collision_aware``); ``method`` is not a key to suggest."""
+    inherited: set[str] = set()
+    for parent in model.__mro__[1:]:
+        inherited.update(getattr(parent, "model_fields", {}))
+    own = [k for k in model.model_fields if k not in inherited]
+    return [k for k in [*own, *(k for k in model.model_fields if k in inherited)]
+            if k != "method"]
+
+
 def _show(value: Any) -> str:
-    text = repr(value) if isinstance(value, str) else yaml.safe_dump(
-        value, default_flow_style=True, width=1_000).strip().removesuffix("...").strip()
+    if isinstance(value, list) and len(value) > 8:
+        value = value[:8]          # only the start is shown: no need to write out all of it
+    elif isinstance(value, dict) and len(value) > 8:
+        value = dict(list(value.items())[:8])
+    try:
+        text = repr(value) if isinstance(value, str) else yaml.safe_dump(
+            value, default_flow_style=True, width=1_000).strip().removesuffix("...").strip()
+    except yaml.YAMLError:
+        text = repr(value)
     return text if len(text) <= 40 else text[:37] + "..."
 
 
 def _did_you_mean(word: str, known: Iterable[str]) -> str:
+    close = _closest(word, known)
+    return f" (did you mean '{close}'?)" if close is not None else ""
+
+
+def _closest(word: str, known: Iterable[str]) -> str | None:
     close = difflib.get_close_matches(word, list(known), n=1, cutoff=0.6)
-    return f" (did you mean '{close[0]}'?)" if close else ""
+    return close[0] if close else None
 
 
 def _model_at(root: type[BaseModel], loc: Sequence[str | int]) -> type[BaseModel] | None:
@@ -414,23 +693,23 @@ def _format_loc(loc: Sequence[str | int]) -> str:
     return out
 
 
-def _check_consistency(world: World, fail: Any) -> None:
-    """Checks across sections, once each section is valid on its own."""
+def _check_consistency(world: World, add: Callable[[Loc, str], None]) -> None:
+    """Checks across sections, once each section is valid on its own (every problem added)."""
     spec = world.controller
     method = spec.method
     if spec.needs_path and world.path is None:
-        raise fail(("controller", "method"), f"{method} needs a path (add a path section)")
+        add(("controller", "method"), f"{method} needs a path (add a path section)")
     if spec.needs_goal and world.goal is None:
-        raise fail(("controller", "method"), f"{method} needs a goal (add a goal section)")
+        add(("controller", "method"), f"{method} needs a goal (add a goal section)")
     if spec.needs_robots and world.robots.size == 0:
-        raise fail(("robots", "count"), f"controller {method} needs at least one robot")
+        add(("robots", "count"), f"controller {method} needs at least one robot")
 
     width, height = world.map.width, world.map.height
 
     def inside(loc: tuple[str | int, ...], point: Sequence[float]) -> None:
         x, y = point
         if not (0.0 <= x <= width and 0.0 <= y <= height):
-            raise fail(loc, f"({x:g}, {y:g}) is outside the {width:g} x {height:g} map")
+            add(loc, f"({x:g}, {y:g}) is outside the {width:g} x {height:g} map")
 
     if world.herd.start is not None:
         inside(("herd", "start", "center"), world.herd.start.center)
@@ -448,8 +727,8 @@ def _check_consistency(world: World, fail: Any) -> None:
     seen: dict[str, int] = {}
     for i, region in enumerate(world.danger):
         if region.name in seen:
-            raise fail(("danger", i, "name"),
-                       f"'{region.name}' is already the name of danger[{seen[region.name]}]")
+            add(("danger", i, "name"),
+                f"'{region.name}' is already the name of danger[{seen[region.name]}]")
         seen[region.name] = i
 
 

@@ -31,24 +31,33 @@ if TYPE_CHECKING:
 def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
               ) -> AfterValidator:
     """A check that a number lies in an interval, with the interval in the error message."""
-    left = "(" if lo_open else "["
-    right = ")" if hi_open else "]"
-    if lo is not None and hi is not None:
-        text = f"must be in {left}{_num(lo)}, {_num(hi)}{right}"
-    elif lo is not None:
-        text = f"must be {'>' if lo_open else '>='} {_num(lo)}"
-    else:
-        assert hi is not None
-        text = f"must be {'<' if hi_open else '<='} {_num(hi)}"
+    return AfterValidator(Interval(lo, hi, lo_open, hi_open))
 
-    def check(value: float) -> float:
-        below = lo is not None and (value <= lo if lo_open else value < lo)
-        above = hi is not None and (value >= hi if hi_open else value > hi)
+
+class Interval:
+    """The check behind :func:`_interval`; ``rule`` (``">= 1"``, ``"in (0, 1]"``) says what it
+    allows, so a message about a value that may be one of several kinds can say so."""
+
+    def __init__(self, lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
+                 ) -> None:
+        self.lo, self.hi, self.lo_open, self.hi_open = lo, hi, lo_open, hi_open
+        left = "(" if lo_open else "["
+        right = ")" if hi_open else "]"
+        if lo is not None and hi is not None:
+            self.rule = f"in {left}{_num(lo)}, {_num(hi)}{right}"
+        elif lo is not None:
+            self.rule = f"{'>' if lo_open else '>='} {_num(lo)}"
+        else:
+            assert hi is not None
+            self.rule = f"{'<' if hi_open else '<='} {_num(hi)}"
+
+    def __call__(self, value: float) -> float:
+        lo, hi = self.lo, self.hi
+        below = lo is not None and (value <= lo if self.lo_open else value < lo)
+        above = hi is not None and (value >= hi if self.hi_open else value > hi)
         if below or above:
-            raise ValueError(text)
+            raise ValueError(f"must be {self.rule}")
         return value
-
-    return AfterValidator(check)
 
 
 def _num(x: float) -> str:

@@ -91,7 +91,15 @@ def test_a_broken_world_gives_one_line_naming_the_file_and_key(tmp_path, write_w
     ("name: x\nherd: [1, 2\n", "invalid YAML: expected ',' or ']'"),
     ("name: x\nname: y\n", "key 'name' appears twice"),
     ("- just\n- a list\n", "must be a mapping of sections"),
-], ids=["yaml syntax", "duplicate key", "not a mapping"])
+    ("name: x\n? [1, 2]\n: 3\n", "a key must be a name, not a list or mapping"),
+    ("name: &a [*a]\n", "nested more than 32 levels deep (or an alias refers to"),
+    ("name: x\nherd: " + "[" * 3000 + "]" * 3000 + "\n", "nested more than 32 levels deep"),
+    ("name: x\na0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n" + "".join(
+        f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]\n" for i in range(1, 8)),
+     "holds more than 2000000 values once its YAML aliases are expanded"),
+    ("name: x\nherd: {positions: [[1, 1]]}\n1: 2\n", "a key must be a name, got 1"),
+], ids=["yaml syntax", "duplicate key", "not a mapping", "list as key", "alias inside itself",
+        "deep nesting", "alias bomb", "number as key"])
 def test_a_file_that_is_not_a_world_gives_one_line(write_world, text, message):
     done = run_cli("check", write_world(text))
     assert done.returncode == 2 and done.stderr.count("\n") == 1

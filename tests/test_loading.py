@@ -72,10 +72,11 @@ def test_an_error_names_the_key_path_with_list_indices():
     assert str(caught.value) == "paper.yaml: danger[2].circle.radius: must be > 0"
 
 
-def test_several_problems_are_counted_in_the_one_line():
+def test_every_problem_of_a_world_is_its_own_line():
     raw = minimal_world(time={"dt": -1, "duration": -1})
-    with pytest.raises(WorldError, match=r"time.dt: must be > 0 \(and 1 more problem\)"):
+    with pytest.raises(WorldError) as caught:
         parse_world(raw, "w")
+    assert caught.value.lines() == ["w: time.dt: must be > 0", "w: time.duration: must be > 0"]
 
 
 def test_polygon_danger_regions_and_fences_are_accepted():

@@ -25,8 +25,9 @@ Decisions where the paper is silent:
   earlier and more often (safer, less scouting); see docs/methods.md for the trade-off.
 * ``v_n`` comes from ``prediction``: ``{slope, intercept}`` (the paper's fit by default), or
   the path of a ``calibration.json`` written by ``herdphys calibrate``, read when the world is
-  loaded (a relative path is taken from the current folder); the resolved world records the
-  numbers and the file they came from. ``n`` is the world's number of robots.
+  loaded (a relative path is taken from the world file's folder, or from the current folder
+  when given with ``--set``); the resolved world records the numbers and the file's absolute
+  path. ``n`` is the world's number of robots.
 """
 
 from __future__ import annotations
@@ -35,13 +36,14 @@ import json
 import math
 from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
 
-from pydantic import Field, Strict, ValidationError, field_validator
+from pydantic import Field, Strict, ValidationError, ValidationInfo, field_validator
 
 from herdphys.controllers.base import Context, register
 from herdphys.controllers.fixed_gain import PathSpeedController
 from herdphys.geometry import tangent_at
 from herdphys.prediction import PAPER_INTERCEPT, PAPER_SLOPE, adaptive_gain, approach_speed
 from herdphys.world import ControllerSpec, Number, Positive, Section
+from herdphys.world_paths import resolve_path
 
 if TYPE_CHECKING:
     from herdphys.state import SimState
@@ -116,9 +118,9 @@ class AdaptiveGainSpec(ControllerSpec):
 
     @field_validator("prediction", mode="before")
     @classmethod
-    def _from_file(cls, value: Any) -> Any:
+    def _from_file(cls, value: Any, info: ValidationInfo) -> Any:
         if isinstance(value, str):
-            return read_calibration(value)
+            return read_calibration(str(resolve_path(value, info)))
         return value
 
 

@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from herdphys.errors import UsageError, WorldError
+from herdphys.errors import Problem, UsageError, WorldError
 from herdphys.loading import SET_SOURCE, parse_world, read_world_file
 from herdphys.plugins import Plugin, install
 from herdphys.plugins import loaded as loaded_plugins
@@ -278,17 +278,22 @@ def _probe(world: World, source: str) -> list[str]:
 
 
 def _grid_error(exc: WorldError, axes: Sequence[Axis], values: Sequence[str]) -> WorldError:
-    """Say which grid key and value a problem comes from, in one line."""
+    """Say which grid key and value each problem comes from, a line each."""
     if not axes:
         return exc
-    key = exc.key or ""
+    return WorldError.of([_grid_problem(p, axes, values) for p in exc.problems])
+
+
+def _grid_problem(problem: Problem, axes: Sequence[Axis], values: Sequence[str]) -> Problem:
+    key = problem.key or ""
     for axis, value in zip(axes, values, strict=True):
         related = (key == axis.key or key.startswith((axis.key + ".", axis.key + "["))
                    or axis.key.startswith((key + ".", key + "[")))
-        if exc.source == SET_SOURCE and related:
-            return WorldError(GRID_SOURCE, key, f"{exc.message} (value {value})")
+        if problem.source == SET_SOURCE and related:
+            return Problem(GRID_SOURCE, key, f"{problem.message} (value {value})")
     combination = ", ".join(f"{a.key}={v}" for a, v in zip(axes, values, strict=True))
-    return WorldError(exc.source, exc.key, f"{exc.message} (with --grid {combination})")
+    return Problem(problem.source, problem.key,
+                   f"{problem.message} (with --grid {combination})")
 
 
 def _as_yaml_text(value: Any) -> str:
