@@ -1,4 +1,11 @@
-"""Paths inside a world file are read from the world file's folder, wherever the command runs.
+"""Where world files and the paths inside them are found, wherever the command runs.
+
+The ready-made worlds ship in the package (``herdphys.worlds``, the repository's ``worlds/``
+folder): :func:`shipped_worlds` finds them, and :func:`find_world` lets a command given
+``worlds/paper-fixed-gain.yaml`` (as the docs write it) use the shipped one when the current
+folder has no such file.
+
+Paths inside a world file are read from the world file's folder.
 
 A world file that names ``calibration.json`` means the file beside it, so a world copied with
 its files, or run from another folder, reads the same data. Loading passes, in the validation
@@ -10,10 +17,34 @@ start from: the world file's folder, or the current folder for a value given wit
 
 from __future__ import annotations
 
+import importlib.resources
 from pathlib import Path
 from typing import Any
 
 FOLDERS = "herdphys.folders"
+SHIPPED_PREFIXES = ("", ".", "worlds")
+"""The folders a world argument may name for a shipped world to stand in for a missing file."""
+
+
+def shipped_worlds() -> Path:
+    """The folder of the worlds that ship with herdphys (the repository's ``worlds/``)."""
+    try:
+        folder = importlib.resources.files("herdphys.worlds")
+    except ModuleNotFoundError:   # a source tree on sys.path, not installed
+        return Path(__file__).resolve().parent.parent / "worlds"
+    if isinstance(folder, Path):
+        return folder
+    return Path(str(folder))      # a zipped install has no folder: the lookups then fail
+
+
+def find_world(path: str) -> str:
+    """``path`` if it exists; else, for ``worlds/NAME.yaml`` or ``NAME.yaml``, the shipped world
+    of that name if there is one; else ``path`` (whose reading then says it is missing)."""
+    given = Path(path)
+    if given.exists() or str(given.parent) not in SHIPPED_PREFIXES:
+        return path
+    shipped = shipped_worlds() / given.name
+    return str(shipped) if shipped.is_file() else path
 
 
 def resolve_path(text: str, info: Any) -> Path:

@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from herdphys.errors import UsageError
+from herdphys.world_paths import find_world
 
 DEFAULT_WORLD = "worlds/calibration.yaml"
 OUTPUT_FILES = ("calibration.json", "separation.csv", "fig5_separation.png",
@@ -29,8 +30,9 @@ OUTPUT_FILES = ("calibration.json", "separation.csv", "fig5_separation.png",
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from herdphys.experiments.calibration import DEFAULT_LEADERS, DEFAULT_RUNS, STOP_DISTANCE
 
-    parser.add_argument("--world", default=DEFAULT_WORLD, metavar="WORLD",
-                        help=f"calibration world (default {DEFAULT_WORLD}); its robots are "
+    parser.add_argument("--world", default=DEFAULT_WORLD, metavar="WORLD", type=find_world,
+                        help=f"calibration world (default {DEFAULT_WORLD}, shipped with "
+                             "herdphys); its robots are "
                              "given by count and start, and are held still whatever its "
                              "controller")
     parser.add_argument("--leaders", type=int, nargs="+", default=list(DEFAULT_LEADERS),

@@ -9,11 +9,13 @@ from collections.abc import Iterator
 from herdphys.errors import UsageError
 from herdphys.loading import load_world
 from herdphys.world import World
+from herdphys.world_paths import find_world
 
 
 def add_world_arguments(parser: argparse.ArgumentParser, many: bool = False) -> None:
-    parser.add_argument("world", nargs="+" if many else None, metavar="WORLD",
-                        help="world file (YAML)")
+    parser.add_argument("world", nargs="+" if many else None, metavar="WORLD", type=find_world,
+                        help="world file (YAML); worlds/NAME.yaml is a shipped world when "
+                             "there is no such file here")
     parser.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
                         dest="overrides",
                         help="override a world key; the value is read as YAML (repeatable)")

@@ -31,8 +31,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=None, metavar="BASE",
                         help="base seed the runs' seeds derive from (default the worlds' own)")
     parser.add_argument("--worlds", type=Path, default=None, metavar="DIR",
-                        help="folder of the paper's world files (default the repository's "
-                             "worlds/)")
+                        help="folder of the paper's world files (default the ones that ship "
+                             "with herdphys: the repository's worlds/)")
     add_executor_arguments(parser)
     parser.add_argument("--force", action="store_true",
                         help="write into a non-empty --out (what an earlier run wrote there "

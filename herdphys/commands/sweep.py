@@ -12,10 +12,13 @@ import sys
 from pathlib import Path
 
 from herdphys.commands.common import add_executor_arguments, check_executor_arguments
+from herdphys.world_paths import find_world
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("world", metavar="WORLD", help="world file (YAML)")
+    parser.add_argument("world", metavar="WORLD", type=find_world,
+                        help="world file (YAML); worlds/NAME.yaml is a shipped world when "
+                             "there is no such file here")
     parser.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...",
                         help="a world key and its values (read as YAML, as --set does); "
                              "repeat for more keys: every combination is run")

@@ -1,8 +1,8 @@
 """The paper's three controllers as setups on its map: which world file, which overrides.
 
 One list, shared by ``herdphys paper`` (its study table) and ``tools/methods_table.py``, so the
-two compare the same runs. World files are named relative to the repository's ``worlds/``
-folder (:func:`worlds_folder`).
+two compare the same runs. World files are named relative to the folder of the worlds that
+ship with herdphys (:func:`worlds_folder`).
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from herdphys.errors import UsageError
+from herdphys.world_paths import shipped_worlds
 
 FIXED_GAIN = "paper-fixed-gain.yaml"
 ADAPTIVE_GAIN = "paper-adaptive-gain.yaml"
@@ -18,6 +19,7 @@ FIELD_A = "paper-potential-field.yaml"
 FIELD_WEST = "paper-potential-field-west.yaml"
 FENCED_LANE = "paper-fenced-lane.yaml"
 CALIBRATION = "calibration.yaml"
+PAPER_WORLDS = (FIXED_GAIN, ADAPTIVE_GAIN, FIELD_A, FIELD_WEST, FENCED_LANE, CALIBRATION)
 MODES = ("paper", "contact")
 
 
@@ -64,20 +66,20 @@ def with_mode(setup: Setup, mode: str) -> Setup:
 
 def worlds_folder(given: str | Path | None = None, names: tuple[str, ...] | None = None
                   ) -> Path:
-    """The folder of the paper's world files (or of ``names``): ``given``, else ``worlds/``
-    in the current folder, else the one beside the package (an editable install of the
-    repository).
+    """The folder of the paper's world files (or of ``names``): ``given``, else the worlds
+    that ship with herdphys (the repository's ``worlds/``, installed as ``herdphys.worlds``),
+    from any folder.
 
     A folder without the paper's worlds is a one-line usage error.
     """
-    names = names or (FIXED_GAIN, ADAPTIVE_GAIN, FIELD_A, FIELD_WEST, FENCED_LANE, CALIBRATION)
+    names = names or PAPER_WORLDS
     if given is None:
-        candidates = [Path("worlds"), Path(__file__).resolve().parents[2] / "worlds"]
-        for folder in candidates:
-            if all((folder / name).is_file() for name in names):
-                return folder
-        raise UsageError("the paper's world files are not in ./worlds/ (run from the "
-                         "repository's folder, or give --worlds DIR)")
+        folder = shipped_worlds()
+        missing = [name for name in names if not (folder / name).is_file()]
+        if missing:
+            raise UsageError(f"the paper's world files are not installed ({folder} has no "
+                             f"{missing[0]}); reinstall herdphys, or give --worlds DIR")
+        return folder
     folder = Path(given)
     missing = [name for name in names if not (folder / name).is_file()]
     if missing:
