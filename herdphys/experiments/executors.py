@@ -8,10 +8,11 @@ bounded number of tasks is in flight at a time, so a sweep of 100 000 runs does 
 * ``serial``: in this process, one run after another (what ``--workers 1`` gives).
 * ``processes``: a pool of ``--workers`` processes started with ``spawn`` on every platform
   (forking a process that holds threads, such as tqdm's or Dask's, can hang). A worker ignores
-  Ctrl-C; the sweep stops the pool.
+  Ctrl-C; the sweep stops the pool. A worker ends when its parent dies, however it dies
+  (:mod:`herdphys.experiments.lifeline`), so a killed sweep leaves nothing running.
 * ``dask://HOST:PORT``: an existing Dask scheduler (``tcp://HOST:PORT``); ``dask-local`` starts a
-  ``LocalCluster`` of ``--workers`` single-threaded worker processes. Dask is imported only
-  here, and only when asked for.
+  ``LocalCluster`` of ``--workers`` single-threaded worker processes (which Dask ends when
+  their parent dies). Dask is imported only here, and only when asked for.
 
 A run is a pure function of its world and seed, so which executor ran it, and where, does not
 change its numbers.
@@ -24,11 +25,13 @@ import contextlib
 import multiprocessing
 import os
 import signal
+import threading
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol, TypeVar
 
 from herdphys import __version__
 from herdphys.errors import HerdphysError, UsageError
+from herdphys.experiments.lifeline import die_with_parent
 
 T = TypeVar("T")
 Finished = tuple[Any, Any, BaseException | None]
@@ -87,8 +90,11 @@ class SerialExecutor:
         pass
 
 
-def _ignore_sigint() -> None:
+def _start_worker(parent_pid: int, kernel_signal: bool) -> None:
+    """First thing in each pool worker: Ctrl-C is the parent's to handle, and the worker ends
+    when the parent does, however the parent dies (see :mod:`herdphys.experiments.lifeline`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    die_with_parent(parent_pid, kernel_signal)
 
 
 class ProcessExecutor:
@@ -104,9 +110,12 @@ class ProcessExecutor:
 
     def _get_pool(self) -> cf.ProcessPoolExecutor:
         if self._pool is None:
+            # The workers start from this thread: the kernel's parent-death signal follows the
+            # thread, so it is asked for only from the main one (whose end is the process's).
+            main_thread = threading.current_thread() is threading.main_thread()
             self._pool = cf.ProcessPoolExecutor(
                 self.workers, mp_context=multiprocessing.get_context("spawn"),
-                initializer=_ignore_sigint)
+                initializer=_start_worker, initargs=(os.getpid(), main_thread))
         return self._pool
 
     def map_unordered(self, fn: Callable[[Any], Any], tasks: Iterable[Any]
