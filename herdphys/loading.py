@@ -548,11 +548,11 @@ def _located_message(item: _Located, root: type[BaseModel]) -> tuple[Loc, str]:
         return loc[:-1], f"a key must be a name, got {_show(loc[-1])}"
     message = _message(error, loc, root)
     if kind in {"value_error", "assertion_error"}:
-        # Cross-field checks say which key they mean as "key: problem".
+        # Cross-field checks say which key they mean as "key: problem" (or "key.sub: ...").
         head, sep, rest = message.partition(": ")
         model = _model_at(root, loc)
-        if sep and model is not None and head in model.model_fields:
-            return (*loc, head), rest
+        if sep and model is not None and head.split(".")[0] in model.model_fields:
+            return (*loc, *head.split(".")), rest
     return loc, message
 
 

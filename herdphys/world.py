@@ -11,6 +11,7 @@ accelerations, so mass only matters for collisions).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
 
@@ -71,7 +72,11 @@ Fraction = Annotated[float, Strict(), _interval(0, 1, False, False)]
 Damping = Annotated[float, Strict(), _interval(0, 1, True, False)]
 Count = Annotated[int, Strict(), _interval(1, None, False, False)]
 CountOrZero = Annotated[int, Strict(), _interval(0, None, False, False)]
-Vec2 = tuple[Number, Number]
+MAX_COORDINATE = 1e7
+"""Largest |x| or |y| of a point (m): 10 000 km, beyond any pasture, and small enough that
+products of coordinates (areas, squared distances) stay finite."""
+Coordinate = Annotated[float, Strict(), _interval(-MAX_COORDINATE, MAX_COORDINATE, False, False)]
+Vec2 = tuple[Coordinate, Coordinate]
 Name = Annotated[str, Strict(), Field(min_length=1)]
 
 
@@ -172,11 +177,36 @@ class RobotsSpec(Section):
     @model_validator(mode="after")
     def _placement(self) -> RobotsSpec:
         _check_placement(self.count, self.positions, self.start, minimum=0)
+        _check_robots_apart(self)
         return self
 
     @property
     def size(self) -> int:
         return len(self.positions) if self.positions is not None else int(self.count or 0)
+
+
+def _check_robots_apart(spec: RobotsSpec) -> None:
+    """Robots start no closer than their size, as cows do: two robots at one point feel the
+    herd model's pair force ``theta2 / r`` without bound."""
+    size = 2.0 * spec.radius
+    if spec.positions is not None:
+        points = spec.positions
+        for i in range(len(points)):
+            for j in range(i):
+                gap = math.dist(points[i], points[j])
+                if gap < size:
+                    raise ValueError(f"positions: entries {j} and {i} are {gap:g} m apart; "
+                                     f"robots of radius {spec.radius:g} m need {size:g} m")
+        return
+    count = int(spec.count or 0)
+    if count < 2 or spec.start is None:
+        return
+    followers = count - 1
+    needed = size if followers == 1 else max(size, spec.radius / math.sin(math.pi / followers))
+    if spec.start.radius < needed * (1.0 - 1e-9):
+        raise ValueError(f"start.radius: {spec.start.radius:g} m puts {count} robots of radius "
+                         f"{spec.radius:g} m closer than their size; it needs at least "
+                         f"{needed:.4g} m")
 
 
 def _check_placement(
@@ -192,6 +222,11 @@ def _check_placement(
         raise ValueError("give count (with start) or positions")
     if start is None and count > 0:
         raise ValueError("start: required with count (a disc {center, radius})")
+
+
+MIN_SEGMENT = 1e-6
+"""Shortest stretch of path (m): closer waypoints are one point (and a zero-length segment has
+no direction to follow)."""
 
 
 PlanMethod = Literal["visibility", "rrt_star"]
@@ -268,8 +303,9 @@ class PathSpec(Section):
             raise ValueError("planned: records a finished plan and goes with waypoints, "
                              "not with plan")
         for i in range(1, len(self.waypoints)):
-            if self.waypoints[i] == self.waypoints[i - 1]:
-                raise ValueError(f"waypoints: entries {i - 1} and {i} are the same point")
+            if math.dist(self.waypoints[i], self.waypoints[i - 1]) < MIN_SEGMENT:
+                raise ValueError(f"waypoints: entries {i - 1} and {i} are the same point "
+                                 f"(less than {MIN_SEGMENT:g} m apart)")
         return self
 
 
@@ -294,11 +330,25 @@ class DangerSpec(Section):
         if (self.circle is None) == (self.polygon is None):
             raise ValueError("give exactly one of circle or polygon")
         if self.polygon is not None:
+            points = self.polygon
+            for i in range(len(points)):
+                j = (i + 1) % len(points)
+                if math.dist(points[i], points[j]) < MIN_SEGMENT:
+                    raise ValueError(f"polygon: vertices {min(i, j)} and {max(i, j)} are the "
+                                     f"same point (less than {MIN_SEGMENT:g} m apart)")
+            if abs(_signed_area(points)) < MIN_SEGMENT**2:
+                raise ValueError("polygon: its vertices lie on one line; a region needs an area")
             crossing = _first_crossing(self.polygon)
             if crossing is not None:
                 raise ValueError(f"polygon: edges {crossing[0]} and {crossing[1]} cross; "
                                  "a region's outline must not cross itself")
         return self
+
+
+def _signed_area(points: list[tuple[float, float]]) -> float:
+    n = len(points)
+    return 0.5 * sum(points[i][0] * points[(i + 1) % n][1] - points[(i + 1) % n][0] * points[i][1]
+                     for i in range(n))
 
 
 def _first_crossing(points: list[tuple[float, float]]) -> tuple[int, int] | None:

@@ -1,0 +1,42 @@
+"""Property-based fuzzing: whatever a world file holds, the answer is a run, one line per
+problem (exit 2) or a fault (exit 1), never a traceback. ``tools/fuzz.py`` runs thousands."""
+
+from __future__ import annotations
+
+from hypothesis import HealthCheck, given, settings
+
+from tests.fuzzing import (
+    corrupted_worlds,
+    outcome_of_command,
+    outcome_of_file,
+    outcome_of_world,
+    valid_worlds,
+    yaml_texts,
+)
+
+SUITE = settings(max_examples=50, deadline=None, derandomize=True, database=None,
+                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+
+
+@SUITE
+@given(valid_worlds())
+def test_a_generated_valid_world_loads_and_steps(world):
+    assert outcome_of_world(world) == "ran"
+
+
+@SUITE
+@given(corrupted_worlds())
+def test_a_corrupted_world_runs_or_is_refused_in_words_or_faults(world):
+    assert outcome_of_world(world) in ("ran", "bad input", "fault")
+
+
+@SUITE
+@given(yaml_texts())
+def test_any_world_file_text_runs_or_is_refused_in_words_or_faults(data):
+    assert outcome_of_file(data) in ("ran", "bad input", "fault")
+
+
+@settings(SUITE, max_examples=20)
+@given(yaml_texts())
+def test_the_command_line_answers_any_world_file_with_exit_0_1_or_2(data):
+    assert outcome_of_command(data, run=True) in ("ran", "bad input", "fault")
