@@ -336,12 +336,12 @@ class DangerSpec(Section):
                 if math.dist(points[i], points[j]) < MIN_SEGMENT:
                     raise ValueError(f"polygon: vertices {min(i, j)} and {max(i, j)} are the "
                                      f"same point (less than {MIN_SEGMENT:g} m apart)")
-            if abs(_signed_area(points)) < MIN_SEGMENT**2:
-                raise ValueError("polygon: its vertices lie on one line; a region needs an area")
             crossing = _first_crossing(self.polygon)
             if crossing is not None:
                 raise ValueError(f"polygon: edges {crossing[0]} and {crossing[1]} cross; "
                                  "a region's outline must not cross itself")
+            if abs(_signed_area(points)) < MIN_SEGMENT**2:
+                raise ValueError("polygon: its vertices lie on one line; a region needs an area")
         return self
 
 

@@ -164,3 +164,22 @@ def test_switching_methods_on_the_command_line_runs(tmp_path):
     resolved = yaml.safe_load((tmp_path / "run" / "world.yaml").read_text())
     assert resolved["controller"]["method"] == "adaptive_gain"
     assert "k_L" not in resolved["controller"]
+
+
+@pytest.mark.parametrize(("override", "message"), [
+    ("path.waypoints=[[50, 50], [50, 50.0000000001], [240, 50]]",
+     "path.waypoints: entries 0 and 1 are the same point (less than 1e-06 m apart)"),
+    ("danger[0]={name: D1, polygon: [[10, 10], [20, 10], [20, 10], [15, 20]]}",
+     "danger[0].polygon: vertices 1 and 2 are the same point (less than 1e-06 m apart)"),
+    ("danger[0]={name: D1, polygon: [[10, 10], [20, 20], [30, 30]]}",
+     "danger[0].polygon: its vertices lie on one line; a region needs an area"),
+    ("goal.center=[1e300, 10]", "goal.center[0]: must be in [-10000000, 10000000]"),
+    ("robots.start.radius=0.1",
+     "robots.start.radius: 0.1 m puts 5 robots of radius 0.5 m closer than their size; it "
+     "needs at least 1 m"),
+    ("robots.positions=[[80, 50], [80.5, 50], [90, 50], [100, 50], [110, 50]]",
+     "robots.positions: entries 0 and 1 are 0.5 m apart; robots of radius 0.5 m need 1 m"),
+], ids=["waypoints a hair apart", "polygon vertex twice", "flat polygon", "astronomic point",
+        "robots on top of each other", "robot positions too close"])
+def test_geometry_the_simulation_cannot_use_is_refused_at_load(override, message):
+    assert problems(PAPER, (override,)) == [f"--set: {message}"]
