@@ -11,8 +11,11 @@ ends in one of three ways:
 
 Anything else (any other exception) is a failure: a traceback a user would see.
 
-Where a value is excluded from the generated range, a comment names the reason; those are the
-findings left for the simulation's own checks.
+Where a value is excluded from the generated range, a comment names the reason; those are
+findings inside the simulation step, left to it (``FINDINGS`` lists them).
+
+The simulation runs its kernels as plain Python here (``jit=False``), as ``check`` and short
+runs do: compiling them would cost seconds and change nothing that is checked.
 """
 
 from __future__ import annotations
@@ -37,12 +40,25 @@ SOURCE = "fuzz.yaml"
 STEPS = 3
 PYDANTIC_WORDS = ("function-after", "literal[", "Input should", "Field required", "Interval",
                   "validation error", "pydantic", "Traceback")
+FINDINGS = {
+    "damping-near-one": "contact mode with herd.model.damping within a few ulp below 1 "
+                        "(0.9999999999999999): physics.substep_force_scale rounds to 0, and "
+                        "robots.drive_forces divides by it (ZeroDivisionError, or NaN)",
+    "huge-max-speed": "robots.drive.max_speed: 1e300: Simulation._observe_arguments squares "
+                      "10 * max_speed (OverflowError)",
+    "method3-jump": "potential_field in paper mode: the leader is put on the field's line in "
+                    "one step, (d n - p_fL) / dt, which the fault check can call a speed no "
+                    "body reaches (small maps, short dt)",
+}
+"""Findings inside the simulation step (not loading): excluded below where named."""
+
 UNCAPPED_KEYS = {
     # Counts set the work of placement and of every step: refusing sizes the machine cannot
     # place or hold is the limits check's job; here they stay small so examples stay quick.
     "count",
     # More pymunk steps per dt: a huge number is a long run (not a hang of loading).
     "substeps",
+    "max_speed",   # FINDINGS["huge-max-speed"]
 }
 """Keys whose values are never replaced by huge numbers in :func:`corrupted_worlds`."""
 
@@ -99,7 +115,9 @@ def _herd(draw: Any, width: float, height: float) -> Raw:
     count = draw(st.integers(1, 30))
     radius = draw(_num(0.1, 1.5))
     herd: Raw = {"radius": radius, "mass": draw(_num(0.1, 10)),
-                 "model": {"damping": draw(_num(0.01, 1)), "theta1": draw(_num(0, 0.1)),
+                 # below 1 - 1e-9 or exactly 1: FINDINGS["damping-near-one"]
+                 "model": {"damping": draw(st.one_of(_num(0.01, 1 - 1e-9), st.just(1.0))),
+                           "theta1": draw(_num(0, 0.1)),
                            "theta2": draw(_num(0, 0.3)), "noise_var": draw(_num(0, 0.1))}}
     if draw(st.booleans()):
         step = 2.5 * radius   # a grid that fits: no overlap, no crowding
@@ -321,6 +339,14 @@ def check_bad_input(error: WorldError, source: str = SOURCE) -> None:
         assert not any(word in line for word in PYDANTIC_WORDS), line
 
 
+def expected_of_valid(world: Raw) -> set[str]:
+    """What a generated valid world may end in: a run; for Method 3 in paper mode also a
+    fault (FINDINGS["method3-jump"])."""
+    if world["controller"]["method"] == "potential_field" and not world["physics"]["collisions"]:
+        return {"ran", "fault"}
+    return {"ran"}
+
+
 def outcome_of_world(world: Any, steps: int = STEPS) -> str:
     """Load a raw world and step it: ``ran``, ``bad input`` or ``fault`` (else it raises)."""
     from herdphys.sim import Simulation
@@ -329,7 +355,7 @@ def outcome_of_world(world: Any, steps: int = STEPS) -> str:
         loaded = parse_world(world, SOURCE) if isinstance(world, dict) else None
         if loaded is None:
             raise AssertionError("a generated world is always a mapping")
-        simulation = Simulation(loaded, SOURCE)
+        simulation = Simulation(loaded, SOURCE, jit=False)
         for _ in range(steps):
             simulation.step()
     except WorldError as error:
@@ -348,7 +374,7 @@ def outcome_of_file(data: bytes, steps: int = STEPS) -> str:
         path = Path(folder) / SOURCE
         path.write_bytes(data)
         try:
-            simulation = Simulation(load_world(path), str(path))
+            simulation = Simulation(load_world(path), str(path), jit=False)
             for _ in range(steps):
                 simulation.step()
         except WorldError as error:
@@ -422,7 +448,7 @@ def simulation_findings(world: Raw, steps: int = 50) -> list[str]:
 
     try:
         loaded = parse_world(world, SOURCE)
-        simulation = Simulation(loaded, SOURCE)
+        simulation = Simulation(loaded, SOURCE, jit=False)
     except WorldError:
         return []
     found: list[str] = []

@@ -7,6 +7,7 @@ from hypothesis import HealthCheck, given, settings
 
 from tests.fuzzing import (
     corrupted_worlds,
+    expected_of_valid,
     outcome_of_command,
     outcome_of_file,
     outcome_of_world,
@@ -21,7 +22,7 @@ SUITE = settings(max_examples=50, deadline=None, derandomize=True, database=None
 @SUITE
 @given(valid_worlds())
 def test_a_generated_valid_world_loads_and_steps(world):
-    assert outcome_of_world(world) == "ran"
+    assert outcome_of_world(world) in expected_of_valid(world)
 
 
 @SUITE

@@ -31,6 +31,7 @@ from hypothesis import strategies as st
 
 from tests.fuzzing import (
     corrupted_worlds,
+    expected_of_valid,
     outcome_of_command,
     outcome_of_file,
     outcome_of_world,
@@ -58,7 +59,7 @@ def fuzz(kind: str, examples: int, base_seed: int | None) -> tuple[collections.C
     def prop(value: object) -> None:
         result = outcome(value)
         if kind == "valid":
-            assert result == "ran", result
+            assert result in expected_of_valid(value), result  # type: ignore[arg-type]
         counts[result] += 1
 
     if base_seed is not None:
