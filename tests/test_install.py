@@ -37,13 +37,12 @@ def test_the_package_data_holds_every_world_of_the_worlds_folder_byte_for_byte()
         assert (packaged / name).read_bytes() == (WORLDS / name).read_bytes()
 
 
-def test_the_wheel_lists_every_package_of_the_source_tree():
+def test_the_build_maps_the_worlds_folder_into_the_package_and_finds_every_other_package():
+    setup = (ROOT / "setup.py").read_text()
+    assert 'package_dir={"herdphys.worlds": "worlds"}' in setup
+    assert 'find_packages(include=["herdphys", "herdphys.*"])' in setup
     config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
-    listed = set(config["packages"])
-    found = {".".join(p.parent.relative_to(ROOT).parts)
-             for p in (ROOT / "herdphys").rglob("__init__.py")}
-    assert found | {"herdphys.worlds"} == listed
-    assert config["package-dir"] == {"herdphys.worlds": "worlds"}
+    assert "packages" not in config      # setup.py's list, so a new package is never left out
     assert config["package-data"]["herdphys.worlds"] == ["*.yaml"]
 
 
