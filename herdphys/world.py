@@ -77,6 +77,9 @@ MAX_COORDINATE = 1e7
 products of coordinates (areas, squared distances) stay finite."""
 Coordinate = Annotated[float, Strict(), _interval(-MAX_COORDINATE, MAX_COORDINATE, False, False)]
 Vec2 = tuple[Coordinate, Coordinate]
+Extent = Annotated[float, Strict(), _interval(0, MAX_COORDINATE, True, False)]
+"""A map's width or height (m): no larger than the coordinates in it may be."""
+MIN_DT = 1e-6
 Name = Annotated[str, Strict(), Field(min_length=1)]
 
 
@@ -92,14 +95,15 @@ class Section(BaseModel):
 class MapSpec(Section):
     """The rectangle [0, width] x [0, height] the scenario lives in (drawn, not a wall)."""
 
-    width: Positive = 600.0
-    height: Positive = 400.0
+    width: Extent = 600.0
+    height: Extent = 400.0
 
 
 class TimeSpec(Section):
     """Time stepping. ``dt`` is the paper's step (its herd data was logged at 1 s)."""
 
-    dt: Positive = 1.0
+    dt: Annotated[float, Strict(), _interval(MIN_DT, None, False, False)] = 1.0
+    """Seconds per step, at least a microsecond (shorter steps only lose precision)."""
     duration: Positive = 30000.0
     substeps: Count | Literal["auto"] = "auto"
     """pymunk steps per ``dt``; ``auto`` is 1 in paper mode (exact) and, in contact mode, enough

@@ -76,7 +76,8 @@ def test_every_problem_of_a_world_is_its_own_line():
     raw = minimal_world(time={"dt": -1, "duration": -1})
     with pytest.raises(WorldError) as caught:
         parse_world(raw, "w")
-    assert caught.value.lines() == ["w: time.dt: must be > 0", "w: time.duration: must be > 0"]
+    assert caught.value.lines() == ["w: time.dt: must be >= 1e-06",
+                                    "w: time.duration: must be > 0"]
 
 
 def test_polygon_danger_regions_and_fences_are_accepted():

@@ -77,7 +77,7 @@ def test_unknown_keys_come_before_the_other_problems():
     raw = minimal_world(time={"dt": -1, "duraton": 5})
     assert problems(raw) == [
         "w.yaml: time.duraton: unknown key 'duraton' (did you mean 'duration'?)",
-        "w.yaml: time.dt: must be > 0",
+        "w.yaml: time.dt: must be >= 1e-06",
     ]
 
 
@@ -105,7 +105,7 @@ def test_the_command_line_prints_one_error_line_per_problem_and_exits_2(write_wo
     code, lines = cli("check", path)
     assert code == 2
     assert lines == [f"error: {path}: seed: must be >= 0",
-                     f"error: {path}: time.dt: must be > 0",
+                     f"error: {path}: time.dt: must be >= 1e-06",
                      f"error: {path}: time.duration: must be > 0"]
 
 
@@ -174,12 +174,15 @@ def test_switching_methods_on_the_command_line_runs(tmp_path):
     ("danger[0]={name: D1, polygon: [[10, 10], [20, 20], [30, 30]]}",
      "danger[0].polygon: its vertices lie on one line; a region needs an area"),
     ("goal.center=[1e300, 10]", "goal.center[0]: must be in [-10000000, 10000000]"),
+    ("map.width=1e300", "map.width: must be in (0, 10000000]"),
+    ("time.dt=1e-300", "time.dt: must be >= 1e-06"),
     ("robots.start.radius=0.1",
      "robots.start.radius: 0.1 m puts 5 robots of radius 0.5 m closer than their size; it "
      "needs at least 1 m"),
     ("robots.positions=[[80, 50], [80.5, 50], [90, 50], [100, 50], [110, 50]]",
      "robots.positions: entries 0 and 1 are 0.5 m apart; robots of radius 0.5 m need 1 m"),
 ], ids=["waypoints a hair apart", "polygon vertex twice", "flat polygon", "astronomic point",
-        "robots on top of each other", "robot positions too close"])
+        "astronomic map", "vanishing step", "robots on top of each other",
+        "robot positions too close"])
 def test_geometry_the_simulation_cannot_use_is_refused_at_load(override, message):
     assert problems(PAPER, (override,)) == [f"--set: {message}"]
