@@ -38,7 +38,12 @@ class Problem:
 
     def __str__(self) -> str:
         where = f"{self.source}: {self.key}" if self.key else self.source
-        return f"{where}: {self.message}"
+        return _one_line(f"{where}: {self.message}")
+
+
+def _one_line(text: str) -> str:
+    """A problem is one line, even when it quotes a value that holds a line break."""
+    return text.replace("\r", "\\r").replace("\n", "\\n")
 
 
 class WorldError(HerdphysError):

@@ -628,10 +628,11 @@ def _show(value: Any) -> str:
     elif isinstance(value, dict) and len(value) > 8:
         value = dict(list(value.items())[:8])
     try:
-        text = repr(value) if isinstance(value, str) else yaml.safe_dump(
+        text = repr(value) if isinstance(value, str | bytes) else yaml.safe_dump(
             value, default_flow_style=True, width=1_000).strip().removesuffix("...").strip()
     except yaml.YAMLError:
         text = repr(value)
+    text = " ".join(text.split())   # one line, whatever YAML made of it
     return text if len(text) <= 40 else text[:37] + "..."
 
 
@@ -728,7 +729,7 @@ def _check_consistency(world: World, add: Callable[[Loc, str], None]) -> None:
     for i, region in enumerate(world.danger):
         if region.name in seen:
             add(("danger", i, "name"),
-                f"'{region.name}' is already the name of danger[{seen[region.name]}]")
+                f"{_show(region.name)} is already the name of danger[{seen[region.name]}]")
         seen[region.name] = i
 
 
