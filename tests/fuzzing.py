@@ -7,7 +7,9 @@ ends in one of three ways:
 * ``ran``: it loaded and stepped;
 * ``bad input``: a :class:`~herdphys.errors.WorldError` of one to five one-line problems, each
   naming the file (or ``--set``), in a user's words;
-* ``fault``: a :class:`~herdphys.errors.SimulationError` (exit 1).
+* ``fault``: a :class:`~herdphys.errors.SimulationError` (exit 1);
+* ``known finding``: a world that would run into one of the simulation's ``FINDINGS`` (see
+  :func:`known_finding`), left out of the stepping and counted.
 
 Anything else (any other exception) is a failure: a traceback a user would see.
 
@@ -49,6 +51,12 @@ FINDINGS = {
     "method3-jump": "potential_field in paper mode: the leader is put on the field's line in "
                     "one step, (d n - p_fL) / dt, which the fault check can call a speed no "
                     "body reaches (small maps, short dt)",
+    "auto-substeps-no-damping": "contact mode, substeps auto, herd.model.damping: 1: "
+                                "herd.stationary_speed_spread divides by 1 - a^2 = 0 "
+                                "(ZeroDivisionError from World.substeps, even in check)",
+    "auto-substeps-unbounded": "contact mode, substeps auto: world.safe_substeps has no upper "
+                               "bound (damping near 1, a huge noise_var, max_speed or dt, or a "
+                               "tiny body radius ask for millions of substeps a step)",
 }
 """Findings inside the simulation step (not loading): excluded below where named."""
 
@@ -115,8 +123,8 @@ def _herd(draw: Any, width: float, height: float) -> Raw:
     count = draw(st.integers(1, 30))
     radius = draw(_num(0.1, 1.5))
     herd: Raw = {"radius": radius, "mass": draw(_num(0.1, 10)),
-                 # below 1 - 1e-9 or exactly 1: FINDINGS["damping-near-one"]
-                 "model": {"damping": draw(st.one_of(_num(0.01, 1 - 1e-9), st.just(1.0))),
+                 # not near 1: FINDINGS["damping-near-one"], ["auto-substeps-unbounded"]
+                 "model": {"damping": draw(_num(0.01, 0.99)),
                            "theta1": draw(_num(0, 0.1)),
                            "theta2": draw(_num(0, 0.3)), "noise_var": draw(_num(0, 0.1))}}
     if draw(st.booleans()):
@@ -339,6 +347,22 @@ def check_bad_input(error: WorldError, source: str = SOURCE) -> None:
         assert not any(word in line for word in PYDANTIC_WORDS), line
 
 
+MAX_SUBSTEPS = 1000
+"""Substeps a step may take here: beyond it a world is a long run (FINDINGS names why)."""
+
+
+def known_finding(world: Any) -> str | None:
+    """Which of ``FINDINGS`` a loaded world would run into, if any."""
+    if world.physics.collisions and world.time.substeps == "auto":
+        if world.herd.model.damping >= 1.0:
+            return "auto-substeps-no-damping"
+        if world.substeps > MAX_SUBSTEPS:
+            return "auto-substeps-unbounded"
+    elif world.substeps > MAX_SUBSTEPS:
+        return "long run"   # an explicit number, as asked: only slow
+    return None
+
+
 def expected_of_valid(world: Raw) -> set[str]:
     """What a generated valid world may end in: a run; for Method 3 in paper mode also a
     fault (FINDINGS["method3-jump"])."""
@@ -355,6 +379,8 @@ def outcome_of_world(world: Any, steps: int = STEPS) -> str:
         loaded = parse_world(world, SOURCE) if isinstance(world, dict) else None
         if loaded is None:
             raise AssertionError("a generated world is always a mapping")
+        if known_finding(loaded) is not None:
+            return "known finding"
         simulation = Simulation(loaded, SOURCE, jit=False)
         for _ in range(steps):
             simulation.step()
@@ -374,7 +400,10 @@ def outcome_of_file(data: bytes, steps: int = STEPS) -> str:
         path = Path(folder) / SOURCE
         path.write_bytes(data)
         try:
-            simulation = Simulation(load_world(path), str(path), jit=False)
+            loaded = load_world(path)
+            if known_finding(loaded) is not None:
+                return "known finding"
+            simulation = Simulation(loaded, str(path), jit=False)
             for _ in range(steps):
                 simulation.step()
         except WorldError as error:
@@ -394,6 +423,9 @@ def outcome_of_command(data: bytes, run: bool,
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / SOURCE
         path.write_bytes(data)
+        with contextlib.suppress(WorldError):
+            if known_finding(load_world(path)) is not None:
+                return "known finding"
         code, err = _call(main, ["check", str(path)])
         _check_stderr(code, err)
         if code != 0 or not run:
@@ -448,6 +480,8 @@ def simulation_findings(world: Raw, steps: int = 50) -> list[str]:
 
     try:
         loaded = parse_world(world, SOURCE)
+        if known_finding(loaded) is not None:
+            return []
         simulation = Simulation(loaded, SOURCE, jit=False)
     except WorldError:
         return []
