@@ -57,6 +57,9 @@ FINDINGS = {
     "auto-substeps-unbounded": "contact mode, substeps auto: world.safe_substeps has no upper "
                                "bound (damping near 1, a huge noise_var, max_speed or dt, or a "
                                "tiny body radius ask for millions of substeps a step)",
+    "method3-tiny-theta1": "potential_field with a danger region lacking influence and k_obst "
+                           "and 0 < herd.model.theta1 < 1e-100: the derived constants overflow "
+                           "in fields.balancing_constant (OverflowError, even in check)",
 }
 """Findings inside the simulation step (not loading): excluded below where named."""
 
@@ -125,7 +128,8 @@ def _herd(draw: Any, width: float, height: float) -> Raw:
     herd: Raw = {"radius": radius, "mass": draw(_num(0.1, 10)),
                  # not near 1: FINDINGS["damping-near-one"], ["auto-substeps-unbounded"]
                  "model": {"damping": draw(_num(0.01, 0.99)),
-                           "theta1": draw(_num(0, 0.1)),
+                           # 0, or not tiny: FINDINGS["method3-tiny-theta1"]
+                           "theta1": draw(st.one_of(st.just(0.0), _num(1e-9, 0.1))),
                            "theta2": draw(_num(0, 0.3)), "noise_var": draw(_num(0, 0.1))}}
     if draw(st.booleans()):
         step = 2.5 * radius   # a grid that fits: no overlap, no crowding
@@ -353,6 +357,8 @@ MAX_SUBSTEPS = 1000
 
 def known_finding(world: Any) -> str | None:
     """Which of ``FINDINGS`` a loaded world would run into, if any."""
+    if world.controller.method == "potential_field" and 0.0 < world.herd.model.theta1 < 1e-100:
+        return "method3-tiny-theta1"
     if world.physics.collisions and world.time.substeps == "auto":
         if world.herd.model.damping >= 1.0:
             return "auto-substeps-no-damping"
