@@ -1,0 +1,42 @@
+"""Learning controllers: herdphys worlds as Gymnasium and PettingZoo environments.
+
+``pip install "herdphys[rl]"``, then::
+
+    import gymnasium, herdphys.envs
+    env = gymnasium.make("herdphys/Herding-v0", world="worlds/paper-fixed-gain.yaml")
+    par = herdphys.envs.parallel_env(world="worlds/crossing.yaml")
+
+Importing this package registers ``herdphys/Herding-v0`` with Gymnasium (Gymnasium 1.x loads no
+plugins by entry point, so registration is on import; ``gymnasium.make(
+"herdphys.envs:herdphys/Herding-v0", ...)`` imports it for you). Without Gymnasium installed
+the package still imports, so that the ``policy`` controller
+(:mod:`herdphys.envs.policy_controller`) runs a saved policy in a plain ``herdphys`` run.
+See docs/rl.md.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+ENV_ID = "herdphys/Herding-v0"
+
+
+def _register() -> None:
+    try:
+        import gymnasium
+    except ImportError:
+        return
+    if ENV_ID not in gymnasium.registry:
+        gymnasium.register(ENV_ID, entry_point="herdphys.envs.gym_env:HerdingEnv")
+
+
+def parallel_env(world: Any, render_mode: str | None = None, **options: Any) -> Any:
+    """The PettingZoo parallel environment of a world: each robot an agent."""
+    from herdphys.envs.pettingzoo_env import HerdingParallelEnv
+
+    return HerdingParallelEnv(world, render_mode=render_mode, **options)
+
+
+_register()
+
+__all__ = ["ENV_ID", "parallel_env"]

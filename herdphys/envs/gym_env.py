@@ -1,0 +1,118 @@
+"""``herdphys/Herding-v0``: a world file as a Gymnasium environment.
+
+    env = gymnasium.make("herdphys/Herding-v0", world="worlds/paper-fixed-gain.yaml")
+
+Action: the leader's velocity in [-1, 1]^2 times ``max_speed`` (the followers move by the
+world's formation), or every robot's with ``action="robots"``. Observation: the leader's
+(:mod:`herdphys.envs.observation`), a Box or, with ``observation="dict"``, a Dict. Reward:
+:class:`~herdphys.envs.options.RewardWeights`. ``terminated`` at the goal (or on a simulation
+fault, with ``info["error"]``), ``truncated`` at the world's duration; the last step's
+``info["metrics"]`` is the run's ``metrics.json``. Seeding: :mod:`herdphys.envs.episode`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+
+from herdphys.envs import spaces
+from herdphys.envs.episode import MAX_WORLD_SEED, Episode
+from herdphys.envs.options import parse_options
+from herdphys.envs.rendering import RENDER_MODES, Frames, Live
+from herdphys.errors import UsageError
+from herdphys.world import World
+
+ObsType = np.ndarray | dict[str, np.ndarray]
+
+LEADER = np.zeros(1, dtype=np.int64)
+
+
+class HerdingEnv(gym.Env[ObsType, np.ndarray]):
+    """See the module's docs; options are :class:`~herdphys.envs.options.EnvOptions`."""
+
+    metadata = {"render_modes": list(RENDER_MODES), "render_fps": 30}
+
+    def __init__(self, world: str | Path | World, render_mode: str | None = None,
+                 **options: Any) -> None:
+        self.options = parse_options(options)
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise UsageError(f"herdphys env: render_mode: must be one of {RENDER_MODES}")
+        self.render_mode = render_mode
+        self.episode = Episode(world, self.options, self.options.action == "robots")
+        self.builder = self.episode.builder
+        robots = self.episode.n if self.options.action == "robots" else 1
+        self.action_space = spaces.action_space(robots)
+        self.observation_space = spaces.observation_space(self.builder,
+                                                          self.options.observation)
+        self._out = np.zeros((1, self.builder.size))
+        self._dict = self.options.observation == "dict"
+        self._frames: Frames | None = None
+        self._live: Live | None = None
+
+    @property
+    def sim(self) -> Any:
+        """The current episode's :class:`~herdphys.sim.Simulation` (None before a reset)."""
+        return self.episode.sim
+
+    def _observation(self) -> ObsType:
+        if self._dict:
+            return self.builder.as_dict(self._out[0].astype(np.float32))
+        return self._out[0].astype(np.float32)
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[ObsType, dict[str, Any]]:
+        super().reset(seed=seed)
+        if seed is not None:
+            self.action_space.seed(seed)
+            self.observation_space.seed(seed)
+            world_seed = seed
+        else:
+            world_seed = int(self.np_random.integers(MAX_WORLD_SEED))
+        episode = self.episode
+        episode.reset(world_seed)
+        episode.builder.build(episode.state, LEADER, self._out)
+        if self.render_mode == "human":
+            self._show()
+        return self._observation(), {"t": 0.0, "world_seed": world_seed}
+
+    def step(self, action: np.ndarray) -> tuple[ObsType, SupportsFloat, bool, bool,
+                                                dict[str, Any]]:
+        episode = self.episode
+        if episode.done:
+            raise UsageError("herdphys env: the episode is over (or never began): call reset()")
+        episode.act(action)
+        reward = episode.advance(LEADER, self._out)
+        terminated, truncated = episode.terminated, episode.truncated
+        info = episode.step_info()
+        if terminated or truncated:
+            info["metrics"] = episode.metrics()
+            if episode.error is not None:
+                info["error"] = str(episode.error)
+        if self.render_mode == "human":
+            self._show()
+        return self._observation(), reward, terminated, truncated, info
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode != "rgb_array" or self.episode.sim is None:
+            return None
+        if self._frames is None:
+            self._frames = Frames(self.episode.base_world, self.options.render_size)
+        return self._frames.draw(self.episode.sim)
+
+    def _show(self) -> None:
+        if self._live is None:
+            self._live = Live(self.episode.base_world, self.options.render_speed)
+        self._live.show(self.episode.sim)
+
+    def metrics(self) -> dict[str, Any]:
+        """The run's metrics so far (``metrics.json``'s keys)."""
+        return self.episode.metrics()
+
+    def close(self) -> None:
+        if self._live is not None:
+            self._live.close()
+            self._live = None
+        self._frames = None

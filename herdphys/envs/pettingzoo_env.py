@@ -1,0 +1,151 @@
+"""A world as a PettingZoo parallel environment: each robot an agent.
+
+    env = herdphys.envs.parallel_env(world="worlds/crossing.yaml")
+
+Agents ``robot_0`` (the overall leader) to ``robot_{n-1}``. Each observes
+:mod:`herdphys.envs.observation` relative to itself and commands its own velocity ([-1, 1]^2
+times ``max_speed``); the formation does not move anyone. The reward is the team's (the same
+for every agent; :class:`~herdphys.envs.options.RewardWeights`). All agents end together: at
+the goal or on a fault (terminated), or at the world's duration (truncated); the last step's
+infos carry the run's metrics. Seeding is the Gymnasium environment's
+(:mod:`herdphys.envs.episode`); ``reset(seed=s)`` also seeds every agent's spaces (agent i's
+with ``s + i``).
+"""
+
+from __future__ import annotations
+
+import functools
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from pettingzoo import ParallelEnv
+
+from herdphys.envs import spaces
+from herdphys.envs.episode import MAX_WORLD_SEED, Episode
+from herdphys.envs.options import parse_options
+from herdphys.envs.rendering import RENDER_MODES, Frames, Live
+from herdphys.errors import UsageError
+from herdphys.world import World
+
+
+class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
+    """See the module's docs; options are :class:`~herdphys.envs.options.EnvOptions`
+    (``action`` is always ``robots`` here)."""
+
+    metadata = {"name": "herdphys_herding_v0", "render_modes": list(RENDER_MODES),
+                "render_fps": 30, "is_parallelizable": True}
+
+    def __init__(self, world: str | Path | World, render_mode: str | None = None,
+                 **options: Any) -> None:
+        self.options = parse_options({**options, "action": "robots"})
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise UsageError(f"herdphys env: render_mode: must be one of {RENDER_MODES}")
+        self.render_mode = render_mode
+        self.episode = Episode(world, self.options, all_robots=True)
+        self.builder = self.episode.builder
+        n = self.episode.n
+        self.possible_agents = [f"robot_{i}" for i in range(n)]
+        self.agents: list[str] = []
+        self._observers = np.arange(n, dtype=np.int64)
+        self._out = np.zeros((n, self.builder.size))
+        self._actions = np.zeros((n, 2))
+        self._dict = self.options.observation == "dict"
+        self._np_random: np.random.Generator | None = None
+        self._frames: Frames | None = None
+        self._live: Live | None = None
+
+    @functools.lru_cache(maxsize=None)  # noqa: B019 (one space object per agent, by contract)
+    def observation_space(self, agent: str) -> gym.Space[Any]:
+        return spaces.observation_space(self.builder, self.options.observation)
+
+    @functools.lru_cache(maxsize=None)  # noqa: B019
+    def action_space(self, agent: str) -> gym.Space[Any]:
+        return spaces.action_space(1)
+
+    @property
+    def sim(self) -> Any:
+        return self.episode.sim
+
+    def _observations(self) -> dict[str, Any]:
+        out = self._out.astype(np.float32)
+        if self._dict:
+            return {a: self.builder.as_dict(out[i]) for i, a in enumerate(self.agents)}
+        return {a: out[i] for i, a in enumerate(self.agents)}
+
+    def reset(self, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+        if seed is not None:
+            self._np_random = np.random.default_rng(seed)
+            for i, agent in enumerate(self.possible_agents):
+                self.action_space(agent).seed(seed + i)
+                self.observation_space(agent).seed(seed + i)
+            world_seed = seed
+        else:
+            if self._np_random is None:
+                self._np_random = np.random.default_rng()
+            world_seed = int(self._np_random.integers(MAX_WORLD_SEED))
+        self.episode.reset(world_seed)
+        self.agents = list(self.possible_agents)
+        self.builder.build(self.episode.state, self._observers, self._out)
+        if self.render_mode == "human":
+            self._show()
+        infos = {a: {"t": 0.0, "world_seed": world_seed} for a in self.agents}
+        return self._observations(), infos
+
+    def step(self, actions: dict[str, np.ndarray]) -> tuple[
+            dict[str, Any], dict[str, float], dict[str, bool], dict[str, bool],
+            dict[str, dict[str, Any]]]:
+        episode = self.episode
+        if episode.done or not self.agents:
+            raise UsageError("herdphys env: the episode is over (or never began): call reset()")
+        commands = self._actions
+        commands[:] = 0.0
+        for i, agent in enumerate(self.possible_agents):
+            if agent in actions:
+                commands[i] = np.asarray(actions[agent], dtype=np.float64).reshape(2)
+        episode.act(commands)
+        reward = episode.advance(self._observers, self._out)
+        terminated, truncated = episode.terminated, episode.truncated
+        observations = self._observations()
+        info = episode.step_info()
+        if terminated or truncated:
+            info["metrics"] = episode.metrics()
+            if episode.error is not None:
+                info["error"] = str(episode.error)
+        agents = self.agents
+        rewards = dict.fromkeys(agents, reward)
+        terminations = dict.fromkeys(agents, terminated)
+        truncations = dict.fromkeys(agents, truncated)
+        infos = {a: (dict(info) if k else info) for k, a in enumerate(agents)}
+        if terminated or truncated:
+            self.agents = []
+        if self.render_mode == "human":
+            self._show()
+        return observations, rewards, terminations, truncations, infos
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode != "rgb_array" or self.episode.sim is None:
+            return None
+        if self._frames is None:
+            self._frames = Frames(self.episode.base_world, self.options.render_size)
+        return self._frames.draw(self.episode.sim)
+
+    def _show(self) -> None:
+        if self._live is None:
+            self._live = Live(self.episode.base_world, self.options.render_speed)
+        self._live.show(self.episode.sim)
+
+    def state(self) -> np.ndarray:
+        """Every body's position and velocity, (2 (m + n) 2,) flattened (a global state)."""
+        return self.episode.state.kinematics.reshape(-1).copy()
+
+    def metrics(self) -> dict[str, Any]:
+        return self.episode.metrics()
+
+    def close(self) -> None:
+        if self._live is not None:
+            self._live.close()
+            self._live = None
+        self._frames = None
