@@ -27,7 +27,10 @@ def _register() -> None:
     except ImportError:
         return
     if ENV_ID not in gymnasium.registry:
-        gymnasium.register(ENV_ID, entry_point="herdphys.envs.gym_env:HerdingEnv")
+        # The environment refuses a step before reset itself and passes check_env in the
+        # tests, so make() adds neither wrapper: each would cost a tenth of the env's overhead.
+        gymnasium.register(ENV_ID, entry_point="herdphys.envs.gym_env:HerdingEnv",
+                           order_enforce=False, disable_env_checker=True)
 
 
 def parallel_env(world: Any, render_mode: str | None = None, **options: Any) -> Any:

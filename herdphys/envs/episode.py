@@ -20,10 +20,11 @@ from typing import Any
 import numpy as np
 
 from herdphys import __version__
-from herdphys.envs.agent import AgentController, AgentSpec
-from herdphys.envs.observation import ObservationBuilder
+from herdphys.envs.agent import ActionNotFinite, AgentController, AgentSpec
+from herdphys.envs.observation import N_Q, ObservationBuilder, build_observations
 from herdphys.envs.options import TERM_NAMES, TERM_SIGNS, EnvOptions
-from herdphys.errors import SimulationError, UsageError
+from herdphys.errors import ControllerError, SimulationError, UsageError
+from herdphys.kernels import njit
 from herdphys.loading import load_world
 from herdphys.metrics import INSIDE_STEPS, ROBOT_COW_STRIKES, STEPS_OUTSIDE
 from herdphys.sim import Simulation
@@ -32,6 +33,91 @@ from herdphys.world import World
 MAX_WORLD_SEED = 2**32
 """Unseeded resets draw world seeds below this."""
 PROGRESS, OUTSIDE, DANGER, STRIKE, TIME, GOAL, FAULT = range(7)
+N_TERMS = 7
+
+
+# Slots of settle's pack: sizes, then the accumulators' last values and the reward's terms,
+# then the constants (see pack).
+K_M, K_DT, K_POINTS, K_REGIONS, K_VERTS, K_OBSERVERS = 0, 1, 2, 3, 4, 5
+K_LAST = 6                      # progress, outside, danger, strikes
+K_TERMS = K_LAST + 4
+K_CONSTANTS = K_TERMS + N_TERMS
+GOAL_FLAG, FAULT_FLAG = 1, 2
+
+
+def pack(builder: ObservationBuilder, weights: np.ndarray, observers: np.ndarray, m: int,
+         dt: float) -> np.ndarray:
+    """Everything :func:`settle` needs that is the environment's own, in one flat array: a
+    compiled call costs ~0.1 us per argument, and the step is ~20 us."""
+    kinds, circles, verts, offsets = builder._regions
+    head = np.zeros(K_CONSTANTS)
+    head[K_M], head[K_DT] = m, dt
+    head[K_POINTS], head[K_REGIONS], head[K_VERTS] = len(builder._path_cum), len(kinds), \
+        len(verts)
+    head[K_OBSERVERS] = len(observers)
+    return np.concatenate([head, builder.params, weights, builder._path_points.reshape(-1),
+                           builder._path_cum, circles.reshape(-1), verts.reshape(-1), kinds,
+                           offsets, observers]).astype(np.float64)
+
+
+@njit(cache=True)
+def settle(out: np.ndarray, t: float, seconds: float, flags: int, kinematics: np.ndarray,
+           fence_points: np.ndarray, fence_gaps: np.ndarray, floats: np.ndarray,
+           ints: np.ndarray, packed: np.ndarray) -> float:
+    """After a step: the observations (into ``out``), the reward's terms (into ``packed``,
+    from the change of the run's accumulators since the last call) and the reward, in one
+    compiled call. ``packed`` is :func:`pack`'s; ``flags`` says goal and fault."""
+    m = int(packed[K_M])
+    dt = packed[K_DT]
+    p = int(packed[K_POINTS])
+    k = int(packed[K_REGIONS])
+    v = int(packed[K_VERTS])
+    at = K_CONSTANTS
+    params = packed[at:at + N_Q]
+    at += N_Q
+    weights = packed[at:at + N_TERMS]
+    at += N_TERMS
+    points = packed[at:at + 2 * p].reshape((p, 2))
+    at += 2 * p
+    cum = packed[at:at + p]
+    at += p
+    circles = packed[at:at + 3 * k].reshape((k, 3))
+    at += 3 * k
+    verts = packed[at:at + 2 * v].reshape((v, 2))
+    at += 2 * v
+    kinds = packed[at:at + k].astype(np.int64)
+    at += k
+    offsets = packed[at:at + k + 1].astype(np.int64)
+    at += k + 1
+    observers = packed[at:at + int(packed[K_OBSERVERS])].astype(np.int64)
+    goal = (flags & GOAL_FLAG) != 0
+    fault = (flags & FAULT_FLAG) != 0
+    progress = build_observations(kinematics[0], kinematics[1], m, observers, t, points, cum,
+                                  kinds, circles, verts, offsets, fence_points, fence_gaps,
+                                  params, out)
+    outside = floats[STEPS_OUTSIDE]
+    strikes = floats[ROBOT_COW_STRIKES]
+    danger = 0.0
+    for j in range(ints.shape[1]):
+        danger += ints[INSIDE_STEPS, j]
+    terms = packed[K_TERMS:K_TERMS + N_TERMS]
+    last = packed[K_LAST:K_TERMS]
+    terms[PROGRESS] = 0.0 if fault else progress - last[0]
+    terms[OUTSIDE] = (outside - last[1]) * dt
+    terms[DANGER] = (danger - last[2]) * dt
+    terms[STRIKE] = strikes - last[3]
+    terms[TIME] = seconds
+    terms[GOAL] = 1.0 if goal else 0.0
+    terms[FAULT] = 1.0 if fault else 0.0
+    if not fault:
+        last[0] = progress
+    last[1] = outside
+    last[2] = danger
+    last[3] = strikes
+    reward = 0.0
+    for j in range(N_TERMS):
+        reward += terms[j] * weights[j]
+    return reward
 
 
 def resolve_world(world: str | Path | World, overrides: tuple[str, ...] = ()) -> tuple[World, str]:
@@ -49,7 +135,7 @@ class Episode:
     """A world under actions (see the module's docs); ``sim`` is the current episode's."""
 
     def __init__(self, world: str | Path | World, options: EnvOptions,
-                 all_robots: bool) -> None:
+                 all_robots: bool, observe_all: bool = False) -> None:
         base, self.source = resolve_world(world, options.overrides)
         self.base_world = base
         self.options = options
@@ -59,13 +145,19 @@ class Episode:
         self.max_speed = self.builder.max_speed
         self.max_steps = base.max_steps
         self.repeat = options.action_repeat
+        self._action_size = 2 * (self.n if all_robots else 1)
+        self.observers = np.arange(self.n if observe_all else 1, dtype=np.int64)
+        """Whose observations :meth:`advance` builds: the leader's, or every robot's."""
         self.weights = np.array(options.reward.as_array()) * np.array(TERM_SIGNS)
         self.agent_spec = AgentSpec(collision_aware=base.controller.collision_aware)
         self.sim: Simulation | None = None
         self.agent: AgentController | None = None
         self.terms = np.zeros(len(TERM_NAMES))
+        """The last step's unweighted reward terms, in ``TERM_NAMES`` order."""
         self.error: SimulationError | None = None
         self.done = True
+        self.terminated = False
+        self.truncated = False
         self.episode = 0
         """How many resets so far (a policy wrapping a controller rebuilds it on a new one)."""
 
@@ -81,86 +173,88 @@ class Episode:
         agent = getattr(controller, "base", controller)
         assert isinstance(agent, AgentController)
         agent.all_robots = self.all_robots
-        agent.velocity[:] = 0.0
+        agent.max_speed = self.max_speed
+        agent.action = np.zeros(self._action_size)
         self.sim, self.agent = sim, agent
         self.state = sim.state
+        self.dt = sim.dt
         self.builder.bind(sim.state)
         self.error = None
         self.done = False
         self.episode += 1
         metrics = sim.metrics
-        self._floats, self._ints = metrics.floats, metrics.ints
-        self._scratch = np.zeros((1, self.builder.size))
-        self._progress = self.builder.build(sim.state, np.zeros(1, dtype=np.int64),
-                                            self._scratch)
-        self._accumulated = self._accumulators()
-
-    def _accumulators(self) -> tuple[float, float, float]:
-        return (float(self._floats[STEPS_OUTSIDE]), float(self._ints[INSIDE_STEPS].sum()),
-                float(self._floats[ROBOT_COW_STRIKES]))
-
-    def act(self, action: np.ndarray) -> None:
-        """Velocity commands from an action in [-1, 1] (clipped), times ``max_speed``."""
-        assert self.agent is not None
-        velocity = self.agent.velocity
-        a = np.asarray(action, dtype=np.float64).reshape(-1, 2)
-        if len(a) != (self.n if self.all_robots else 1):
-            raise UsageError(f"herdphys env: an action has {a.size} numbers; this environment "
-                             f"takes {2 * (self.n if self.all_robots else 1)}")
-        np.clip(a, -1.0, 1.0, out=velocity[: len(a)])
-        velocity[: len(a)] *= self.max_speed
-
-    def advance(self, observers: np.ndarray, out: np.ndarray) -> float:
-        """Run ``action_repeat`` steps (fewer at the goal or the duration), observe into
-        ``out`` and return the step's reward; :attr:`terms` gets its unweighted terms."""
-        sim = self.sim
-        assert sim is not None and not self.done
         state = sim.state
-        steps_before = state.step
-        try:
-            for _ in range(self.repeat):
-                sim.step()
-                if sim.goal_reached or state.step >= self.max_steps:
-                    break
-        except SimulationError as exc:
-            self.error = exc
-        progress = self.builder.build(state, observers, out)
-        outside, danger, strikes = self._accumulators()
-        before = self._accumulated
-        terms = self.terms
-        dt = sim.dt
-        terms[PROGRESS] = progress - self._progress
-        terms[OUTSIDE] = (outside - before[0]) * dt
-        terms[DANGER] = (danger - before[1]) * dt
-        terms[STRIKE] = strikes - before[2]
-        terms[TIME] = (state.step - steps_before) * dt
-        terms[GOAL] = 1.0 if sim.goal_reached else 0.0
-        terms[FAULT] = 1.0 if self.error is not None else 0.0
-        if self.error is not None:
-            terms[PROGRESS] = 0.0      # a faulted state's herd centre means nothing
-        self._progress = progress
-        self._accumulated = (outside, danger, strikes)
-        self.done = self.terminated or self.truncated
-        return float(terms @ self.weights)
+        fences = state.robot_fence
+        packed = pack(self.builder, self.weights, self.observers, state.m, sim.dt)
+        self.terms = packed[K_TERMS:K_TERMS + N_TERMS]
+        self._static = (state.kinematics, fences.points, fences.gaps, metrics.floats,
+                        metrics.ints, packed)
+        self._settle_kernel = getattr(settle, "_call", settle)   # a compiled kernel, direct
+        scratch = np.zeros((len(self.observers), self.builder.size), dtype=np.float32)
+        self._settle(scratch, 0.0)
+        self.terms[:] = 0.0
+        self.terminated = sim.goal_reached
+        self.truncated = False
 
-    @property
-    def terminated(self) -> bool:
-        """At the goal, or on a simulation fault (the episode cannot go on)."""
-        assert self.sim is not None
-        return self.sim.goal_reached or self.error is not None
-
-    @property
-    def truncated(self) -> bool:
-        """At the world's duration."""
-        assert self.sim is not None
-        return not self.terminated and self.sim.state.step >= self.max_steps
-
-    def step_info(self) -> dict[str, Any]:
-        """The cheap per-step facts (the same keys every step)."""
+    def _settle(self, out: np.ndarray, seconds: float) -> float:
         sim = self.sim
         assert sim is not None
-        return {"t": sim.state.t, "reward_terms": dict(zip(TERM_NAMES, self.terms.tolist(),
-                                                           strict=True))}
+        flags = (GOAL_FLAG if sim.goal_reached else 0) | (
+            FAULT_FLAG if self.error is not None else 0)
+        return float(self._settle_kernel(out, sim.state.t, seconds, flags, *self._static))
+
+    def act(self, action: Any) -> None:
+        """The action the next steps' commands come from ([-1, 1], clipped, times
+        ``max_speed``; see :func:`~herdphys.envs.agent.action_commands`)."""
+        agent = self.agent
+        assert agent is not None
+        a = np.asarray(action, dtype=np.float64)
+        if a.ndim != 1:
+            a = a.reshape(-1)
+        if a.shape[0] != self._action_size:
+            raise UsageError(f"herdphys env: an action has {a.size} numbers; this environment "
+                             f"takes {self._action_size}")
+        agent.action = a
+
+    def advance(self, out: np.ndarray) -> float:
+        """Run ``action_repeat`` steps (fewer at the goal or the duration), observe into
+        ``out`` (float32) and return the step's reward; :attr:`terms` gets its unweighted
+        terms (see :class:`~herdphys.envs.options.RewardWeights`). Sets :attr:`terminated`
+        (at the goal, or on a simulation fault: the episode cannot go on) and
+        :attr:`truncated` (at the world's duration)."""
+        sim = self.sim
+        assert sim is not None
+        state = self.state
+        before = state.step
+        try:
+            if self.repeat == 1:
+                sim.step()
+            else:
+                for _ in range(self.repeat):
+                    sim.step()
+                    if sim.goal_reached or state.step >= self.max_steps:
+                        break
+        except SimulationError as exc:
+            if isinstance(exc, ControllerError) and isinstance(exc.error, ActionNotFinite):
+                raise UsageError(f"herdphys env: {exc.error}") from None
+            self.error = exc
+        fault = self.error is not None
+        goal = sim.goal_reached
+        flags = (GOAL_FLAG if goal else 0) | (FAULT_FLAG if fault else 0)
+        reward = self._settle_kernel(out, state.t, (state.step - before) * self.dt, flags,
+                                     *self._static)
+        self.terminated = terminated = goal or fault
+        self.truncated = truncated = not terminated and state.step >= self.max_steps
+        self.done = terminated or truncated
+        return reward  # type: ignore[no-any-return]
+
+    def step_info(self) -> dict[str, Any]:
+        """The cheap per-step facts (the same keys every step): the simulation time and the
+        reward's unweighted terms (a list in ``TERM_NAMES`` order: a dict of them would
+        cost a tenth of the environment's overhead)."""
+        sim = self.sim
+        assert sim is not None
+        return {"t": sim.state.t, "reward_terms": self.terms.tolist()}
 
     def metrics(self) -> dict[str, Any]:
         """The run's metrics so far, as ``metrics.json`` has them (``end_reason`` is

@@ -13,7 +13,7 @@ fault, with ``info["error"]``), ``truncated`` at the world's duration; the last 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, SupportsFloat
+from typing import Any, ClassVar, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
@@ -33,7 +33,7 @@ LEADER = np.zeros(1, dtype=np.int64)
 class HerdingEnv(gym.Env[ObsType, np.ndarray]):
     """See the module's docs; options are :class:`~herdphys.envs.options.EnvOptions`."""
 
-    metadata = {"render_modes": list(RENDER_MODES), "render_fps": 30}
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": list(RENDER_MODES), "render_fps": 30}
 
     def __init__(self, world: str | Path | World, render_mode: str | None = None,
                  **options: Any) -> None:
@@ -47,8 +47,8 @@ class HerdingEnv(gym.Env[ObsType, np.ndarray]):
         self.action_space = spaces.action_space(robots)
         self.observation_space = spaces.observation_space(self.builder,
                                                           self.options.observation)
-        self._out = np.zeros((1, self.builder.size))
         self._dict = self.options.observation == "dict"
+        self._shape = (1, self.builder.size)
         self._frames: Frames | None = None
         self._live: Live | None = None
 
@@ -57,10 +57,8 @@ class HerdingEnv(gym.Env[ObsType, np.ndarray]):
         """The current episode's :class:`~herdphys.sim.Simulation` (None before a reset)."""
         return self.episode.sim
 
-    def _observation(self) -> ObsType:
-        if self._dict:
-            return self.builder.as_dict(self._out[0].astype(np.float32))
-        return self._out[0].astype(np.float32)
+    def _observation(self, out: np.ndarray) -> ObsType:
+        return self.builder.as_dict(out[0]) if self._dict else out[0]
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[ObsType, dict[str, Any]]:
@@ -73,10 +71,11 @@ class HerdingEnv(gym.Env[ObsType, np.ndarray]):
             world_seed = int(self.np_random.integers(MAX_WORLD_SEED))
         episode = self.episode
         episode.reset(world_seed)
-        episode.builder.build(episode.state, LEADER, self._out)
+        out = np.empty((1, self.builder.size), dtype=np.float32)
+        episode.builder.build(episode.state, LEADER, out)
         if self.render_mode == "human":
             self._show()
-        return self._observation(), {"t": 0.0, "world_seed": world_seed}
+        return self._observation(out), {"t": 0.0, "world_seed": world_seed}
 
     def step(self, action: np.ndarray) -> tuple[ObsType, SupportsFloat, bool, bool,
                                                 dict[str, Any]]:
@@ -84,16 +83,17 @@ class HerdingEnv(gym.Env[ObsType, np.ndarray]):
         if episode.done:
             raise UsageError("herdphys env: the episode is over (or never began): call reset()")
         episode.act(action)
-        reward = episode.advance(LEADER, self._out)
-        terminated, truncated = episode.terminated, episode.truncated
-        info = episode.step_info()
-        if terminated or truncated:
+        out = np.empty(self._shape, dtype=np.float32)
+        reward = episode.advance(out)
+        info = {"t": episode.state.t, "reward_terms": episode.terms.tolist()}
+        if episode.done:
             info["metrics"] = episode.metrics()
             if episode.error is not None:
                 info["error"] = str(episode.error)
         if self.render_mode == "human":
             self._show()
-        return self._observation(), reward, terminated, truncated, info
+        obs = self.builder.as_dict(out[0]) if self._dict else out[0]
+        return obs, reward, episode.terminated, episode.truncated, info
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array" or self.episode.sim is None:

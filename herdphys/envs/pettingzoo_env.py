@@ -14,9 +14,8 @@ with ``s + i``).
 
 from __future__ import annotations
 
-import functools
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -34,8 +33,9 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
     """See the module's docs; options are :class:`~herdphys.envs.options.EnvOptions`
     (``action`` is always ``robots`` here)."""
 
-    metadata = {"name": "herdphys_herding_v0", "render_modes": list(RENDER_MODES),
-                "render_fps": 30, "is_parallelizable": True}
+    metadata: ClassVar[dict[str, Any]] = {
+        "name": "herdphys_herding_v0", "render_modes": list(RENDER_MODES), "render_fps": 30,
+        "is_parallelizable": True}
 
     def __init__(self, world: str | Path | World, render_mode: str | None = None,
                  **options: Any) -> None:
@@ -43,33 +43,34 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise UsageError(f"herdphys env: render_mode: must be one of {RENDER_MODES}")
         self.render_mode = render_mode
-        self.episode = Episode(world, self.options, all_robots=True)
+        self.episode = Episode(world, self.options, all_robots=True, observe_all=True)
         self.builder = self.episode.builder
         n = self.episode.n
         self.possible_agents = [f"robot_{i}" for i in range(n)]
         self.agents: list[str] = []
+        # One space object per agent, kept (seeding an agent's space must stick).
+        self._observation_spaces = {
+            a: spaces.observation_space(self.builder, self.options.observation)
+            for a in self.possible_agents}
+        self._action_spaces = {a: spaces.action_space(1) for a in self.possible_agents}
         self._observers = np.arange(n, dtype=np.int64)
-        self._out = np.zeros((n, self.builder.size))
         self._actions = np.zeros((n, 2))
         self._dict = self.options.observation == "dict"
         self._np_random: np.random.Generator | None = None
         self._frames: Frames | None = None
         self._live: Live | None = None
 
-    @functools.lru_cache(maxsize=None)  # noqa: B019 (one space object per agent, by contract)
     def observation_space(self, agent: str) -> gym.Space[Any]:
-        return spaces.observation_space(self.builder, self.options.observation)
+        return self._observation_spaces[agent]
 
-    @functools.lru_cache(maxsize=None)  # noqa: B019
     def action_space(self, agent: str) -> gym.Space[Any]:
-        return spaces.action_space(1)
+        return self._action_spaces[agent]
 
     @property
     def sim(self) -> Any:
         return self.episode.sim
 
-    def _observations(self) -> dict[str, Any]:
-        out = self._out.astype(np.float32)
+    def _observations(self, out: np.ndarray) -> dict[str, Any]:
         if self._dict:
             return {a: self.builder.as_dict(out[i]) for i, a in enumerate(self.agents)}
         return {a: out[i] for i, a in enumerate(self.agents)}
@@ -88,11 +89,12 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
             world_seed = int(self._np_random.integers(MAX_WORLD_SEED))
         self.episode.reset(world_seed)
         self.agents = list(self.possible_agents)
-        self.builder.build(self.episode.state, self._observers, self._out)
+        out = np.empty((len(self._observers), self.builder.size), dtype=np.float32)
+        self.builder.build(self.episode.state, self._observers, out)
         if self.render_mode == "human":
             self._show()
         infos = {a: {"t": 0.0, "world_seed": world_seed} for a in self.agents}
-        return self._observations(), infos
+        return self._observations(out), infos
 
     def step(self, actions: dict[str, np.ndarray]) -> tuple[
             dict[str, Any], dict[str, float], dict[str, bool], dict[str, bool],
@@ -106,9 +108,10 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
             if agent in actions:
                 commands[i] = np.asarray(actions[agent], dtype=np.float64).reshape(2)
         episode.act(commands)
-        reward = episode.advance(self._observers, self._out)
+        out = np.empty((len(self._observers), self.builder.size), dtype=np.float32)
+        reward = episode.advance(out)
         terminated, truncated = episode.terminated, episode.truncated
-        observations = self._observations()
+        observations = self._observations(out)
         info = episode.step_info()
         if terminated or truncated:
             info["metrics"] = episode.metrics()

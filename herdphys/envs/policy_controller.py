@@ -71,7 +71,7 @@ class PolicyController(Controller):
         self.repeat = options.action_repeat
         self.max_speed = self.builder.max_speed
         self.velocity = np.zeros((n if self.all_robots else 1, 2))
-        self._obs = np.zeros((1, self.builder.size))
+        self._obs = np.zeros((1, self.builder.size), dtype=np.float32)
         self._leader = np.zeros(1, dtype=np.int64)
         self._count = 0
 
@@ -82,7 +82,7 @@ class PolicyController(Controller):
     def command(self, state: SimState, out: np.ndarray) -> None:
         if self._count % self.repeat == 0:
             self.builder.build(state, self._leader, self._obs)
-            action = self.policy(self._obs[0].astype(np.float32))
+            action = self.policy(self._obs[0])
             self.velocity[:] = np.clip(action.reshape(-1, 2), -1.0, 1.0) * self.max_speed
         self._count += 1
         if self.all_robots:
