@@ -13,7 +13,7 @@ fault, with ``info["error"]``), ``truncated`` at the world's duration; the last 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, ClassVar, SupportsFloat
+from typing import Any, SupportsFloat, cast
 
 import gymnasium as gym
 import numpy as np
@@ -33,7 +33,7 @@ LEADER = np.zeros(1, dtype=np.int64)
 class HerdingEnv(gym.Env[ObsType, np.ndarray]):
     """See the module's docs; options are :class:`~herdphys.envs.options.EnvOptions`."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": list(RENDER_MODES), "render_fps": 30}
+    metadata = {"render_modes": list(RENDER_MODES), "render_fps": 30}  # noqa: RUF012 (as gym.Env)
 
     def __init__(self, world: str | Path | World, render_mode: str | None = None,
                  **options: Any) -> None:
@@ -45,8 +45,8 @@ class HerdingEnv(gym.Env[ObsType, np.ndarray]):
         self.builder = self.episode.builder
         robots = self.episode.n if self.options.action == "robots" else 1
         self.action_space = spaces.action_space(robots)
-        self.observation_space = spaces.observation_space(self.builder,
-                                                          self.options.observation)
+        self.observation_space = cast(gym.Space[ObsType], spaces.observation_space(
+            self.builder, self.options.observation))
         self._dict = self.options.observation == "dict"
         self._shape = (1, self.builder.size)
         self._frames: Frames | None = None
@@ -105,6 +105,7 @@ class HerdingEnv(gym.Env[ObsType, np.ndarray]):
     def _show(self) -> None:
         if self._live is None:
             self._live = Live(self.episode.base_world, self.options.render_speed)
+        assert self.episode.sim is not None
         self._live.show(self.episode.sim)
 
     def metrics(self) -> dict[str, Any]:

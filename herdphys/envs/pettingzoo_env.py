@@ -138,6 +138,7 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
     def _show(self) -> None:
         if self._live is None:
             self._live = Live(self.episode.base_world, self.options.render_speed)
+        assert self.episode.sim is not None
         self._live.show(self.episode.sim)
 
     def state(self) -> np.ndarray:
