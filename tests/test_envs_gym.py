@@ -197,9 +197,9 @@ def test_an_action_outside_the_box_is_clipped_and_a_nan_is_refused(world_file):
 
 
 def test_a_bad_option_is_a_one_line_error_naming_it(world_file):
-    with pytest.raises(UsageError, match="unknown option 'action_repet'.*'action_repeat'"):
+    with pytest.raises(UsageError, match=r"unknown option 'action_repet'.*'action_repeat'"):
         make(world_file(), action_repet=2)
-    with pytest.raises(UsageError, match="reward.gaol"):
+    with pytest.raises(UsageError, match=r"reward\.gaol"):
         make(world_file(), reward={"gaol": 1.0})
 
 

@@ -12,8 +12,8 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore", DeprecationWarning)  # pettingzoo.test's own imports
     from pettingzoo.test import parallel_api_test, parallel_seed_test
 
-import herdphys.envs  # noqa: E402
-from tests.test_envs_gym import MODES, herding_world  # noqa: E402
+import herdphys.envs
+from tests.test_envs_gym import MODES, herding_world
 
 
 @pytest.mark.parametrize("mode", MODES)

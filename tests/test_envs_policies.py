@@ -132,7 +132,7 @@ def test_a_policy_for_another_world_shape_is_a_one_line_error(write_world, tmp_p
     raw["controller"] = {"method": "policy", "file": str(tmp_path / "policy.npz")}
     from herdphys.errors import HerdphysError
 
-    with pytest.raises(HerdphysError, match="takes 28 observed numbers.*gives 26"):
+    with pytest.raises(HerdphysError, match=r"takes 28 observed numbers.*gives 26"):
         run_world(parse_world(raw, "w.yaml"))
 
 
@@ -140,17 +140,23 @@ def test_a_missing_policy_file_names_the_key(write_world, tmp_path):
     from herdphys.errors import WorldError
 
     raw = herding_world(controller={"method": "policy", "file": str(tmp_path / "nope.npz")})
-    with pytest.raises(WorldError, match="controller.file: .*no such policy file"):
+    with pytest.raises(WorldError, match=r"controller\.file: .*no such policy file"):
         parse_world(raw, "w.yaml")
 
 
 def test_the_core_never_imports_the_learning_libraries():
     code = textwrap.dedent("""
         import importlib, pkgutil, sys, herdphys
-        for info in pkgutil.walk_packages(herdphys.__path__, "herdphys."):
-            if info.name == "herdphys.__main__" or info.name.startswith("herdphys.envs"):
-                continue
-            importlib.import_module(info.name)
+
+        def walk(package):          # pkgutil.walk_packages would import herdphys.envs itself
+            for info in pkgutil.iter_modules(package.__path__, package.__name__ + "."):
+                if info.name in ("herdphys.__main__", "herdphys.envs"):
+                    continue
+                module = importlib.import_module(info.name)
+                if info.ispkg:
+                    walk(module)
+
+        walk(herdphys)
         print(" ".join(sorted({m.split(".")[0] for m in sys.modules})))
     """)
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
