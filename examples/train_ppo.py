@@ -28,8 +28,9 @@ import herdphys.envs  # noqa: F401 (registers herdphys/Herding-v0)
 from herdphys.envs.options import options_to_dict, parse_options
 from herdphys.envs.policies import export_sb3
 
-OPTIONS = {"action": "leader", "action_repeat": 20}
-"""The environment as trained: the leader's velocity, each action held for 20 s."""
+OPTIONS = {"action": "leader", "action_repeat": 20, "reward": {"danger": 0.05}}
+"""The environment as trained: the leader's velocity, each action held for 20 s, and cows in
+danger weighed five times the default (a first run with the default weights let them in)."""
 
 
 class Budget(BaseCallback):
@@ -113,7 +114,8 @@ def main() -> None:
                        env_kwargs={"world": args.world, **OPTIONS})
     model = PPO("MlpPolicy", env, n_steps=512, batch_size=256, n_epochs=10, gamma=0.99,
                 gae_lambda=0.95, learning_rate=3e-4, ent_coef=0.0, seed=args.seed,
-                device="cpu", policy_kwargs={"net_arch": [64, 64]}, verbose=0)
+                device="cpu", policy_kwargs={"net_arch": [64, 64], "log_std_init": -1.0},
+                verbose=0)
     budget = Budget(args.minutes * 60.0, args.out / "progress.csv")
     start = time.perf_counter()
     model.learn(total_timesteps=args.timesteps, callback=budget)

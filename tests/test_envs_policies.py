@@ -68,7 +68,7 @@ def test_a_controller_policy_can_be_another_method_than_the_worlds(write_world):
     assert_same_run(metrics, run_world(load_world(other, seed=1)))
 
 
-def random_policy(path, seed=0, **options):
+def random_policy(path, seed=0, std=None, **options):
     world = load_world(path)
     from herdphys.envs.observation import ObservationBuilder
 
@@ -78,19 +78,20 @@ def random_policy(path, seed=0, **options):
     robots = world.robots.size if opts.action == "robots" else 1
     shapes = [(16, size), (16, 16), (2 * robots, 16)]
     return MlpPolicy([rng.normal(0, 0.5, s) for s in shapes],
-                     [rng.normal(0, 0.1, s[0]) for s in shapes], "tanh", opts)
+                     [rng.normal(0, 0.1, s[0]) for s in shapes], "tanh", opts,
+                     std=None if std is None else np.full(2 * robots, std))
 
 
-@pytest.mark.parametrize(("mode", "options"), [
-    ("paper", {"action_repeat": 3}), ("contact", {"action": "robots"})])
+@pytest.mark.parametrize(("mode", "std", "options"), [
+    ("paper", None, {"action_repeat": 3}), ("contact", 0.7, {"action": "robots"})])
 def test_a_saved_policy_runs_as_a_controller_and_gives_its_own_episode(
-        write_world, tmp_path, mode, options):
+        write_world, tmp_path, mode, std, options):
     gym = pytest.importorskip("gymnasium")
     import herdphys.envs  # noqa: F401
 
     raw = herding_world(mode, time={"dt": 1.0, "duration": 300})
     path = write_world(raw)
-    policy = random_policy(path, **options)
+    policy = random_policy(path, std=std, **options)
     policy.save(tmp_path / "policy.npz")
     loaded = MlpPolicy.load(tmp_path / "policy.npz")
     env = gym.make("herdphys/Herding-v0", world=str(path), **options)
@@ -122,6 +123,16 @@ def test_a_saved_policy_runs_from_the_command_line_without_the_learning_librarie
     assert done.returncode == 0, done.stderr
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["method"] == "policy" and metrics["steps"] == 50
+
+
+def test_a_gaussian_policy_acts_with_the_mean_of_its_clipped_actions():
+    from herdphys.envs.policies import clipped_gaussian_mean
+
+    mu, std = np.array([0.3, -1.4, 4.0]), np.array([0.8, 0.9, 0.1])
+    draws = np.random.default_rng(0).standard_normal((200_000, 3))
+    sampled = np.clip(mu + std * draws, -1.0, 1.0).mean(axis=0)
+    np.testing.assert_allclose(clipped_gaussian_mean(mu, std), sampled, atol=3e-3)
+    np.testing.assert_allclose(clipped_gaussian_mean(mu, np.full(3, 1e-9)), np.clip(mu, -1, 1))
 
 
 def test_a_policy_for_another_world_shape_is_a_one_line_error(write_world, tmp_path):

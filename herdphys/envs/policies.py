@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -90,12 +91,33 @@ class ControllerPolicy:
         return {agent: commands[i].copy() for i, agent in enumerate(self.env.possible_agents)}
 
 
+def clipped_gaussian_mean(mu: np.ndarray, std: np.ndarray) -> np.ndarray:
+    """``E[clip(X, -1, 1)]`` for ``X ~ N(mu, std^2)``, per component.
+
+    A Gaussian policy trained on an environment that clips its actions acts, on average, with
+    this, not with ``clip(mu)``: with a wide ``std`` the two differ a lot (docs/rl.md)."""
+    out = np.empty_like(mu)
+    root2 = math.sqrt(2.0)
+    for i in range(len(mu)):
+        m, s = float(mu[i]), float(std[i])
+        a, b = (-1.0 - m) / s, (1.0 - m) / s
+        cdf_a, cdf_b = 0.5 * (1.0 + math.erf(a / root2)), 0.5 * (1.0 + math.erf(b / root2))
+        pdf_a = math.exp(-0.5 * a * a) / math.sqrt(2.0 * math.pi)
+        pdf_b = math.exp(-0.5 * b * b) / math.sqrt(2.0 * math.pi)
+        out[i] = -cdf_a + (1.0 - cdf_b) + m * (cdf_b - cdf_a) + s * (pdf_a - pdf_b)
+    return out
+
+
 class MlpPolicy:
-    """A deterministic MLP policy: ``tanh``/``relu`` hidden layers, a linear output clipped
-    to [-1, 1]; with the environment options that shape its observation and action."""
+    """A deterministic MLP policy: ``tanh``/``relu`` hidden layers and a linear output ``mu``;
+    the action is ``clip(mu, -1, 1)``, or, when the policy was a Gaussian of standard
+    deviation ``std`` (per action component), the mean of that Gaussian clipped to [-1, 1]
+    (:func:`clipped_gaussian_mean`). Kept with the environment options that shape its
+    observation and action."""
 
     def __init__(self, weights: list[np.ndarray], biases: list[np.ndarray], activation: str,
-                 options: EnvOptions, meta: dict[str, Any] | None = None) -> None:
+                 options: EnvOptions, meta: dict[str, Any] | None = None,
+                 std: np.ndarray | None = None) -> None:
         if activation not in ACTIVATIONS:
             raise HerdphysError(f"policy: activation must be one of {ACTIVATIONS}")
         self.weights = [np.ascontiguousarray(w, dtype=np.float64) for w in weights]
@@ -103,6 +125,10 @@ class MlpPolicy:
         self.activation = activation
         self.options = options
         self.meta = meta or {}
+        self.std = None if std is None else np.asarray(std, dtype=np.float64).reshape(-1)
+        if self.std is not None and (len(self.std) != self.output_size
+                                     or not np.all(self.std > 0)):
+            raise HerdphysError("policy: std needs one positive number per action component")
 
     @property
     def input_size(self) -> int:
@@ -119,12 +145,16 @@ class MlpPolicy:
             x = w @ x + b
             if k < last:
                 x = np.tanh(x) if self.activation == "tanh" else np.maximum(x, 0.0)
+        if self.std is not None:
+            return clipped_gaussian_mean(x, self.std)
         return np.clip(x, -1.0, 1.0)
 
     def save(self, path: str | Path) -> None:
         arrays: dict[str, np.ndarray] = {}
         for k, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
             arrays[f"w{k}"], arrays[f"b{k}"] = w, b
+        if self.std is not None:
+            arrays["std"] = self.std
         meta = {"format": FORMAT, "activation": self.activation, "layers": len(self.weights),
                 "options": options_to_dict(self.options), **self.meta}
         arrays["meta"] = np.array(json.dumps(meta))
@@ -142,6 +172,7 @@ class MlpPolicy:
                 layers = int(meta["layers"])
                 weights = [data[f"w{k}"] for k in range(layers)]
                 biases = [data[f"b{k}"] for k in range(layers)]
+                std = data["std"] if "std" in data else None
         except (OSError, KeyError, ValueError) as exc:
             raise HerdphysError(f"{path}: cannot read the policy: {exc}") from None
         raw = dict(meta["options"])
@@ -149,14 +180,16 @@ class MlpPolicy:
         options = parse_options(raw)
         extra = {k: v for k, v in meta.items()
                  if k not in ("format", "activation", "layers", "options")}
-        return cls(weights, biases, str(meta["activation"]), options, extra)
+        return cls(weights, biases, str(meta["activation"]), options, extra, std)
 
 
 def export_sb3(model: Any, options: EnvOptions | dict[str, Any], path: str | Path,
-               **meta: Any) -> MlpPolicy:
-    """Save a stable-baselines3 PPO or A2C model's deterministic actor (``MlpPolicy`` on a
-    ``vector`` observation) as an :class:`MlpPolicy` file: ``mlp_extractor.policy_net``'s
-    layers then ``action_net``, whose output (the Gaussian's mean) is the action."""
+               clipped_mean: bool = True, **meta: Any) -> MlpPolicy:
+    """Save a stable-baselines3 PPO or A2C model's actor (``MlpPolicy`` on a ``vector``
+    observation) as an :class:`MlpPolicy` file: ``mlp_extractor.policy_net``'s layers then
+    ``action_net`` (the Gaussian's mean). With ``clipped_mean`` (default) the action is the
+    mean of the trained Gaussian after the environment's clipping, else SB3's deterministic
+    ``clip(mean)``."""
     import torch
 
     if isinstance(options, dict):
@@ -171,6 +204,9 @@ def export_sb3(model: Any, options: EnvOptions | dict[str, Any], path: str | Pat
     activation = "relu" if any(isinstance(m, torch.nn.ReLU) for m in modules) else "tanh"
     weights = [m.weight.detach().cpu().numpy().astype(np.float64) for m in linear]
     biases = [m.bias.detach().cpu().numpy().astype(np.float64) for m in linear]
-    mlp = MlpPolicy(weights, biases, activation, options, meta)
+    std = None
+    if clipped_mean and hasattr(policy, "log_std"):
+        std = np.exp(policy.log_std.detach().cpu().numpy().astype(np.float64))
+    mlp = MlpPolicy(weights, biases, activation, options, meta, std)
     mlp.save(path)
     return mlp
