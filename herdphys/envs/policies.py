@@ -172,7 +172,7 @@ class MlpPolicy:
                 layers = int(meta["layers"])
                 weights = [data[f"w{k}"] for k in range(layers)]
                 biases = [data[f"b{k}"] for k in range(layers)]
-                std = data["std"] if "std" in data else None
+                std = data.get("std")
         except (OSError, KeyError, ValueError) as exc:
             raise HerdphysError(f"{path}: cannot read the policy: {exc}") from None
         raw = dict(meta["options"])
