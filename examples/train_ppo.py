@@ -63,7 +63,7 @@ class Budget(BaseCallback):
         self.log.close()
 
 
-def plot(progress: Path, png: Path, title: str) -> None:
+def plot(progress: Path, png: Path, title: str, repeat: int) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -80,7 +80,7 @@ def plot(progress: Path, png: Path, title: str) -> None:
     if len(rows) >= window:
         ax.plot(steps[window - 1:], np.convolve(returns, kernel, "valid"), color="C0",
                 label=f"mean of {window}")
-    ax.set_xlabel("environment steps (one step = 20 s of simulation)")
+    ax.set_xlabel(f"environment steps (one step = {repeat} s of simulation)")
     ax.set_ylabel("return")
     ax2 = ax.twinx()
     if len(rows) >= window:
@@ -103,15 +103,18 @@ def main() -> None:
     parser.add_argument("--timesteps", type=int, default=2_000_000)
     parser.add_argument("--envs", type=int, default=4)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--action-repeat", type=int, default=OPTIONS["action_repeat"],
+                        help="simulation steps each action is held for")
     parser.add_argument("--png", type=Path, default=None,
                         help="where the learning curve goes (default: OUT/learning-curve.png)")
     args = parser.parse_args()
     torch.set_num_threads(1)
     args.out.mkdir(parents=True, exist_ok=True)
-    options = parse_options(OPTIONS)
+    env_options = {**OPTIONS, "action_repeat": args.action_repeat}
+    options = parse_options(env_options)
 
     env = make_vec_env("herdphys/Herding-v0", n_envs=args.envs, seed=args.seed,
-                       env_kwargs={"world": args.world, **OPTIONS})
+                       env_kwargs={"world": args.world, **env_options})
     model = PPO("MlpPolicy", env, n_steps=512, batch_size=256, n_epochs=10, gamma=0.99,
                 gae_lambda=0.95, learning_rate=3e-4, ent_coef=0.0, seed=args.seed,
                 device="cpu", policy_kwargs={"net_arch": [64, 64], "log_std_init": -1.0},
@@ -126,7 +129,8 @@ def main() -> None:
                trainer="stable-baselines3 PPO")
     (args.out / "options.json").write_text(json.dumps(options_to_dict(options), indent=2))
     plot(args.out / "progress.csv", args.png or args.out / "learning-curve.png",
-         f"PPO on {Path(args.world).stem}: {model.num_timesteps} steps in {wall / 60:.0f} min")
+         f"PPO on {Path(args.world).stem}: {model.num_timesteps} steps in {wall / 60:.0f} min",
+         args.action_repeat)
     print(f"trained {model.num_timesteps} steps in {wall:.0f} s; wrote {args.out}/policy.npz")
     gymnasium.registry.pop("herdphys/Herding-v0", None)
 

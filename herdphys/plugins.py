@@ -165,7 +165,8 @@ def load_entry_points() -> None:
     _entry_points_loaded = True
     for entry in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
         package = entry.dist.name if entry.dist is not None else "an installed package"
-        announce(f"loading entry point '{entry.name}' = {entry.value} (from {package})")
+        if package != "herdphys":   # herdphys's own (the policy controller) is no stranger
+            announce(f"loading entry point '{entry.name}' = {entry.value} (from {package})")
         try:
             entry.load()
         except HerdphysError as exc:
