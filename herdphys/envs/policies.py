@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -37,6 +38,11 @@ class ControllerPolicy:
     3}``) or a validated spec; default: the world file's own controller. Call it with the
     observation (ignored) to get the action; a new episode (a reset) rebuilds the controller.
     For the PettingZoo environment, :meth:`actions` gives every agent's.
+
+    The episode is the controller's own run bit for bit while its commands stay within
+    ``max_speed`` per component (the action box); a larger command is clipped like any action,
+    and :attr:`clipped_steps` counts the steps that had one (give the environment a larger
+    ``max_speed`` for such a controller: paper-mode Method 3 leaps when its field turns).
     """
 
     def __init__(self, env: Any, controller: dict[str, Any] | ControllerSpec | None = None
@@ -57,6 +63,8 @@ class ControllerPolicy:
         self._episode = -1
         self._controller: controllers.Controller | None = None
         self._commands = np.zeros((episode.n, 2))
+        self.clipped_steps = 0
+        """Steps whose command exceeded ``max_speed`` in a component (and was clipped)."""
 
     def _controller_now(self) -> controllers.Controller:
         episode = self.env.episode
@@ -65,8 +73,9 @@ class ControllerPolicy:
         if episode.episode != self._episode:
             sim = episode.sim
             world = sim.world.model_copy(update={"controller": self.spec})
-            context = controllers.Context(world, sim.geometry, sim.formation,
-                                          sim.mode.has_contacts)
+            # The simulation's own context, generator included: the environment's layers draw
+            # from it too, in the order a plain run of this controller would.
+            context = dataclasses.replace(sim.context, world=world)
             self._controller = controllers.build(world, context)
             self._controller.reset(sim.state)
             self._episode = episode.episode
@@ -77,6 +86,8 @@ class ControllerPolicy:
         """Every robot's command (m/s) the controller gives for the current state."""
         controller = self._controller_now()
         controller.command(self.env.episode.state, self._commands)
+        if np.abs(self._commands).max(initial=0.0) > self.env.episode.max_speed:
+            self.clipped_steps += 1
         return self._commands
 
     def __call__(self, observation: Any = None) -> np.ndarray:
