@@ -58,10 +58,12 @@ def njit(cache: bool = True) -> Callable[[F], F]:
     def wrap(fn: F) -> F:
         kernel = LazyKernel(fn)
         _registry.append(kernel)
-        if _compiled:  # a module imported after the switch (a plugin, say)
+        if _compiled:
+            # A module imported after the switch (a plugin, a mode's variant): bind numba's
+            # dispatcher, so that its kernels calling each other are compiled calls.
             import numba
 
-            kernel._compile(numba)
+            return kernel._compile(numba)  # type: ignore[no-any-return]
         return kernel  # type: ignore[return-value]
 
     return wrap

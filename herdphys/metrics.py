@@ -62,6 +62,9 @@ from herdphys.contacts import (
 from herdphys.geometry import CIRCLE, project, region_contains, region_distance
 from herdphys.kernels import njit
 from herdphys.split import HerdSplit
+from herdphys.state import BLOCKED
+from herdphys.state import SPEED_LIMITED as SPEED_LIMITED_FLAG
+from herdphys.state import TURN_LIMITED as TURN_LIMITED_FLAG
 
 OK = 0
 GOAL = 1
@@ -79,20 +82,25 @@ CENTER = slice(0, 2)
 NOW_DEVIATION = 2
 NOW_LEAD = 3
 NOW_FORMATION = 4
-MAX_DEVIATION = 5
-STEPS_OUTSIDE = 6
-LEAD_SUM = 7
-STEPS = 8
-FORMATION_SUM = 9
-LEADER_BLOCKED = 10
-ROBOTS_BLOCKED = 11
-IMPULSE_TOTAL = 12
-IMPULSE_MAX = 13
-COW_FENCE_SECONDS = 14
-ROBOT_COW_CONTACTS = 15      # counts, kept as floats (exact to 2**53)
-ROBOT_COW_STRIKES = 16
-ROBOT_FENCE_CONTACTS = 17
-TELEMETRY = 18
+LEADER_BEFORE = 5            # and 6: the leader's position at the observation before
+MAX_DEVIATION = 7
+STEPS_OUTSIDE = 8
+LEAD_SUM = 9
+STEPS = 10
+FORMATION_SUM = 11
+LEADER_BLOCKED = 12
+ROBOTS_BLOCKED = 13
+IMPULSE_TOTAL = 14
+IMPULSE_MAX = 15
+COW_FENCE_SECONDS = 16
+ROBOT_COW_CONTACTS = 17      # counts, kept as floats (exact to 2**53)
+ROBOT_COW_STRIKES = 18
+ROBOT_FENCE_CONTACTS = 19
+TRACKING_SUM = 20
+TRACKING_MAX = 21
+SPEED_LIMITED = 22
+TURN_LIMITED = 23
+TELEMETRY = 24
 FIRST_SUM = MAX_DEVIATION   # floats[FIRST_SUM:TELEMETRY + t] accumulate over steps
 # Rows of the integer accumulator, one column per danger region.
 COUNTS, ENTRIES, INSIDE_STEPS, TOUCHES = 0, 1, 2, 3
@@ -109,8 +117,8 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
             path_points: np.ndarray, path_cum: np.ndarray,
             kinds: np.ndarray, circles: np.ndarray, verts: np.ndarray, offsets: np.ndarray,
             params: np.ndarray, marks: np.ndarray, ints: np.ndarray, floats: np.ndarray,
-            telemetry: np.ndarray, slots: np.ndarray, blocked: np.ndarray,
-            events: np.ndarray) -> int:
+            telemetry: np.ndarray, slots: np.ndarray, flags: np.ndarray,
+            commands: np.ndarray, events: np.ndarray) -> int:
     """One step's observation and metric update, in one compiled call.
 
     ``params`` is laid out by the ``P_*`` slots (a goal radius < 0: no goal; a cow radius < 0:
@@ -118,9 +126,11 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
     touching which region. ``floats`` and ``ints`` are the accumulators laid out by the slot
     constants; ``floats`` ends with the telemetry sums and then each region's closest approach
     of the herd centre. ``slots`` are the followers' offsets from the leader (rigid
-    formation), ``blocked`` which robots were blocked, ``events`` the contact sensor's tally of
-    the step (:mod:`herdphys.contacts`). The arguments are packed because
-    passing an array to a compiled function costs about 0.1 us, a lot at 30 cows.
+    formation), ``flags`` which robots were blocked, speed-limited and turn-limited
+    (:attr:`herdphys.state.SimState.robot_flags`), ``commands`` the robots' commands of the
+    step, ``events`` the contact sensor's tally of the step (:mod:`herdphys.contacts`). The
+    arguments are packed because passing an array to a compiled function costs about 0.1 us,
+    a lot at 30 cows.
     Returns OK, GOAL or a fault (NOT_FINITE, TOO_FAST, FAR_AWAY).
     """
     cow_v2 = params[P_COW_V2]
@@ -173,11 +183,26 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
         floats[NOW_FORMATION] = err / (n - 1)
         floats[FORMATION_SUM] += err / (n - 1)
     if n > 0:
-        if blocked[0]:
+        if flags[BLOCKED, 0]:
             floats[LEADER_BLOCKED] += dt
         for i in range(n):
-            if blocked[i]:
+            if flags[BLOCKED, i]:
                 floats[ROBOTS_BLOCKED] += dt
+        # Where the leader's command would have taken it from where it was.
+        lx = positions[m, 0]
+        ly = positions[m, 1]
+        ex = lx - (floats[LEADER_BEFORE] + commands[0, 0] * dt)
+        ey = ly - (floats[LEADER_BEFORE + 1] + commands[0, 1] * dt)
+        miss = math.sqrt(ex * ex + ey * ey)
+        floats[TRACKING_SUM] += miss
+        if miss > floats[TRACKING_MAX]:
+            floats[TRACKING_MAX] = miss
+        floats[LEADER_BEFORE] = lx
+        floats[LEADER_BEFORE + 1] = ly
+        if flags[SPEED_LIMITED_FLAG, 0]:
+            floats[SPEED_LIMITED] += dt
+        if flags[TURN_LIMITED_FLAG, 0]:
+            floats[TURN_LIMITED] += dt
     floats[ROBOT_COW_CONTACTS] += events[BEGUN_ROBOT_COW]
     floats[ROBOT_COW_STRIKES] += events[STRIKES]
     floats[ROBOT_FENCE_CONTACTS] += events[BEGUN_ROBOT_FENCE]
@@ -443,6 +468,21 @@ REPORTERS: tuple[Reporter, ...] = (
     Reporter("robot_blocked_seconds", "robots blocked", " robot s",
              "the same summed over every robot (robot s)", _float(ROBOTS_BLOCKED),
              terminal=False),
+    Reporter("tracking_error_mean", "tracking error", " m",
+             "the leader's mean distance from where its command would have taken it in a "
+             "step, |p' - (p + u dt)| (m)",
+             lambda mx: (float(mx.floats[TRACKING_SUM] / mx.observed_steps)
+                         if mx.has_leader else None)),
+    Reporter("tracking_error_max", "tracking error max", " m",
+             "the largest such distance (m)",
+             lambda mx: float(mx.floats[TRACKING_MAX]) if mx.has_leader else None,
+             terminal=False),
+    Reporter("leader_speed_limited_seconds", "leader at speed limit", " s",
+             "time the leader's command asked for more than its top speed (s)",
+             _float(SPEED_LIMITED)),
+    Reporter("leader_turn_limited_seconds", "leader at turn limit", " s",
+             "time the leader's command asked for more than its turn rate (unicycles, s)",
+             _float(TURN_LIMITED)),
 )
 CONTACT_REPORTERS = frozenset(r.key for r in REPORTERS if r.key.startswith(
     ("robot_cow", "robot_fence", "cow_fence", "leader_blocked", "robot_blocked")))

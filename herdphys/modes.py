@@ -119,7 +119,8 @@ class RigidBodies(Mode):
         sensor = self.sensor
         sensor.begin_step()
         drive_forces(commands, state.robot_velocities, self.damping, self.robot_force_per_dv,
-                     self.max_speed, self.max_force, forces[m:], self._free, state.commands)
+                     self.max_speed, self.max_force, forces[m:], self._free, state.commands,
+                     state.speed_limited)
         table, space, h, t = self.table, self.space, self.h, state.t
         for k in range(self.substeps):
             sensor.now = t + (k + 1) * h
@@ -137,5 +138,10 @@ MODES: dict[str, type[Mode]] = {PointMasses.name: PointMasses, RigidBodies.name:
 
 
 def mode_class(world: World) -> type[Mode]:
-    """The mode a world runs in (``world.mode``: ``paper`` or ``contact``)."""
+    """The mode a world runs in (``world.mode``: ``paper`` or ``contact``); unicycle robots
+    or terrain choose its variant in :mod:`herdphys.robot_modes`."""
+    if world.robots.dynamics != "holonomic" or world.terrain:
+        from herdphys.robot_modes import robot_mode_class
+
+        return robot_mode_class(world)
     return MODES[world.mode]

@@ -7,7 +7,8 @@ recorded, with ``"complete": false``.
 
 ``trajectory.npz`` holds, per recorded step (every ``output.record_every`` steps, the first and
 the last), one array per column of :class:`herdphys.rows.Row` (``step``, ``t``, ``cows``
-(T, m, 2), ``robots`` (T, n, 2), ``herd_center`` (T, 2), ``path_deviation``, ``danger_counts``
+(T, m, 2), ``robots`` (T, n, 2), ``robot_headings`` (T, n), ``herd_center`` (T, 2),
+``path_deviation``, ``danger_counts``
 (T, k), ``contacts``, ``last_strike`` (T, m), ...), one (T,) array per controller telemetry
 value (``gain``, ...), ``danger_names`` (k,) and ``telemetry_names``.
 """
@@ -123,6 +124,7 @@ class Recorder:
             robots=state.robots.copy(),
             robot_velocities=state.robot_velocities.copy(),
             robot_commands=state.commands.copy(),
+            robot_headings=state.robot_headings.copy(),
             herd_center=state.herd_center.copy(),
             path_deviation=metrics.deviation_now if has_path else np.nan,
             lead_distance=metrics.lead_now if has_path and sim.n else np.nan,

@@ -59,13 +59,15 @@ def formation_commands(robots: np.ndarray, ux: float, uy: float, offsets: np.nda
 @njit(cache=True)
 def drive_forces(commands: np.ndarray, velocities: np.ndarray, damping: float,
                  force_per_dv: float, max_speed: float, max_force: float,
-                 out: np.ndarray, free: np.ndarray, commanded: np.ndarray) -> None:
+                 out: np.ndarray, free: np.ndarray, commanded: np.ndarray,
+                 speed_limited: np.ndarray) -> None:
     """Contact-mode drive: the force that brings each robot to its command in one step.
 
     Without contacts one step gives ``v' = damping * v + f / force_per_dv``; solving for the
     command ``u`` (capped at ``max_speed``) gives ``f = force_per_dv * (u - damping * v)``, then
     capped at ``max_force``. ``free`` gets the velocity that force gives without contacts (what
-    a robot that is not blocked achieves), ``commanded`` a copy of the commands.
+    a robot that is not blocked achieves), ``commanded`` a copy of the commands and
+    ``speed_limited`` whether each command was capped at ``max_speed``.
     """
     for i in range(commands.shape[0]):
         ux = commands[i, 0]
@@ -73,6 +75,7 @@ def drive_forces(commands: np.ndarray, velocities: np.ndarray, damping: float,
         commanded[i, 0] = ux
         commanded[i, 1] = uy
         speed = math.sqrt(ux * ux + uy * uy)
+        speed_limited[i] = speed > max_speed
         if speed > max_speed:
             ux *= max_speed / speed
             uy *= max_speed / speed

@@ -17,9 +17,9 @@ from typing import Any, Literal
 
 import numpy as np
 
-Per = Literal["step", "cow", "robot", "region", "cow_scalar"]
+Per = Literal["step", "cow", "robot", "region", "cow_scalar", "robot_scalar"]
 """What one row holds of a column: a number, (m, 2) per cow, (n, 2) per robot, (k,) per
-danger region, or (m,) one number per cow."""
+danger region, (m,) one number per cow, or (n,) one number per robot."""
 Needs = Literal["", "path", "leader", "formation", "danger", "contact"]
 """When a column means something: always, with a path, with a leader on a path, with a rigid
 formation of several robots, with danger regions, in contact mode."""
@@ -60,6 +60,9 @@ class Row:
         metadata=_col("robot", np.float64, "robot velocities (m/s)"))
     robot_commands: np.ndarray = field(
         metadata=_col("robot", np.float64, "robot velocity commands of the last step (m/s)"))
+    robot_headings: np.ndarray = field(metadata=_col(
+        "robot_scalar", np.float64,
+        "robot headings (rad, counter-clockwise from +x, not wrapped; NaN: holonomic)"))
     herd_center: np.ndarray = field(metadata=_col("step", np.float64, "herd centre (m)"))
     path_deviation: float = field(metadata=_col(
         "step", np.float64, "herd centre's distance from the path (m)", "deviation", " m",
@@ -120,7 +123,7 @@ def empty_column(column: Column, steps: int, m: int, n: int, k: int) -> np.ndarr
     """A column's array for ``steps`` rows (NaN or 0): what an old trajectory lacks."""
     shape: tuple[int, ...] = {
         "step": (steps,), "cow": (steps, m, 2), "robot": (steps, n, 2),
-        "region": (steps, k), "cow_scalar": (steps, m)}[column.per]
+        "region": (steps, k), "cow_scalar": (steps, m), "robot_scalar": (steps, n)}[column.per]
     if column.name == "herd_center":
         shape = (steps, 2)
     fill = np.nan if column.dtype is np.float64 else 0

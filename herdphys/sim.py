@@ -211,7 +211,7 @@ class Simulation:
             path.cum if path is not None else np.zeros(0),
             regions.kinds, regions.circles, regions.verts, regions.offsets,
             params, metrics.marks, metrics.ints, metrics.floats, self.controller.telemetry,
-            self.formation.offsets, self.state.blocked, events,
+            self.formation.offsets, self.state.robot_flags, self.state.commands, events,
         )
 
     def _raise_fault(self, status: int) -> None:

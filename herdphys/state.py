@@ -8,6 +8,10 @@ top of positions and velocities it carries what the last step sensed:
   ``robot_velocities`` what it achieved; ``blocked`` says which robots got less than
   ``metrics.blocked_ratio`` of the velocity their drive would have given them without contacts,
   and ``blocked_seconds`` for how long in a row;
+* ``robot_headings``: each robot's heading (rad, counter-clockwise from the x axis, not
+  wrapped: it changes continuously); NaN for holonomic robots, which have none;
+  ``speed_limited`` and ``turn_limited`` say which robots' drives were held at their top
+  speed (or turn rate) in the last step (:mod:`herdphys.unicycle`);
 * ``contacts``: every touching pair of bodies at the end of the last step (:class:`Contacts`),
   and ``cows_on_fences``, how many cows touch a fence then;
 * ``robot_fence``: each robot's nearest fence surface
@@ -28,6 +32,9 @@ COW = 1
 ROBOT = 2
 FENCE = 3
 KIND_NAMES = {COW: "cow", ROBOT: "robot", FENCE: "fence"}
+# Rows of SimState.robot_flags.
+BLOCKED, SPEED_LIMITED, TURN_LIMITED = 0, 1, 2
+FLAGS = 3
 
 
 class Contacts:
@@ -112,7 +119,13 @@ class SimState:
         self.t = 0.0
         self.geometry = geometry
         self.commands = np.zeros((robots, 2))
-        self.blocked = np.zeros(robots, dtype=bool)
+        self.robot_flags = np.zeros((FLAGS, robots), dtype=bool)
+        """``blocked``, ``speed_limited`` and ``turn_limited`` in one array (one argument
+        for the compiled metrics)."""
+        self.blocked = self.robot_flags[BLOCKED]
+        self.speed_limited = self.robot_flags[SPEED_LIMITED]
+        self.turn_limited = self.robot_flags[TURN_LIMITED]
+        self.robot_headings = np.full(robots, np.nan)
         self.blocked_seconds = np.zeros(robots)
         self.contacts = Contacts()
         self.cows_on_fences = 0

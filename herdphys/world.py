@@ -148,6 +148,57 @@ class DriveSpec(Section):
     max_accel: Positive = 0.5
 
 
+class UnicycleSpec(Section):
+    """A robot with a heading, a top speed, a turn rate and acceleration limits
+    (``robots.dynamics: unicycle``; see :mod:`herdphys.unicycle` and docs/robots.md).
+
+    Angles are radians, counter-clockwise from the x axis (east)."""
+
+    max_speed: Positive = 2.0
+    """Top forward speed (m/s); terrain scales it down (``terrain[].speed_factor``)."""
+    max_reverse_speed: NonNegative = 0.0
+    """Top reverse speed (m/s). 0 (the default): the robot drives forward only and turns on
+    the spot toward a command behind it; above 0 it backs toward a command more than 135
+    degrees behind its heading, for as long as the command stays there."""
+    max_turn_rate: Positive = 0.5
+    """Largest turn rate (rad/s)."""
+    max_accel: Positive = 0.5
+    """Largest change of forward speed (m/s^2)."""
+    max_turn_accel: Positive = 0.5
+    """Largest change of turn rate (rad/s^2)."""
+    tolerance: NonNegative = 0.01
+    """A command that would move the robot less than this (m) in a step is not followed: the
+    robot holds (a real one does not resolve millimetres; without it a unicycle beside its
+    goal would turn on the spot for ever)."""
+    grip: Positive = 5.0
+    """Contact mode: the largest sideways acceleration (m/s^2) the wheels hold before the
+    robot slides (a cow or a fence pushing it sideways)."""
+    shape: Literal["circle", "box"] = "circle"
+    """The footprint in contact mode: a circle of ``robots.radius`` or a box of ``length``
+    (along the heading) by ``width``."""
+    length: Positive | None = None
+    width: Positive | None = None
+    heading: Number | list[Number] = 0.0
+    """Starting heading (rad): one for every robot, or a list with one per robot."""
+
+    @model_validator(mode="after")
+    def _footprint(self) -> UnicycleSpec:
+        if self.shape == "box" and (self.length is None or self.width is None):
+            missing = "length" if self.length is None else "width"
+            raise ValueError(f"{missing}: a box needs a length and a width (m)")
+        if self.shape == "circle" and (self.length is not None or self.width is not None):
+            given = "length" if self.length is not None else "width"
+            raise ValueError(f"{given}: only a box has a length and width (a circle robot "
+                             "has robots.radius)")
+        return self
+
+    def headings(self, count: int) -> list[float]:
+        """Every robot's starting heading (rad)."""
+        if isinstance(self.heading, list):
+            return [float(h) for h in self.heading]
+        return [float(self.heading)] * count
+
+
 class RobotsSpec(Section):
     """The robots: the first is the overall leader, the others follow it in a formation."""
 
@@ -159,6 +210,10 @@ class RobotsSpec(Section):
     mass: Positive = 1.0
     formation: Literal["paper", "rigid"] = "rigid"
     drive: DriveSpec = DriveSpec()
+    dynamics: Literal["holonomic", "unicycle"] = "holonomic"
+    """``holonomic``: the paper's robots (paper mode: velocity is the command; contact mode:
+    ``drive``); ``unicycle``: a heading and ``unicycle``'s limits, commands tracked."""
+    unicycle: UnicycleSpec = UnicycleSpec()
 
     @model_validator(mode="after")
     def _placement(self) -> RobotsSpec:
@@ -300,6 +355,34 @@ def _first_crossing(points: list[tuple[float, float]]) -> tuple[int, int] | None
     return None
 
 
+class TerrainSpec(Section):
+    """Ground that slows what crosses it (mud, a slope): a circle or a polygon.
+
+    Where regions overlap, the slowest applies. See docs/robots.md for the model."""
+
+    name: Name
+    circle: CircleSpec | None = None
+    polygon: Annotated[list[Vec2], Field(min_length=3)] | None = None
+    speed_factor: Annotated[float, Strict(), _interval(0, 1, True, False)]
+    """Inside, a robot's top speed is this share of its own (``robots.unicycle.max_speed``,
+    or ``robots.drive.max_speed`` for holonomic robots, which have no cap elsewhere in paper
+    mode)."""
+    cow_speed_factor: Annotated[float, Strict(), _interval(0, 1, True, False)] = 1.0
+    """Inside, the herd drifts at this share of its speed outside: a cow's velocity damping
+    ``a`` becomes ``1 - (1 - a) / cow_speed_factor`` (1: cows do not feel the terrain)."""
+
+    @model_validator(mode="after")
+    def _one_shape(self) -> TerrainSpec:
+        if (self.circle is None) == (self.polygon is None):
+            raise ValueError("give exactly one of circle or polygon")
+        if self.polygon is not None:
+            crossing = _first_crossing(self.polygon)
+            if crossing is not None:
+                raise ValueError(f"polygon: edges {crossing[0]} and {crossing[1]} cross; "
+                                 "a region's outline must not cross itself")
+        return self
+
+
 class FenceSpec(Section):
     """A fence: an open polyline or a closed polygon; solid in contact mode."""
 
@@ -399,6 +482,7 @@ class World(Section):
     robots: RobotsSpec = RobotsSpec(count=0)
     path: PathSpec | None = None
     danger: list[DangerSpec] = []
+    terrain: list[TerrainSpec] = []
     fences: list[FenceSpec] = []
     goal: GoalSpec | None = None
     controller: SerializeAsAny[ControllerSpec]
