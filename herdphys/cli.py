@@ -29,6 +29,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "paper": ("herdphys.commands.paper", "regenerate the paper's figures and the collision study"),
     "layer-study": ("herdphys.commands.layer_study",
                     "every method with and without each collision-aware layer, paired by seed"),
+    "robot-study": ("herdphys.commands.robot_study",
+                    "the paper's methods with unicycle robots and mud, paired by seed"),
     "plan": ("herdphys.commands.plan", "plan a world's path and show it, without running"),
     "map": ("herdphys.commands.map", "write a generated, solvable world: map random --seed N ..."),
 }

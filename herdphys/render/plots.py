@@ -1,7 +1,7 @@
 """The figures a paper about a run needs, with matplotlib's Agg backend (no display), as PNG/SVG.
 
-* ``trajectory``: the map, danger regions, the path and its bounds, the herd centre's and the
-  leader's paths (the style of the paper's Figs. 4, 10 and 13);
+* ``trajectory``: the map, terrain, danger regions, the path and its bounds, the herd centre's
+  and the leader's paths (the style of the paper's Figs. 4, 10 and 13);
 * ``timeseries``: the path deviation against the bound, the lead distance, the controller's
   gain (and ``s_min`` for Method 2, the separation for Method 3), cows inside danger regions,
   and contacts in contact mode;
@@ -93,7 +93,8 @@ def _path_distance(points: np.ndarray, xx: np.ndarray, yy: np.ndarray) -> np.nda
 
 
 def draw_map(ax: Axes, world: World, labels: bool = True) -> None:
-    """The world as in the paper's figures: map, path with bounds, danger, fences, A and B."""
+    """The world as in the paper's figures: map, path with bounds, terrain, danger, fences, A
+    and B."""
     x0, y0, x1, y1 = world_extent(world)
     ax.add_patch(patches.Rectangle((0, 0), world.map.width, world.map.height,
                                    facecolor=style.mpl(style.MAP_FILL),
@@ -114,6 +115,22 @@ def draw_map(ax: Axes, world: World, labels: bool = True) -> None:
                 zorder=3, label="path $r(x)$")
         ax.plot([], [], color=style.mpl(style.BOUND_EDGE), lw=0.9,
                 label=f"bounds $b_\\pm$ ($d$ = {bound:g} m)")
+    for t in world.terrain:
+        ground = dict(facecolor=style.mpl(style.TERRAIN, 0.28), edgecolor=style.mpl(style.TERRAIN),
+                      lw=0.9, hatch="..", zorder=2)
+        if t.circle is not None:
+            patch: patches.Patch = patches.Circle(t.circle.center, t.circle.radius, **ground)
+            middle = t.circle.center
+        else:
+            outline = np.asarray(t.polygon, dtype=float)
+            patch = patches.Polygon(outline, closed=True, **ground)
+            middle = tuple(outline.mean(axis=0))
+        ax.add_patch(patch)
+        if labels:
+            ax.annotate(f"{t.name} ×{t.speed_factor:g}", middle, ha="center", va="center",
+                        color=style.mpl(style.TERRAIN), fontweight="bold", fontsize=8,
+                        zorder=6, bbox={"boxstyle": "round,pad=0.15", "fc": "white",
+                                        "ec": "none", "alpha": 0.7})
     for d in world.danger:
         kw = dict(facecolor=style.mpl(style.DANGER, 0.25), edgecolor=style.mpl(style.DANGER),
                   lw=1.0, hatch="///", zorder=2)

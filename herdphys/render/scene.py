@@ -1,9 +1,10 @@
 """One frame of a run, drawn with pygame from recorded arrays and the resolved world.
 
-What stays put (map, grid, path bounds, danger regions, fences, goal, labels) is drawn once, at
-twice the size and scaled down for smooth edges. Trails are added to a copy of that layer as
-rows come in, so a frame costs one blit plus the moving things: cows (red when inside a danger
-region), robots with the overall leader in orange, the herd centre, and the heads-up panel.
+What stays put (map, grid, path bounds, terrain, danger regions, fences, goal, labels) is drawn
+once, at twice the size and scaled down for smooth edges. Trails are added to a copy of that
+layer as rows come in, so a frame costs one blit plus the moving things: cows (red when inside a
+danger region), robots with the overall leader in orange (unicycles as their footprint turned
+to their heading, with a nose line), the herd centre, and the heads-up panel.
 
 Cows and robots are drawn to scale but never smaller than a few pixels: on the paper's 600 m
 map a 0.75 m cow would otherwise be one and a half pixels wide. The map itself is to scale
@@ -27,6 +28,7 @@ from herdphys.render._pygame import pygame
 from herdphys.render.timeline import Frame, History
 from herdphys.render.view import View, world_extent
 from herdphys.rows import COLUMNS, PANEL_COLUMNS
+from herdphys.terrain import Terrain
 from herdphys.world import World
 
 SUPERSAMPLE = 2
@@ -201,6 +203,28 @@ def _inside_any(regions: Regions, pts: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True)
+class _Footprint:
+    """A unicycle's outline (m): a box of length by width, or a circle of radius."""
+
+    box: bool
+    length: float
+    width: float
+    radius: float
+
+    @classmethod
+    def of(cls, world: World) -> _Footprint | None:
+        """The world's unicycle footprint; None for holonomic robots (drawn as discs)."""
+        if world.robots.dynamics != "unicycle":
+            return None
+        spec = world.robots.unicycle
+        if spec.shape == "box":
+            assert spec.length is not None and spec.width is not None
+            return cls(True, spec.length, spec.width, 0.5 * math.hypot(spec.length, spec.width))
+        radius = world.robots.radius
+        return cls(False, 2 * radius, 2 * radius, radius)
+
+
+@dataclass(frozen=True)
 class _Panel:
     """The heads-up panel's place and what it holds."""
 
@@ -228,6 +252,8 @@ class Scene:
         self.field_direction = field_direction_for(world)
         self.has_contacts = mode_class(world).has_contacts
         self.regions = Regions.of_danger(world.danger)
+        self.terrain = Terrain.from_world(world).regions
+        self.footprint = _Footprint.of(world)
         w, h = size
         self.unit = max(1.0, w / 640)
         """One 'pixel' of line width at 640 px wide; lines scale with the frame."""
@@ -254,6 +280,7 @@ class Scene:
         self._cow_struck = _disc(cow_r * 1.6, style.COW_STRUCK, (255, 255, 255),
                                  max(0.8, 0.4 * self.unit))
         robot_r = max(world.robots.radius * s, min_r * 1.25)
+        self._robot_r = robot_r
         self._robot = _disc(robot_r, style.ROBOT, (255, 255, 255), max(0.8, 0.35 * self.unit))
         self._leader = _disc(robot_r * 1.45, style.LEADER, (60, 40, 20),
                              max(1.0, 0.5 * self.unit))
@@ -285,6 +312,22 @@ class Scene:
             r = world.path.bound * view.scale
             _thick_polyline(big, style.BOUND_EDGE, pts, r + 0.8 * u)
             _thick_polyline(big, style.BOUND_FILL, pts, r)
+
+        if world.terrain:
+            layer = pygame.Surface(big.get_size(), pygame.SRCALPHA)
+            fill = (*style.TERRAIN, style.TERRAIN_FILL_ALPHA)
+            edge_w = max(1, round(0.8 * u))
+            for t in world.terrain:
+                if t.circle is not None:
+                    c = view.point(*t.circle.center)
+                    r = t.circle.radius * view.scale
+                    pygame.draw.circle(layer, fill, c, r)
+                    pygame.draw.circle(layer, style.TERRAIN, c, r, edge_w)
+                else:
+                    poly = [tuple(p) for p in view.px(np.asarray(t.polygon))]
+                    pygame.draw.polygon(layer, fill, poly)
+                    pygame.draw.polygon(layer, style.TERRAIN, poly, edge_w)
+            big.blit(layer, (0, 0))
 
         if world.danger:
             layer = pygame.Surface(big.get_size(), pygame.SRCALPHA)
@@ -346,6 +389,11 @@ class Scene:
         for k, d in enumerate(world.danger):
             cx, cy = self.regions.centers[k]
             label = fonts.text(d.name, style.DANGER, bold=True)
+            px, py = view.point(cx, cy)
+            static.blit(label, label.get_rect(center=(round(px), round(py))))
+        for k, t in enumerate(world.terrain):
+            cx, cy = self.terrain.centers[k]
+            label = fonts.text(f"{t.name} ×{t.speed_factor:g}", style.TERRAIN, bold=True)
             px, py = view.point(cx, cy)
             static.blit(label, label.get_rect(center=(round(px), round(py))))
         start = self._start_point()
@@ -552,10 +600,16 @@ class Scene:
                          for c, bad in zip(corners, danger.tolist(), strict=True)])
         if len(frame.robots):
             robots = view.px(frame.robots)
-            sprite, half = self._robot
-            surf.fblits([(sprite, c) for c in np.rint(robots[1:] - half).astype(int).tolist()])
-            sprite, half = self._leader
-            surf.blit(sprite, np.rint(robots[0] - half).astype(int).tolist())
+            headings = frame.headings
+            if self.footprint is not None and headings is not None \
+                    and np.isfinite(headings).all():
+                self._draw_unicycles(surf, robots, headings)
+            else:
+                sprite, half = self._robot
+                surf.fblits([(sprite, c)
+                             for c in np.rint(robots[1:] - half).astype(int).tolist()])
+                sprite, half = self._leader
+                surf.blit(sprite, np.rint(robots[0] - half).astype(int).tolist())
         center = view.point(*frame.herd_center)
         self._draw_field_arrow(surf, frame.herd_center, center)
         self._draw_center_mark(surf, center, 1.0)
@@ -563,6 +617,37 @@ class Scene:
         assert self._scale_bar is not None
         surf.blit(self._scale_bar, self._scale_bar_pos)
         return surf
+
+    def _draw_unicycles(self, surf: pygame.Surface, robots: np.ndarray,
+                        headings: np.ndarray) -> None:
+        """Each robot's footprint turned to its heading, with a nose line along it; to scale,
+        but never smaller than the holonomic robots' discs (the leader larger, in orange)."""
+        footprint = self.footprint
+        assert footprint is not None
+        s, u = self.view.scale, self.unit
+        edge = max(1, round(0.6 * u))
+        for i in range(len(robots) - 1, -1, -1):      # the leader last, on top
+            x, y = float(robots[i, 0]), float(robots[i, 1])
+            least = self._robot_r * (1.45 if i == 0 else 1.0)
+            color = style.LEADER if i == 0 else style.ROBOT
+            ex, ey = math.cos(float(headings[i])), -math.sin(float(headings[i]))  # y is down
+            nx, ny = -ey, ex
+            if footprint.box:
+                half_l, half_w = footprint.length / 2 * s, footprint.width / 2 * s
+                grow = max(1.0, least / half_l)
+                half_l, half_w = half_l * grow, half_w * grow
+                corners = [(x + a * half_l * ex + b * half_w * nx,
+                            y + a * half_l * ey + b * half_w * ny)
+                           for a, b in ((1, 1), (1, -1), (-1, -1), (-1, 1))]
+                pygame.draw.polygon(surf, color, corners)
+                pygame.draw.polygon(surf, (255, 255, 255), corners, edge)
+                reach = half_l
+            else:
+                reach = max(footprint.radius * s, least)
+                pygame.draw.circle(surf, color, (x, y), reach)
+                pygame.draw.circle(surf, (255, 255, 255), (x, y), reach, edge)
+            tip = (x + 1.5 * reach * ex, y + 1.5 * reach * ey)
+            pygame.draw.line(surf, style.ROBOT_NOSE, (x, y), tip, max(1, round(0.9 * u)))
 
     def _draw_strikes(self, surf: pygame.Surface, frame: Frame, cows: np.ndarray) -> None:
         """A ring under each cow a robot struck in the last moments (``STRIKE_FLASH``)."""

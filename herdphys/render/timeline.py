@@ -57,6 +57,8 @@ class Frame:
     row: Row
     history: History
     trail: int
+    headings: np.ndarray | None = None
+    """The robots' headings (rad; NaN for holonomic robots), interpolated like positions."""
 
 
 class Timeline:
@@ -120,7 +122,8 @@ class Timeline:
             self._last_shown = row.t
 
     def _exact(self, row: Row, tau: float, i: int, k: int) -> Frame:
-        return Frame(k, tau, row.cows, row.robots, row.herd_center, row, self.history, i)
+        return Frame(k, tau, row.cows, row.robots, row.herd_center, row, self.history, i,
+                     row.robot_headings)
 
     def _between(self, prev: Row, row: Row, tau: float, i: int, k: int) -> Frame:
         t0, t1 = prev.t, row.t
@@ -131,14 +134,16 @@ class Timeline:
             return out
 
         return Frame(k, tau, lerp(prev.cows, row.cows), lerp(prev.robots, row.robots),
-                     lerp(prev.herd_center, row.herd_center), prev, self.history, i)
+                     lerp(prev.herd_center, row.herd_center), prev, self.history, i,
+                     lerp(prev.robot_headings, row.robot_headings))
 
 
 def frame_from_row(row: Row, history: History) -> Frame:
     """The frame of one recorded row as it arrives (the live window): ``history`` gains it."""
     i = history.count
     history.append(row)
-    return Frame(i, row.t, row.cows, row.robots, row.herd_center, row, history, i)
+    return Frame(i, row.t, row.cows, row.robots, row.herd_center, row, history, i,
+                 row.robot_headings)
 
 
 def frame_count(t0: float, t_end: float, fps: float, speed: float) -> int:

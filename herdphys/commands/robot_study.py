@@ -1,0 +1,81 @@
+"""``herdphys robot-study --out DIR``: the paper's methods with unicycles and mud, paired by seed.
+
+Holonomic against unicycle robots, with and without a strip of mud across the path, for the
+three methods on the paper map, in both modes; ``DIR/report.md`` and ``report.json``, and each
+method's sweep in ``DIR/sweeps/``. See :mod:`herdphys.experiments.robot_study` and
+docs/robots.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+from pathlib import Path
+
+from herdphys.commands.common import add_executor_arguments, check_executor_arguments
+from herdphys.errors import UsageError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR",
+                        help="output folder: report.md, report.json, sweeps/")
+    parser.add_argument("--seeds", type=int, default=20, metavar="N",
+                        help="seeds per combination (default 20)")
+    parser.add_argument("--seed", type=int, default=None, metavar="BASE",
+                        help="base seed the runs' seeds derive from (default the worlds' own)")
+    parser.add_argument("--methods", nargs="+", default=None, metavar="M",
+                        help="which methods: 1 2 3 (default all three)")
+    parser.add_argument("--quick", action="store_true",
+                        help="3 seeds: a few minutes on 2 cores")
+    parser.add_argument("--worlds", type=Path, default=None, metavar="DIR",
+                        help="folder of the paper's world files (default the shipped ones)")
+    add_executor_arguments(parser)
+    parser.add_argument("--force", action="store_true",
+                        help="discard what DIR holds and start over")
+    parser.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+def main(args: argparse.Namespace) -> int:
+    from herdphys.experiments.executors import make_executor
+    from herdphys.experiments.methods import worlds_folder
+    from herdphys.experiments.robot_study import (
+        METHODS,
+        StudySettings,
+        analyse,
+        methods_from,
+        plan_robot_study,
+        render,
+        run_robot_study,
+    )
+    from herdphys.record import atomic_write_text, write_json
+
+    check_executor_arguments(args)
+    if args.seeds < 1:
+        raise UsageError(f"--seeds {args.seeds}: must be >= 1")
+    try:
+        methods = methods_from(args.methods) if args.methods else tuple(METHODS)
+    except ValueError as exc:
+        raise UsageError(f"--methods {exc}") from None
+    settings = StudySettings(seeds=3 if args.quick else args.seeds, base_seed=args.seed,
+                             methods=methods)
+    folder = worlds_folder(args.worlds, tuple(METHODS[m] for m in methods))
+    plans = plan_robot_study(folder, settings)
+    out: Path = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    executor = make_executor(args.executor, args.workers)
+    try:
+        results = run_robot_study(plans, executor=executor, out=out, force=args.force,
+                                  progress=not args.quiet and sys.stdout.isatty(),
+                                  log=None if args.quiet else print)
+    finally:
+        executor.close()
+    report = analyse(results, settings)
+    command = shlex.join(["python", "-m", "herdphys", "robot-study", *sys.argv[2:]])
+    report["command"] = command
+    write_json(out / "report.json", json.loads(json.dumps(report)))
+    atomic_write_text(out / "report.md", render(report, command))
+    if not args.quiet:
+        print(f"report: {out / 'report.md'}")
+    return 0
