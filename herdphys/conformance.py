@@ -103,6 +103,8 @@ def _state_arrays(state: SimState) -> dict[str, np.ndarray]:
         "state.positions": state.positions, "state.velocities": state.velocities,
         "state.herd_center": state.herd_center, "state.commands": state.commands,
         "state.blocked": state.blocked, "state.blocked_seconds": state.blocked_seconds,
+        "state.speed_limited": state.speed_limited, "state.turn_limited": state.turn_limited,
+        "state.robot_headings": state.robot_headings,
         "state.robot_fence.points": state.robot_fence.points,
         "state.robot_fence.gaps": state.robot_fence.gaps,
         "state.robot_fence.normals": state.robot_fence.normals,

@@ -31,6 +31,13 @@ Definitions (per simulation step, after the bodies moved):
   ``metrics.blocked_ratio`` of the velocity its drive would have reached without contacts.
 * ``formation_error_mean``: the followers' mean distance from their formation slots (the
   leader's position plus their starting offset; ``rigid`` formation only, else null).
+* ``tracking_error_mean`` / ``tracking_error_max``: the leader's distance, after each step,
+  from where its command would have taken it, ``|p' - (p + u dt)|`` (m): 0 for the paper's
+  ideal robots, the cost of a drive's limits, of contacts and of a unicycle's heading
+  otherwise (:mod:`herdphys.unicycle`).
+* ``leader_speed_limited_seconds`` / ``leader_turn_limited_seconds``: the time the leader's
+  command asked for more than its top speed (``drive.max_speed`` in contact mode, the terrain's
+  share of it, a unicycle's ``max_speed``) or, for a unicycle, its turn rate.
 
 Per-step values a controller exposes (its gain, say) are averaged as ``mean_<name>``.
 

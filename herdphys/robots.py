@@ -11,7 +11,9 @@ two formations:
 
 In paper mode a robot is an ideal single integrator, ``p' = p + u * dt``. In contact mode it is a
 dynamic body: a drive force steers its velocity to the command (capped at ``max_speed``) within
-one step, bounded by ``mass * max_accel``, so a crowd of cows or a fence can stop it.
+one step, bounded by ``mass * max_accel``, so a crowd of cows or a fence can stop it. That is
+``robots.dynamics: holonomic``; unicycles (a heading and its limits) are
+:mod:`herdphys.unicycle`'s.
 """
 
 from __future__ import annotations

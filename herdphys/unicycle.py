@@ -5,46 +5,46 @@ controllers keep commanding velocities (the paper's robots are ideal points); a 
 layer** turns each robot's commanded velocity ``u`` into ``(v, w)`` once per step, and the
 robot's dynamics then realise ``(v, w)`` within its limits.
 
-Tracking steers the robot's own centre toward its command. With ``alpha`` the angle from
-the heading to the command ``u``, the robot turns to close ``alpha`` within the step,
-``w = alpha / dt``, capped at the turn rate and at ``sqrt(2 * max_turn_accel * |alpha|)``
-(the fastest turn it can still stop in time), and drives the command's component along its
-heading, ``v = u . (cos th, sin th)``, capped at its top speed (scaled by the terrain where it
-stands). It is the discrete-time, one-step (deadbeat) form of the textbook go-to-goal law
-``v = k rho cos(alpha)``, ``w = k_alpha alpha``: the heading error closes in one step where
-the limits allow, and a robot on its course moves exactly at its command. A command more than
-135 degrees behind is driven in reverse (the robot turns its back to it) if
-``max_reverse_speed`` allows; by default a robot drives forward only and turns on the spot.
-A command that would move the robot less than ``tolerance`` in a step is not followed (the
-robot holds), and the forward speed is held low enough that the point one step ahead is not
-inside the robot's turning circle (``v <= max_turn_rate |u| dt / (2 sin alpha)``, the speed
-of the arc to it), else the robot would circle that point instead of reaching it.
+Tracking steers the robot's own centre along its command ``u``. With ``alpha`` the angle from
+the heading to ``u``, the robot drives the command's component along its heading,
+``v = u . (cos th, sin th)``, capped at its top speed (scaled by the terrain where it stands)
+and at the speed of the arc to the point one step ahead, ``max_turn_rate |u| dt /
+(2 sin alpha)`` (else that point lies inside its turning circle and it would circle it), and
+turns toward ``u``, no faster than its turn rate nor than it can still stop turning in time,
+``sqrt(2 max_turn_accel |alpha|)``. A robot on its course therefore moves exactly at its
+command. A command more than 135 degrees behind is driven in reverse (the robot turns its back
+to it) if ``max_reverse_speed`` allows; by default a robot drives forward only and turns on the
+spot. A command that would move the robot less than ``tolerance`` in a step is not followed
+(the robot holds). How fast it turns depends on the mode (below).
 
 Why not feedback linearisation about a point ``P`` a distance ``l`` ahead (``v = u . e``,
 ``w = u . n / l``, which makes P an exact integrator)? The paper's controllers close their
 loops on the robot's own position with a one-step gain (Method 3 commands the leader onto its
 place beside the herd, the rigid formation each follower onto its slot): when P reaches the
 target the centre is ``l`` short, is commanded on again and circles the target for ever at
-``l / dt`` (seen: Method 3's leader wound its heading up by a hundred radians). Pure pursuit
+``l / dt`` (tried: Method 3's leader wound its heading up by a hundred radians). Pure pursuit
 needs a path and a look-ahead distance the velocity interface does not carry; pursuing the
-point one step ahead, its arc ends with the heading ``alpha`` past the command and swings
-from side to side.
+point one step ahead, its arc ends with the heading ``alpha`` past the command and swings from
+side to side.
 
 Dynamics:
 
 * Paper mode (kinematic): the exact discrete update ``p' = p + v dt (cos th, sin th)``,
   ``th' = th + w dt``, with ``|v|`` and ``|w|`` capped and their changes per step capped at
   ``max_accel dt`` and ``max_turn_accel dt`` (:func:`track_and_step`). The robot's velocity is
-  written to pymunk, which moves it ``p += v h`` as it moves the cows.
+  written to pymunk, which moves it ``p += v h`` as it moves the cows. The heading set in a
+  step is the one the robot moves along in the next, so the turn is ``TURN_GAIN`` times
+  ``alpha`` less ``TURN_DAMPING`` times the last step's turn (turning by ``alpha`` itself
+  would weave for ever; see :func:`track_and_step`).
 * Contact mode (dynamic): a body with rotational inertia, whose own controller runs every
   substep (a robot tracks its command far faster than the herding controller's 1 s): the
-  tracking above from the heading it has now, closing the heading error within a substep
-  where the limits allow (with the turn rate's braking bound, the heading, a double
-  integrator under a bounded torque, then settles without overshoot), then a motor loop drives
-  its forward speed to ``v`` and its turn rate to ``w`` with a force along the heading and a
-  torque, bounded by ``mass * max_accel`` and ``moment * max_turn_accel``, and holds its
-  sideways speed at zero with a force bounded by ``mass * grip`` (the wheels' grip), so cows
-  and fences stop, push and turn it (:func:`motor_forces`).
+  tracking above from the heading it has now, closing ``alpha`` within a substep where the
+  limits allow (the braking bound then settles the heading, a double integrator under a
+  bounded torque, without overshoot), then a motor loop drives its forward speed to ``v`` and
+  its turn rate to ``w`` with a force along the heading and a torque, bounded by
+  ``mass * max_accel`` and ``moment * max_turn_accel``, and holds its sideways speed at zero
+  with a force bounded by ``mass * grip`` (the wheels' grip), so cows and fences stop, push
+  and turn it (:func:`drive`, :func:`motor_forces`).
 
 A step's ``speed_limited`` / ``turn_limited`` flags say that the tracking layer asked for more
 than the top speed or the turn rate (the limit was binding); the accelerations limit how fast

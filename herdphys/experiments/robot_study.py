@@ -129,7 +129,7 @@ def analyse(results: Mapping[str, SweepResult], settings: StudySettings) -> dict
             dynamics, ground, mode = combos[int(r["combo"])].values
             by[(mode_of[mode], dynamics, ground_of[ground], int(r["seed_index"]))] = r
         failed = sum(1 for r in result.rows if r["status"] != "ok")
-        method_out: dict[str, Any] = {"failed_runs": failed, "modes": {}}
+        method_out: dict[str, Any] = {"failed_runs": failed, "modes": {}, "unicycle_cost": {}}
         for mode in MODES:
             mode_out: dict[str, Any] = {}
             for dynamics in DYNAMICS:
@@ -158,6 +158,19 @@ def analyse(results: Mapping[str, SweepResult], settings: StudySettings) -> dict
                         }
                     mode_out[f"{dynamics}, {ground}"] = entry
             method_out["modes"][mode] = mode_out
+            for ground in GROUNDS:
+                contrast: dict[str, Any] = {}
+                for key, _, _ in METRICS:
+                    diffs = []
+                    for (m, d, g, k), row in by.items():
+                        other = by.get((mode, "holonomic", ground, k))
+                        if (m, d, g) != (mode, "unicycle", ground) or other is None:
+                            continue
+                        v, b = _value(row, key), _value(other, key)
+                        if v is not None and b is not None:
+                            diffs.append(v - b)
+                    contrast[key] = _estimate(summarize(diffs))
+                method_out["unicycle_cost"][f"{mode}, {ground}"] = contrast
         out["methods"][method] = method_out
     return out
 
@@ -189,6 +202,20 @@ def cell(metric: Mapping[str, Any], key: str) -> str:
     return text
 
 
+COST_METRICS = ("time_to_goal", "max_path_deviation", "danger_entries", "tracking_error_mean",
+                "robot_cow_strikes", "leader_blocked_seconds")
+"""The columns of the unicycle-against-holonomic table."""
+
+
+def _difference(d: Mapping[str, Any], key: str) -> str:
+    if d["mean"] is None:
+        return "–"
+    digits = _digits(key)
+    sign = "+" if d["mean"] >= 0 else "−"
+    return (f"{sign}{_fmt(abs(d['mean']), digits)} [{_fmt(d['low'], digits)}, "
+            f"{_fmt(d['high'], digits)}]")
+
+
 def render(report: Mapping[str, Any], command: str) -> str:
     """``report.md``: per method and mode, each (dynamics, ground)'s means and paired
     differences from holonomic robots on open ground."""
@@ -207,6 +234,20 @@ def render(report: Mapping[str, Any], command: str) -> str:
         lines += [f"## {method}", ""]
         if m["failed_runs"]:
             lines += [f"{m['failed_runs']} runs failed (see the sweep's results.csv).", ""]
+        labels = {key: (label, unit) for key, label, unit in METRICS}
+        lines += ["What the unicycle costs on the same ground, paired by seed (unicycle minus "
+                  "holonomic, 95% interval):", ""]
+        header = ["mode, ground", *(
+            f"{labels[k][0]} ({labels[k][1].strip()})" if labels[k][1].strip() else labels[k][0]
+            for k in COST_METRICS)]
+        lines.append("| " + " | ".join(header) + " |")
+        lines.append("|" + "---|" * len(header))
+        for name, contrast in m["unicycle_cost"].items():
+            contact = name.startswith("contact")
+            lines.append("| " + " | ".join([name, *(
+                _difference(contrast[k], k) if contact or k not in CONTACT_ONLY else "–"
+                for k in COST_METRICS)]) + " |")
+        lines.append("")
         for mode, per_combo in m["modes"].items():
             keys = [k for k in METRICS if mode == "contact" or k[0] not in CONTACT_ONLY]
             lines += [f"### {mode} mode", ""]
