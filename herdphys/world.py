@@ -224,6 +224,22 @@ class RobotsSpec(Section):
     def size(self) -> int:
         return len(self.positions) if self.positions is not None else int(self.count or 0)
 
+    @property
+    def top_speed(self) -> float:
+        """The fastest a robot moves in contact mode (m/s)."""
+        if self.dynamics == "unicycle":
+            return float(max(self.unicycle.max_speed, self.unicycle.max_reverse_speed))
+        return float(self.drive.max_speed)
+
+    @property
+    def half_width(self) -> float:
+        """Half a robot's narrowest extent (m): its radius, or half a box's shorter side."""
+        spec = self.unicycle
+        if self.dynamics == "unicycle" and spec.shape == "box":
+            assert spec.length is not None and spec.width is not None
+            return 0.5 * float(min(spec.length, spec.width))
+        return float(self.radius)
+
 
 def _check_placement(
     count: int | None, positions: list[Any] | None, start: DiscSpec | None, minimum: int
@@ -537,19 +553,21 @@ def safe_substeps(world: World) -> SubstepNeed:
     """The fewest substeps (at least ``MIN_CONTACT_SUBSTEPS``) at which no body travels more
     than ``SAFE_TRAVEL`` of the thinnest obstacle it can meet in one substep.
 
-    Robots move at most ``robots.drive.max_speed``. A cow moves at ``FASTEST_COW_SIGMAS`` times
-    the herd's speed spread on its own, and as fast as a robot when one pushes it. The thinnest
-    obstacle is the body's radius plus the thinnest of half a fence, another cow or a robot.
+    Robots move at most their top speed (``robots.drive.max_speed``, a unicycle's
+    ``max_speed``) and are as thin as half their narrowest side. A cow moves at
+    ``FASTEST_COW_SIGMAS`` times the herd's speed spread on its own, and as fast as a robot when
+    one pushes it. The thinnest obstacle is the body's half-width plus the thinnest of half a
+    fence, another cow or a robot.
     """
     import math
 
     from herdphys.herd import stationary_speed_spread
 
     fence = min((f.thickness / 2.0 for f in world.fences), default=math.inf)
-    cow_r, robot_r = world.herd.radius, world.robots.radius
+    cow_r, robot_r = world.herd.radius, world.robots.half_width
     robots = world.robots.size
     model = world.herd.model
-    robot_speed = world.robots.drive.max_speed if robots else 0.0
+    robot_speed = world.robots.top_speed if robots else 0.0
     cow_speed = max(FASTEST_COW_SIGMAS * stationary_speed_spread(model.damping, model.noise_var)
                     * math.sqrt(2.0), robot_speed)
     needs = [("cows", cow_speed, cow_r + min(fence, cow_r, robot_r if robots else math.inf))]

@@ -8,6 +8,7 @@ from typing import Literal
 
 import numpy as np
 import pytest
+from pydantic import Field
 
 from herdphys.controllers.base import Controller, register
 from herdphys.controllers.tracking import PathFollower
@@ -28,7 +29,7 @@ class ReferenceSpec(ControllerSpec):
     speed: Positive = 0.5
     start: Vec2 = (10.0, 10.0)
     radius: Positive = 20.0
-    waypoints: list[Vec2] = []
+    waypoints: list[Vec2] = Field(default_factory=list)
     velocity: Vec2 = (0.0, 0.0)
 
 
