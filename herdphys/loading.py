@@ -731,28 +731,28 @@ def _check_consistency(world: World, add: Callable[[Loc, str], None]) -> None:
             add(("danger", i, "name"),
                 f"{_show(region.name)} is already the name of danger[{seen[region.name]}]")
         seen[region.name] = i
-    _check_robots_and_terrain(world, fail)
+    _check_robots_and_terrain(world, add)
 
 
-def _check_robots_and_terrain(world: World, fail: Any) -> None:
+def _check_robots_and_terrain(world: World, add: Callable[[Loc, str], None]) -> None:
     """A unicycle's per-robot headings match the robots; terrain names are unique and its
     slowing of cows leaves a damping in [0, 1)."""
     heading = world.robots.unicycle.heading
     if isinstance(heading, list) and len(heading) != world.robots.size:
-        raise fail(("robots", "unicycle", "heading"),
-                   f"has {len(heading)} entries for {world.robots.size} robots (give one "
-                   "number for all, or one per robot)")
+        add(("robots", "unicycle", "heading"),
+            f"has {len(heading)} entries for {world.robots.size} robots (give one number for "
+            "all, or one per robot)")
     damping = world.herd.model.damping
     seen: dict[str, int] = {}
     for i, region in enumerate(world.terrain):
         if region.name in seen:
-            raise fail(("terrain", i, "name"),
-                       f"'{region.name}' is already the name of terrain[{seen[region.name]}]")
+            add(("terrain", i, "name"),
+                f"{_show(region.name)} is already the name of terrain[{seen[region.name]}]")
         seen[region.name] = i
         if region.cow_speed_factor < 1.0 and region.cow_speed_factor <= 1.0 - damping:
-            raise fail(("terrain", i, "cow_speed_factor"),
-                       f"must be > 1 - herd.model.damping = {1.0 - damping:.4g} (slower would "
-                       "need a negative damping)")
+            add(("terrain", i, "cow_speed_factor"),
+                f"must be > 1 - herd.model.damping = {1.0 - damping:.4g} (slower would need a "
+                "negative damping)")
 
 
 def dump_world(world: World) -> str:
