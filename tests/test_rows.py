@@ -22,7 +22,8 @@ def test_a_trajectory_holds_every_column_of_the_row_and_each_telemetry_value(tmp
     m, n = world.herd.size, world.robots.size
     for column in COLUMNS:
         shape = {"step": (steps,), "cow": (steps, m, 2), "robot": (steps, n, 2),
-                 "region": (steps, 0), "cow_scalar": (steps, m)}[column.per]
+                 "region": (steps, 0), "cow_scalar": (steps, m),
+                 "robot_scalar": (steps, n)}[column.per]
         if column.name == "herd_center":
             shape = (steps, 2)
         assert saved[column.name].shape == shape, column.name
