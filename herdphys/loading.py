@@ -21,6 +21,7 @@ from pydantic import BaseModel, ValidationError
 
 from herdphys import controllers, plugins
 from herdphys.errors import WorldError
+from herdphys.limits import world_limits
 from herdphys.world import World
 
 SET_SOURCE = "--set"
@@ -201,6 +202,11 @@ def validate_world(raw: dict[str, Any], source: str,
         loc, message = _first_error(exc, World)
         raise fail(loc, message) from None
     _check_consistency(world, fail)
+    radius_set = any(p[:3] == ("herd", "start", "radius")[: len(p)] for p in set_paths)
+    count_set = any(p[:2] == ("herd", "count")[: len(p)] for p in set_paths)
+    problem = world_limits(world, count_was_set=count_set and not radius_set)
+    if problem is not None:
+        raise fail(problem.key, problem.message)
     if plan and world.path is not None and world.path.plan is not None:
         world = planning_module().planned_world(world, plan_world_path(world, fail))
     return world

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from herdphys.errors import WorldError
 from herdphys.world import HerdSpec, RobotsSpec
@@ -21,28 +22,96 @@ def scatter_in_disc(rng: np.random.Generator, count: int, center: tuple[float, f
                     radius: float, spacing: float, tries_per_point: int = 2000) -> np.ndarray:
     """``count`` uniform points in a disc, pairwise at least ``spacing`` apart (dart throwing).
 
-    Raises ValueError when the disc is too crowded to place them.
+    Each try draws ``u, w = rng.random(2)`` and puts a dart at radius ``radius * sqrt(u)`` and
+    angle ``2 pi w``; a dart closer than ``spacing`` to one already placed is thrown away. A
+    grid of cells no smaller than ``spacing`` means each dart is checked against its
+    neighbours only, so a herd of ``m`` takes time about linear in ``m``, not ``m^2``: the
+    points, and what is left of the random stream, are the same bits as checking every placed
+    point. The darts are drawn in blocks; the stream is then rewound to just after the last
+    dart used, as if they had been drawn one at a time.
+
+    Raises ValueError when ``count * tries_per_point`` tries do not place them all.
     """
     points = np.empty((count, 2))
+    if count == 0:
+        return points
+    cx, cy = float(center[0]), float(center[1])
+    cells, cell = _grid_for(count, radius, spacing)
+    head = np.full(cells * cells, -1, dtype=np.int64)
+    chain = np.empty(count, dtype=np.int64)
     placed = 0
-    spacing2 = spacing * spacing
-    for _ in range(count * tries_per_point):
-        if placed == count:
-            break
-        u, w = rng.random(2)
-        r = radius * math.sqrt(u)
-        angle = 2.0 * math.pi * w
-        x = center[0] + r * math.cos(angle)
-        y = center[1] + r * math.sin(angle)
-        if placed and spacing2 > 0.0:
-            d2 = (points[:placed, 0] - x) ** 2 + (points[:placed, 1] - y) ** 2
-            if d2.min() < spacing2:
-                continue
-        points[placed] = (x, y)
-        placed += 1
+    budget = count * tries_per_point
+    bits = rng.bit_generator
+    while placed < count and budget > 0:
+        block = min(budget, max(2 * (count - placed), 1024))
+        before = bits.state
+        darts = rng.random((block, 2))
+        placed, used = _throw(darts, points, placed, cx, cy, radius, spacing * spacing,
+                              cx - radius, cy - radius, cell, cells, head, chain)
+        budget -= used
+        if used < block:
+            bits.state = before
+            rng.random((used, 2))
     if placed < count:
         raise ValueError(f"placed only {placed} of {count}")
     return points
+
+
+def _grid_for(count: int, radius: float, spacing: float) -> tuple[int, float]:
+    """Cells per side and cell size for the disc's bounding square: no smaller than the
+    spacing (so two points too close are in neighbouring cells) and no more cells than about
+    four per point (so a sparse herd in a huge disc needs no huge grid)."""
+    side = 2.0 * radius
+    if spacing <= 0.0 or side <= 0.0:
+        return 1, 0.0
+    cells = int(side / (spacing * (1.0 + 1e-9)))
+    cells = max(1, min(cells, math.isqrt(4 * count) + 1))
+    return cells, side / cells
+
+
+@njit(cache=True)
+def _throw(darts: np.ndarray, points: np.ndarray, placed: int, cx: float, cy: float,
+           radius: float, spacing2: float, x0: float, y0: float, cell: float, cells: int,
+           head: np.ndarray, chain: np.ndarray) -> tuple[int, int]:
+    """Throw darts until every point is placed or the darts run out: (placed, darts used)."""
+    count = points.shape[0]
+    inv_cell = 1.0 / cell if cell > 0.0 else 0.0
+    used = 0
+    for k in range(darts.shape[0]):
+        if placed == count:
+            break
+        used += 1
+        r = radius * math.sqrt(darts[k, 0])
+        angle = 2.0 * math.pi * darts[k, 1]
+        x = cx + r * math.cos(angle)
+        y = cy + r * math.sin(angle)
+        gx = min(cells - 1, max(0, int((x - x0) * inv_cell)))
+        gy = min(cells - 1, max(0, int((y - y0) * inv_cell)))
+        if placed and spacing2 > 0.0:
+            crowded = False
+            for ny in range(max(0, gy - 1), min(cells, gy + 2)):
+                for nx in range(max(0, gx - 1), min(cells, gx + 2)):
+                    j = head[ny * cells + nx]
+                    while j >= 0:
+                        dx = points[j, 0] - x
+                        dy = points[j, 1] - y
+                        if dx * dx + dy * dy < spacing2:
+                            crowded = True
+                            break
+                        j = chain[j]
+                    if crowded:
+                        break
+                if crowded:
+                    break
+            if crowded:
+                continue
+        points[placed, 0] = x
+        points[placed, 1] = y
+        slot = gy * cells + gx
+        chain[placed] = head[slot]
+        head[slot] = placed
+        placed += 1
+    return placed, used
 
 
 def herd_start(spec: HerdSpec, rng: np.random.Generator, source: str) -> np.ndarray:

@@ -34,7 +34,8 @@ from herdphys import controllers, kernels
 from herdphys.contacts import ContactSensor
 from herdphys.controllers.base import Context, Controller
 from herdphys.errors import ControllerError, SimulationError
-from herdphys.herd import NoiseSource, herd_forces
+from herdphys.farfield import herd_kernel
+from herdphys.herd import NoiseSource
 from herdphys.mapgeometry import MapGeometry
 from herdphys.metrics import (
     FAR_AWAY,
@@ -101,6 +102,7 @@ class Simulation:
         model = world.herd.model
         self.theta1, self.theta2 = model.theta1, model.theta2
         self.noise = NoiseSource(self.rng, m, model.noise_var)
+        self.herd_forces = herd_kernel(world.herd)
         self.cow_force_per_dv = world.herd.mass * substep_force_scale(
             model.damping, self.mode.substeps) / self.dt
         self.commands = np.zeros((n, 2))
@@ -149,9 +151,9 @@ class Simulation:
             raise self._controller_error("command", exc) from exc
         forces = self.forces
         metrics = self.metrics
-        closest = herd_forces(state.cows, state.robots, self.theta1, self.theta2,
-                              self.noise.draw(), self.noise.sigma, self.cow_force_per_dv,
-                              self._cow_forces)
+        closest = self.herd_forces(state.cows, state.robots, self.theta1, self.theta2,
+                                   self.noise.draw(), self.noise.sigma, self.cow_force_per_dv,
+                                   self._cow_forces)
         if closest < metrics.min_cow_distance:   # Metrics.see_closest_cows, inlined: hot
             metrics.min_cow_distance = closest
         self.mode.advance(state, self.commands, forces)
@@ -166,7 +168,7 @@ class Simulation:
     def finish(self) -> None:
         """Include the last state in ``min_cow_distance`` (forces only saw the earlier ones)."""
         scratch = np.zeros((self.m, 2))
-        self.metrics.see_closest_cows(herd_forces(
+        self.metrics.see_closest_cows(self.herd_forces(
             self.state.cows, self.state.robots, self.theta1, self.theta2, scratch, 0.0, 1.0,
             scratch))
 

@@ -116,6 +116,14 @@ class HerdModelSpec(Section):
     noise_var: NonNegative = 0.0122
 
 
+class ApproximationSpec(Section):
+    """Accuracy of ``herd.interaction: approximate`` (see :mod:`herdphys.farfield`)."""
+
+    theta: Annotated[float, Strict(), _interval(0, 1, True, True)] = 0.5
+    """Largest ratio of a cow group's radius to its distance for the group to count as far;
+    smaller is more accurate and slower (the force error falls about as theta cubed)."""
+
+
 class HerdSpec(Section):
     """The cows: how many and where they start, their body size, and their model."""
 
@@ -127,6 +135,10 @@ class HerdSpec(Section):
     radius: Positive = 0.75
     mass: Positive = 1.0
     model: HerdModelSpec = HerdModelSpec()
+    interaction: Literal["exact", "approximate"] = "exact"
+    """``exact``: every pair, as the paper writes it (bit-exact in paper mode); ``approximate``:
+    far cows in groups, with an error set by ``approximation.theta``, for large herds."""
+    approximation: ApproximationSpec = ApproximationSpec()
 
     @model_validator(mode="after")
     def _placement(self) -> HerdSpec:

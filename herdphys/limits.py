@@ -1,0 +1,149 @@
+"""What a world may ask of the machine: room for its herd in the start disc, and memory.
+
+Both are checked when a world is validated, from counts alone (nothing is placed or
+allocated), so ``check`` answers at once even for ``herd.count=1000000000``.
+
+**Room.** Cows are placed by dart throwing (:func:`herdphys.placement.scatter_in_disc`): a dart
+closer than the spacing ``s`` to a placed cow is thrown away. Such random sequential
+placement jams when the discs of diameter ``s`` about the cows cover 54.7 % of the plane, far
+below the 90.7 % of a hexagonal packing, and the number of darts it needs grows without bound
+as it nears that: a herd that could be packed by hand cannot be placed at random. The limit
+is therefore a coverage of :data:`PLACEABLE_COVERAGE` = 45 % of the start disc itself
+(``count * (s/2)^2 <= 0.45 R^2``): measured over 100 seeds for every herd of 2 to 40 cows and
+at 200, 500, 3 000, 30 000 and 300 000 cows, none failed, and 300 000 cows took under a
+second, while at 52 % a 30-cow herd already failed and 300 000 cows took 10 s. Using the disc
+itself, not the disc grown by ``s/2``, matters for small herds: two cows in a disc hardly wider
+than their spacing fail whenever the first lands near the centre.
+
+**Memory.** A simulation keeps about :data:`SIMULATION_BYTES_PER_COW` per cow (measured at
+100 000 cows: 1.9 KB in paper mode, 3.4 KB in contact mode with the far-field kernel, with
+room for the contacts of a packed herd). The recorder keeps two position and two velocity
+numbers per cow per recorded row (32 bytes a cow: 320 KB a row at 10 000 cows), for up to
+``duration / (dt * record_every) + 2`` rows, and saving stacks the rows into one array, so a
+full recording needs about twice that. Both are compared with the memory the system says is
+available (``MemAvailable`` in ``/proc/meminfo``, else the free physical pages).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+
+from herdphys.world import World
+
+PLACEABLE_COVERAGE = 0.45
+"""Largest share of the start disc the cows' spacing discs may cover for random placement."""
+
+SIMULATION_BYTES_PER_COW = 4096
+SIMULATION_BYTES_BASE = 64 << 20
+"""The interpreter, numpy, pymunk and the kernels, before any cow."""
+
+RECORDED_BYTES_PER_AGENT = 32
+"""Position and velocity, two float64 each, per cow or robot per recorded row."""
+
+RECORDER_COPIES = 2
+"""Rows kept while running, and the stacked arrays made from them when the run is saved."""
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A limit a world breaks: the key to name and the one-line message."""
+
+    key: tuple[str, ...]
+    message: str
+
+
+def placeable_count(radius: float, spacing: float) -> int | None:
+    """The most cows random placement puts in a disc of ``radius`` at ``spacing`` (None: any)."""
+    if spacing <= 0.0:
+        return None
+    return max(1, math.floor(PLACEABLE_COVERAGE * (radius / (0.5 * spacing)) ** 2))
+
+
+def radius_for(count: int, spacing: float) -> float:
+    """The smallest start disc radius that :func:`placeable_count` allows ``count`` cows."""
+    return 0.5 * spacing * math.sqrt(count / PLACEABLE_COVERAGE)
+
+
+def simulation_bytes(cows: int) -> int:
+    return SIMULATION_BYTES_BASE + SIMULATION_BYTES_PER_COW * cows
+
+
+def recorded_rows(world: World) -> int:
+    return world.max_steps // world.output.record_every + 2
+
+
+def recorder_bytes(world: World) -> int:
+    """Memory a recorded run of the whole duration needs for its trajectory."""
+    agents = world.herd.size + world.robots.size
+    return RECORDER_COPIES * recorded_rows(world) * RECORDED_BYTES_PER_AGENT * agents
+
+
+def available_memory() -> int | None:
+    """Bytes the system can give this process now, or None where it does not say."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError, AttributeError):
+        return None
+
+
+def size_text(n: float) -> str:
+    """Bytes as a short human number: 320 KB, 4.1 GB."""
+    for unit in ("bytes", "KB", "MB", "GB", "TB", "PB"):
+        if n < 1000.0 or unit == "PB":
+            return f"{n:.0f} {unit}" if unit in ("bytes", "KB") else f"{n:.1f} {unit}"
+        n /= 1000.0
+    raise AssertionError("unreachable")
+
+
+def world_limits(world: World, count_was_set: bool = False) -> Problem | None:
+    """The first limit ``world`` breaks, if any.
+
+    A herd without room is reported at ``herd.start.radius``, or at ``herd.count`` when the
+    count (and not the radius) is what the user just changed; either way the message says
+    what would fit.
+    """
+    herd = world.herd
+    if herd.positions is None and herd.start is not None and herd.count is not None:
+        spacing = 2.0 * herd.radius if herd.spacing is None else herd.spacing
+        radius = herd.start.radius
+        fits = placeable_count(radius, spacing)
+        if fits is not None and herd.count > fits:
+            key = ("herd", "count") if count_was_set else ("herd", "start", "radius")
+            return Problem(key, (
+                f"cannot place {herd.count} cows at least {spacing:g} m apart in a disc of "
+                f"radius {radius:g} m: at most {fits} {'fits' if fits == 1 else 'fit'} (random "
+                f"placement fills at most "
+                f"{PLACEABLE_COVERAGE:.0%} of the disc); lower herd.count to {fits} or enlarge "
+                f"herd.start.radius to {math.ceil(radius_for(herd.count, spacing) * 10) / 10:g} m"))
+    available = available_memory()
+    if available is None:
+        return None
+    need = simulation_bytes(herd.size)
+    if need > available:
+        most = max(0, (available - SIMULATION_BYTES_BASE) // SIMULATION_BYTES_PER_COW)
+        return Problem(("herd", "count"), (
+            f"{herd.size} cows need about {size_text(need)} of memory to simulate "
+            f"({size_text(SIMULATION_BYTES_PER_COW)} a cow); {size_text(available)} is "
+            f"available, enough for about {most} cows"))
+    recording = recorder_bytes(world)
+    if need + recording > available:
+        rows = recorded_rows(world)
+        per_row = RECORDED_BYTES_PER_AGENT * (herd.size + world.robots.size)
+        room = (available - need) // (RECORDER_COPIES * per_row)
+        every = math.ceil(world.max_steps / max(1, room - 2)) if room > 2 else None
+        hint = (f"record every {every} steps or more, or shorten time.duration"
+                if every is not None else "shorten time.duration or simulate fewer cows")
+        return Problem(("output", "record_every"), (
+            f"recording {rows} rows of {size_text(per_row)} needs about "
+            f"{size_text(recording)} of memory besides the simulation's "
+            f"{size_text(need)}; {size_text(available)} is available: {hint}"))
+    return None
