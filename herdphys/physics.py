@@ -161,6 +161,8 @@ def build_space(world: World, cows: np.ndarray, robots: np.ndarray, contact: boo
     space.sleep_time_threshold = float("inf")
     space.iterations = world.physics.iterations
     space.collision_slop = world.physics.collision_slop
+    if world.spatial_hash is not None:
+        space.use_spatial_hash(*world.spatial_hash)
     out = Bodies(space, [], [])
 
     for x, y in cows:

@@ -98,6 +98,11 @@ class PhysicsSpec(Section):
     collision_slop: NonNegative = 0.01
     """Allowed overlap in metres before contacts push back (pymunk's default 0.1 suits pixels)."""
     iterations: Count = 10
+    broadphase: Literal["tree", "hash"] = "tree"
+    """How pymunk finds the pairs that may touch: its bounding-box tree, or a spatial hash of
+    equal cells, faster for packed herds of about 10 000 bodies (docs/scale.md)."""
+    hash_cell: Positive | None = None
+    """Cell size of the spatial hash (m); default 1.5 diameters of the largest body."""
 
 
 class DiscSpec(Section):
@@ -119,7 +124,7 @@ class HerdModelSpec(Section):
 class ApproximationSpec(Section):
     """Accuracy of ``herd.interaction: approximate`` (see :mod:`herdphys.farfield`)."""
 
-    theta: Annotated[float, Strict(), _interval(0, 1, True, True)] = 0.5
+    theta: Annotated[float, Strict(), _interval(0, 1, True, True)] = 0.6
     """Largest ratio of a cow group's radius to its distance for the group to count as far;
     smaller is more accurate and slower (the force error falls about as theta cubed)."""
 
@@ -424,6 +429,20 @@ class World(Section):
         if self.time.substeps == "auto":
             return safe_substeps(self).substeps if self.physics.collisions else 1
         return int(self.time.substeps)
+
+    @property
+    def spatial_hash(self) -> tuple[float, int] | None:
+        """``(cell size, cells)`` for ``Space.use_spatial_hash``, or None for pymunk's tree.
+
+        pymunk suggests cells the size of a body and about ten cells a body; 1.5 diameters
+        measured as well as any (tools/bench_broadphase.py).
+        """
+        if self.physics.broadphase != "hash":
+            return None
+        cell = self.physics.hash_cell
+        if cell is None:
+            cell = 3.0 * max(self.herd.radius, self.robots.radius)
+        return cell, 10 * (self.herd.size + self.robots.size)
 
     @property
     def mode(self) -> str:

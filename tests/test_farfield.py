@@ -16,7 +16,7 @@ from herdphys.sim import Simulation
 from tests.conftest import minimal_world
 
 THETA1, THETA2 = 0.0225, 0.0732
-DEFAULT_THETA = 0.5
+DEFAULT_THETA = 0.6
 GOLDEN = math.pi * (3.0 - math.sqrt(5.0))
 
 
@@ -54,10 +54,10 @@ def relative_errors(cows: np.ndarray, theta: float) -> tuple[float, float]:
 
 
 @pytest.mark.parametrize("name", list(LAYOUTS))
-def test_at_the_default_theta_the_force_is_within_a_tenth_of_a_percent_rms(name):
+def test_at_the_default_theta_the_force_is_within_two_tenths_of_a_percent_rms(name):
     rms, worst = relative_errors(LAYOUTS[name], DEFAULT_THETA)
-    assert rms < 1e-3
-    assert worst < 5e-3
+    assert rms < 2e-3
+    assert worst < 1e-2
 
 
 def test_the_error_falls_as_theta_falls():
@@ -76,13 +76,28 @@ def test_the_closest_cow_distance_is_the_exact_one(name):
 
 def test_the_closest_pair_is_found_across_leaves_and_when_cows_coincide():
     cows = sunflower(2000, 100.0)
-    cows[1500] = cows[700] + [1e-3, -2e-3]         # far apart in the sorted order
+    cows[1500] = cows[700] + [1e-3, -2e-3]         # far apart in the herd's order
     _, closest = forces(FarFieldForces(2000, 0.9), cows)
     assert closest == forces(herd_forces, cows)[1]
     assert closest == pytest.approx(math.hypot(1e-3, 2e-3), rel=1e-6)
     cows[1500] = cows[700]
     assert forces(FarFieldForces(2000, 0.9), cows)[1] == 0.0
     assert forces(FarFieldForces(1, 0.5), cows[:1])[1] == math.inf
+
+    # A pair astride the tree's first split (the middle of the herd's extent) sits in two
+    # leaves whose other cows are far: it must still be compared pair by pair.
+    cows = np.r_[sunflower(2000, 50.0, (50.0, 50.0)), [[49.9999, 20.0], [50.0001, 20.0]]]
+    _, closest = forces(FarFieldForces(len(cows), 0.9), cows)
+    assert closest == forces(herd_forces, cows)[1] == pytest.approx(2e-4, rel=1e-6)
+
+
+def test_the_closest_distance_is_exact_even_with_one_cow_a_leaf_and_a_loose_theta():
+    """Single-cow leaves would be accepted as far nodes right next to their neighbour, were it
+    not for the rule that a far node is farther than the closest pair inside any leaf."""
+    for seed in range(20):
+        cows = np.random.default_rng(seed).random((64, 2)) * 100.0
+        _, closest = forces(FarFieldForces(64, 0.9, leaf_size=1), cows)
+        assert closest == forces(herd_forces, cows)[1]
 
 
 def test_robots_pull_exactly():

@@ -1,0 +1,167 @@
+"""Large herds: steps per second of the exact and the approximate herd force, 300 to 100 000 cows.
+
+    python tools/bench_scale.py [--cows 300 1000 3000 10000 30000 100000]
+                                [--modes paper contact] [--seconds 4] [--exact-max 30000]
+                                [--theta 0.5]
+
+Each world is the paper world (Method 1, robots, path) with ``--cows`` cows in a start disc
+grown to keep the paper's density (25 m for 30 cows), no goal, on a map large enough to hold
+it. A measurement builds the simulation once (the build time is reported: placing the herd and
+making the pymunk space) and then times whole :meth:`Simulation.step` calls: controller, herd
+force and noise, pymunk (8 substeps in contact mode), metrics. Steps per measurement are chosen
+to take about ``--seconds``; the best of 3 measurements is kept below 10 000 cows, of 2 below
+100 000 and 1 above, so the whole table takes minutes. The exact kernel is measured up to
+``--exact-max`` cows (at 100 000 it would take about 90 s a step).
+
+Then the growth exponent ``k`` of the time per step, ``t ~ m^k``, fitted by least squares on
+log-log from 1 000 cows up, and the goals: at 3 000 cows in paper mode the approximation at
+least 5x faster than the exact kernel and the herd centre after 60 steps within 0.5 m of the
+exact run's (same seed); 10 000 cows in paper mode at 30 steps/s or more; 100 000 runnable.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from herdphys.loading import load_world
+from herdphys.sim import Simulation
+from herdphys.world import World
+
+ROOT = Path(__file__).resolve().parent.parent
+WORLD = ROOT / "worlds" / "paper-fixed-gain.yaml"
+
+
+def scaled_world(cows: int, mode: str, interaction: str, theta: float, steps: int) -> World:
+    """The paper world with ``cows`` cows at the paper's start density and no goal."""
+    radius = 25.0 * math.sqrt(cows / 30.0)
+    overrides = [
+        f"herd.count={cows}",
+        f"herd.start.radius={radius}",
+        f"herd.interaction={interaction}",
+        f"herd.approximation.theta={theta}",
+        f"physics.collisions={'true' if mode == 'contact' else 'false'}",
+        f"time.duration={steps}",
+        "map.width=100000",
+        "map.height=100000",
+        "output.record_every=1000",
+    ]
+    return load_world(WORLD, overrides).model_copy(update={"goal": None})
+
+
+def measure(world: World, steps: int) -> tuple[float, float]:
+    """(build seconds, seconds per step) of one simulation of ``world``."""
+    start = time.perf_counter()
+    sim = Simulation(world)
+    built = time.perf_counter() - start
+    sim.step()                                    # kernels loaded, caches warm
+    start = time.perf_counter()
+    for _ in range(steps):
+        sim.step()
+    return built, (time.perf_counter() - start) / steps
+
+
+def guess_seconds_per_step(cows: int, mode: str, interaction: str) -> float:
+    """A rough prior (2 cores) to choose how many steps fill a measurement."""
+    force = 9e-9 * cows * cows if interaction == "exact" else 1.2e-6 * cows
+    physics = (2.5e-6 if mode == "contact" else 1e-7) * cows
+    return 2e-5 + force + physics
+
+
+def repeats_for(cows: int) -> int:
+    return 3 if cows < 10_000 else 2 if cows < 100_000 else 1
+
+
+def herd_centre_after(cows: int, mode: str, interaction: str, theta: float, steps: int
+                      ) -> np.ndarray:
+    sim = Simulation(scaled_world(cows, mode, interaction, theta, steps))
+    for _ in range(steps):
+        sim.step()
+    return sim.state.cows.mean(axis=0)
+
+
+def growth_exponent(sizes: list[int], seconds: list[float]) -> float | None:
+    points = [(math.log(m), math.log(t)) for m, t in zip(sizes, seconds, strict=True)
+              if m >= 1000]
+    if len(points) < 2:
+        return None
+    x, y = np.array(points).T
+    return float(np.polyfit(x, y, 1)[0])
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cows", type=int, nargs="+",
+                        default=[300, 1000, 3000, 10_000, 30_000, 100_000])
+    parser.add_argument("--modes", nargs="+", default=["paper", "contact"],
+                        choices=["paper", "contact"])
+    parser.add_argument("--seconds", type=float, default=4.0,
+                        help="approximate time per measurement")
+    parser.add_argument("--exact-max", type=int, default=30_000,
+                        help="largest herd the exact kernel is measured at")
+    parser.add_argument("--theta", type=float, default=0.5)
+    args = parser.parse_args()
+
+    measure(scaled_world(30, "paper", "approximate", args.theta, 3), 2)   # numba caches loaded
+    measure(scaled_world(30, "contact", "approximate", args.theta, 3), 2)
+
+    print(f"{'mode':<8} {'cows':>7} {'exact steps/s':>14} {'approx steps/s':>15} "
+          f"{'speed-up':>9} {'build s':>8}", flush=True)
+    table: dict[tuple[str, str], list[tuple[int, float]]] = {}
+    for mode in args.modes:
+        for cows in args.cows:
+            row: dict[str, float] = {}
+            built = math.nan
+            for interaction in ("exact", "approximate"):
+                if interaction == "exact" and cows > args.exact_max:
+                    continue
+                steps = max(1, min(2000, round(
+                    args.seconds / guess_seconds_per_step(cows, mode, interaction))))
+                world = scaled_world(cows, mode, interaction, args.theta, steps + 1)
+                best = math.inf
+                for _ in range(repeats_for(cows)):
+                    build, per_step = measure(world, steps)
+                    best = min(best, per_step)
+                    if interaction == "approximate":
+                        built = build if math.isnan(built) else min(built, build)
+                row[interaction] = best
+                table.setdefault((mode, interaction), []).append((cows, best))
+            exact = f"{1.0 / row['exact']:14.2f}" if "exact" in row else f"{'-':>14}"
+            ratio = (f"{row['exact'] / row['approximate']:8.1f}x" if "exact" in row
+                     else f"{'-':>9}")
+            print(f"{mode:<8} {cows:>7} {exact} {1.0 / row['approximate']:15.2f} {ratio} "
+                  f"{built:8.2f}", flush=True)
+
+    print()
+    for (mode, interaction), rows in table.items():
+        sizes, seconds = zip(*rows, strict=True)
+        k = growth_exponent(list(sizes), list(seconds))
+        if k is not None:
+            print(f"growth exponent, {mode} mode, {interaction}: time per step ~ m^{k:.2f}")
+
+    if "paper" in args.modes:
+        print()
+        steps60 = [herd_centre_after(3000, "paper", kind, args.theta, 60)
+                   for kind in ("exact", "approximate")]
+        shift = float(np.hypot(*(steps60[0] - steps60[1])))
+        paper = dict(table.get(("paper", "exact"), []))
+        approx = dict(table.get(("paper", "approximate"), []))
+        if 3000 in paper and 3000 in approx:
+            print(f"goal: 3 000 cows, approximation {paper[3000] / approx[3000]:.1f}x faster "
+                  f"than exact (goal 5x)")
+        print(f"goal: 3 000 cows, herd centres after 60 steps {shift:.2e} m apart (goal 0.5 m)")
+        if 10_000 in approx:
+            print(f"goal: 10 000 cows in paper mode at {1.0 / approx[10_000]:.1f} steps/s "
+                  f"(goal 30)")
+        if 100_000 in approx:
+            print(f"goal: 100 000 cows run, {1.0 / approx[100_000]:.2f} steps/s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
