@@ -117,17 +117,17 @@ class NoiseSource:
 
     Drawing ``block`` steps at once gives the same numbers, in the same order, as drawing
     ``(m, 2)`` standard normals every step, but costs a fraction per step. A large herd draws
-    fewer steps at once, so that the block stays within ``BLOCK_BYTES`` (4 KB a cow at 256 steps
+    fewer steps at once, so that the block stays within ``max_bytes`` (4 KB a cow at 256 steps
     would be 400 MB at 100 000 cows); the numbers are the same.
     """
 
     BLOCK_BYTES = 4 << 20
 
     def __init__(self, rng: np.random.Generator, cows: int, noise_var: float,
-                 block: int = 256) -> None:
+                 block: int = 256, max_bytes: int = BLOCK_BYTES) -> None:
         self._rng = rng
         self._sigma = math.sqrt(noise_var)
-        block = min(block, self.BLOCK_BYTES // (16 * max(1, cows)))
+        block = min(block, max_bytes // (16 * max(1, cows)))
         self._shape = (max(1, block), cows, 2)
         self._block = np.empty(self._shape)
         self._next = self._shape[0]

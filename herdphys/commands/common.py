@@ -73,6 +73,20 @@ def world_warnings(world: World, source: str) -> Iterator[str]:
                    f"m), so they can pass through it; use {need.substeps} or more (or auto)")
     for text in world.controller.world_warnings(world):
         yield f"{source}: {text}"
+    m = world.herd.size
+    if world.herd.interaction == "exact" and m >= EXACT_WARNING_COWS:
+        yield (f"{source}: herd.interaction: exact takes at least "
+               f"{EXACT_SECONDS_PER_COW_SQUARED * m * m:.2g} s a step at {m} cows (every pair); "
+               "herd.interaction: approximate keeps the herd force within about 0.1 % and is "
+               "far faster (docs/scale.md)")
+    if world.physics.broadphase == "hash" and not mode_class(world).has_contacts:
+        yield (f"{source}: physics.broadphase: hash has no effect in paper mode "
+               "(nothing collides)")
+
+
+EXACT_WARNING_COWS = 5000
+EXACT_SECONDS_PER_COW_SQUARED = 3.5e-9
+"""The exact kernel's cost per step over m^2 on a quiet 2-core machine (tools/bench_scale.py)."""
 
 
 def _turns_as_asked(tightest: float, turn_radius: float) -> bool:
