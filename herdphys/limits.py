@@ -66,8 +66,9 @@ def radius_for(count: int, spacing: float) -> float:
     return 0.5 * spacing * math.sqrt(count / PLACEABLE_COVERAGE)
 
 
-def simulation_bytes(cows: int) -> int:
-    return SIMULATION_BYTES_BASE + SIMULATION_BYTES_PER_COW * cows
+def simulation_bytes(bodies: int) -> int:
+    """Memory a simulation of this many cows and robots needs (a robot costs what a cow does)."""
+    return SIMULATION_BYTES_BASE + SIMULATION_BYTES_PER_COW * bodies
 
 
 def recorded_rows(world: World) -> int:
@@ -127,9 +128,15 @@ def world_limits(world: World, count_was_set: bool = False) -> Problem | None:
     available = available_memory()
     if available is None:
         return None
-    need = simulation_bytes(herd.size)
+    robots = world.robots.size
+    need = simulation_bytes(herd.size + robots)
     if need > available:
         most = max(0, (available - SIMULATION_BYTES_BASE) // SIMULATION_BYTES_PER_COW)
+        if robots > herd.size:
+            return Problem(("robots", "count"), (
+                f"{robots} robots need about {size_text(need)} of memory to simulate "
+                f"({size_text(SIMULATION_BYTES_PER_COW)} a body); {size_text(available)} is "
+                f"available, enough for about {most} bodies"))
         return Problem(("herd", "count"), (
             f"{herd.size} cows need about {size_text(need)} of memory to simulate "
             f"({size_text(SIMULATION_BYTES_PER_COW)} a cow); {size_text(available)} is "

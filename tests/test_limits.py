@@ -69,6 +69,12 @@ def test_more_cows_than_the_memory_holds_are_refused_with_the_memory_they_need()
     assert "available" in error.message
 
 
+def test_a_billion_robots_are_refused_too():
+    error = refusal("robots.count=1000000000")
+    assert error.key == "robots.count"
+    assert "1000000000 robots need about 4.1 TB of memory" in error.message
+
+
 def test_a_recording_beyond_the_memory_is_refused_naming_record_every(monkeypatch):
     monkeypatch.setattr(limits, "available_memory", lambda: 2_000_000_000)
     error = refusal("herd.count=20000", "herd.start.radius=500", "output.record_every=1")
