@@ -33,6 +33,7 @@ test made for the leaf's bounding circle, so every cow in it meets ``rmax < thet
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable
 
 import numpy as np
@@ -53,6 +54,12 @@ _BITS = 30
 
 PARALLEL_FROM = 2000
 """Herd size from which the kernel runs its walks on all of numba's threads."""
+
+# OpenMP threads that wait for work by spinning take the cores from everyone else on a shared
+# machine, and from each other when a sweep runs a kernel in every worker: measured on two
+# busy cores, a 1 000-cow force took 12 ms on spinning threads, 1.2 ms on sleeping ones and
+# 1.1 ms on one thread. Set before numba starts its OpenMP threads; a user's choice stands.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
 @njit(cache=True, inline="always")
