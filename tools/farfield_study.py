@@ -2,14 +2,17 @@
 
     python tools/farfield_study.py forces [--cows 300 1000 3000 10000 30000]
                                           [--thetas 0.3 0.5 0.6 0.7 0.9] [--settle 400]
+                                          [--settled 1000]
     python tools/farfield_study.py runs [--cows 1000] [--seeds 3] [--steps 4000]
     python tools/farfield_study.py compare SWEEP_DIR [SWEEP_DIR ...]
 
 ``forces``: the relative error of the herd force, ``|F_approx - F_exact|`` over the RMS of
-``|F_exact|`` (RMS over the cows, and the worst cow), on two layouts per herd size: the placed
-start of the paper world at the paper's density, and the same herd after ``--settle`` steps
-of an approximate run (contracted, denser at the centre). Noise and robots are left out (the
-robots are exact in both).
+``|F_exact|`` (RMS over the cows, and the worst cow), on three layouts per herd size: the
+placed start of the paper world at the paper's density; the same herd after ``--settle``
+steps of an approximate run (contracting); and *settled*, the herd started in a 25 m disc
+without spacing and run ``--settled`` steps, by when the paper-mode herd has its equilibrium
+size (an RMS radius of about 15 m whatever its count: at 30 000 cows, some 40 cows a square
+metre). Noise and robots are left out (the robots are exact in both).
 
 ``runs``: the paper world (Method 1) with ``--cows`` cows, the robot share of the paper's 5 per
 30 cows and a 40 m start disc, run exact and approximate from the same seed for ``--steps``
@@ -71,6 +74,14 @@ def forces(args: argparse.Namespace) -> None:
         for _ in range(args.settle):
             sim.step()
         layouts[f"after {args.settle}"] = sim.state.cows.copy()
+        dense = paper_density_world(m, "approximate", args.settled + 1)
+        assert dense.herd.start is not None
+        herd = dense.herd.model_copy(update={
+            "spacing": 0.0, "start": dense.herd.start.model_copy(update={"radius": 25.0})})
+        sim = Simulation(dense.model_copy(update={"herd": herd}))
+        for _ in range(args.settled):
+            sim.step()
+        layouts["settled"] = sim.state.cows.copy()
         for name, cows in layouts.items():
             exact = np.zeros_like(cows)
             herd_forces(cows, np.zeros((0, 2)), 0.0225, 0.0732, np.zeros_like(cows), 0.0, 1.0,
@@ -169,6 +180,7 @@ def main() -> int:
     f.add_argument("--cows", type=int, nargs="+", default=[300, 1000, 3000, 10_000, 30_000])
     f.add_argument("--thetas", type=float, nargs="+", default=[0.3, 0.5, 0.6, 0.7, 0.9])
     f.add_argument("--settle", type=int, default=400)
+    f.add_argument("--settled", type=int, default=1000)
     r = sub.add_parser("runs")
     r.add_argument("--cows", type=int, default=1000)
     r.add_argument("--seeds", type=int, default=3)
