@@ -37,9 +37,9 @@ import os
 from collections.abc import Callable
 
 import numpy as np
-from numba import njit, prange
 
 from herdphys.herd import herd_forces
+from herdphys.kernels import njit, prange
 from herdphys.world import HerdSpec
 
 HerdKernel = Callable[[np.ndarray, np.ndarray, float, float, np.ndarray, float, float,
@@ -62,7 +62,7 @@ PARALLEL_FROM = 2000
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _spread(v: int) -> int:
     """The low 30 bits of ``v`` moved to the even bit positions of a 60-bit integer."""
     v &= 0x3FFFFFFF
@@ -228,7 +228,7 @@ def _closest_bound(xs: np.ndarray, ys: np.ndarray, start: np.ndarray, end: np.nd
     return math.sqrt(best2)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _walk(leaf: int, xs: np.ndarray, ys: np.ndarray, start: np.ndarray, end: np.ndarray,
           skip: np.ndarray, moments: np.ndarray, count: int, theta: float, h: float,
           theta1: float, theta2: float, ax: np.ndarray, ay: np.ndarray) -> float:
@@ -313,7 +313,7 @@ def _walk(leaf: int, xs: np.ndarray, ys: np.ndarray, start: np.ndarray, end: np.
     return best
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _finish(t: int, order: np.ndarray, xs: np.ndarray, ys: np.ndarray, robots: np.ndarray,
             theta1: float, theta2: float, noise: np.ndarray, sigma: float, scale: float,
             m: int, ax: np.ndarray, ay: np.ndarray, out: np.ndarray) -> None:

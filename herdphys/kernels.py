@@ -38,25 +38,36 @@ _compiled = False
 class LazyKernel:
     """A kernel: its Python function until :func:`compile_kernels`, then numba's dispatcher."""
 
-    def __init__(self, fn: Callable[..., Any]) -> None:
+    def __init__(self, fn: Callable[..., Any], parallel: bool = False) -> None:
         functools.update_wrapper(self, fn)
         self.py_func = fn
+        self.parallel = parallel
         self._call: Callable[..., Any] = fn
 
     def __call__(self, *args: Any) -> Any:
         return self._call(*args)
 
     def _compile(self, numba: Any) -> Any:
-        dispatcher = numba.njit(cache=True)(self.py_func)
+        dispatcher = numba.njit(cache=True, parallel=self.parallel)(self.py_func)
         self._call = dispatcher
         return dispatcher
 
 
-def njit(cache: bool = True) -> Callable[[F], F]:
-    """``@njit(cache=True)``: a kernel compiled by numba once :func:`compile_kernels` ran."""
+def prange(*args: int) -> range:
+    """``range`` in plain Python; in a ``parallel`` kernel, once compiled, numba's ``prange``
+    (the name is rebound like the kernels' own)."""
+    return range(*args)
+
+
+_plain_prange = prange
+
+
+def njit(cache: bool = True, parallel: bool = False) -> Callable[[F], F]:
+    """``@njit(cache=True)``: a kernel compiled by numba once :func:`compile_kernels` ran;
+    ``parallel=True`` compiles its ``prange`` loops to run on numba's threads."""
 
     def wrap(fn: F) -> F:
-        kernel = LazyKernel(fn)
+        kernel = LazyKernel(fn, parallel)
         _registry.append(kernel)
         if _compiled:  # a module imported after the switch (a plugin, say)
             import numba
@@ -80,6 +91,7 @@ def compile_kernels() -> None:
     import numba
 
     swap: dict[int, Any] = {id(k): k._compile(numba) for k in _registry}
+    plain_prange = _plain_prange
     # Wherever a kernel's name is bound (its own module, and modules that imported it), bind
     # the dispatcher: numba resolves a callee from the caller's module globals.
     for module in list(sys.modules.values()):
@@ -89,6 +101,8 @@ def compile_kernels() -> None:
         for attr, value in list(namespace.items()):
             if type(value) is LazyKernel and id(value) in swap:
                 namespace[attr] = swap[id(value)]
+            elif value is plain_prange:
+                namespace[attr] = numba.prange
     _compiled = True
 
 

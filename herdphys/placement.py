@@ -12,10 +12,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from herdphys import kernels
 from herdphys.errors import WorldError
+from herdphys.kernels import njit
 from herdphys.world import HerdSpec, RobotsSpec
+
+COMPILED_FROM = 2000
+"""Herd size from which placing it is worth numba's start-up (plain Python places about 20 000
+darts a second)."""
 
 
 def scatter_in_disc(rng: np.random.Generator, count: int, center: tuple[float, float],
@@ -35,6 +40,8 @@ def scatter_in_disc(rng: np.random.Generator, count: int, center: tuple[float, f
     points = np.empty((count, 2))
     if count == 0:
         return points
+    if count >= COMPILED_FROM:
+        kernels.compile_if_worth_it(1, count)
     cx, cy = float(center[0]), float(center[1])
     cells, cell = _grid_for(count, radius, spacing)
     head = np.full(cells * cells, -1, dtype=np.int64)

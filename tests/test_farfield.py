@@ -3,19 +3,28 @@
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
+from herdphys import herd, kernels
 from herdphys.errors import WorldError
 from herdphys.farfield import FarFieldForces
 from herdphys.herd import herd_forces
 from herdphys.loading import parse_world
 from herdphys.run import run_world
 from herdphys.sim import Simulation
-from tests.conftest import minimal_world
+from tests.conftest import ROOT, minimal_world
 
 THETA1, THETA2 = 0.0225, 0.0732
+
+
+@pytest.fixture(autouse=True, scope="module")
+def compiled_kernels() -> None:
+    """Herds of thousands: compiled, as any run of them is."""
+    kernels.compile_kernels()
 DEFAULT_THETA = 0.6
 GOLDEN = math.pi * (3.0 - math.sqrt(5.0))
 
@@ -138,10 +147,11 @@ def herd_world(interaction: str, cows: int = 400, steps: int = 60) -> dict:
 
 
 def test_the_exact_kernel_is_the_default_and_the_approximate_one_is_chosen_by_the_world():
-    assert Simulation(parse_world(herd_world("exact"), "w")).herd_forces is herd_forces
+    exact = Simulation(parse_world(herd_world("exact"), "w")).herd_forces
+    assert exact is herd.herd_forces            # the module's, compiled or not
     default = herd_world("exact")
     del default["herd"]["interaction"]
-    assert Simulation(parse_world(default, "w")).herd_forces is herd_forces
+    assert Simulation(parse_world(default, "w")).herd_forces is herd.herd_forces
     chosen = herd_world("approximate")
     chosen["herd"]["approximation"] = {"theta": 0.3}
     kernel = Simulation(parse_world(chosen, "w")).herd_forces
@@ -167,3 +177,30 @@ def test_bad_interaction_settings_are_one_line_errors(key, value, message):
     world["herd"][key] = value
     with pytest.raises(WorldError, match=message.replace("(", r"\(").replace(")", r"\)")):
         parse_world(world, "w.yaml")
+
+
+RUN = """
+import sys, numpy as np
+from herdphys import kernels
+from herdphys.loading import load_world
+from herdphys.run import run_world
+world = load_world("worlds/paper-fixed-gain.yaml", ["herd.count=300", "time.duration=4",
+                                                     "herd.interaction=approximate"])
+arrays = run_world(world, record=True).recorder.arrays()
+assert kernels.compiled() == (sys.argv[2] == "always")
+np.savez(sys.argv[1], cows=arrays["cows"], cow_velocities=arrays["cow_velocities"])
+"""
+
+
+def test_the_approximate_kernel_gives_the_same_bits_compiled_or_as_plain_python(tmp_path):
+    got = {}
+    for jit in ("never", "always"):
+        path = tmp_path / f"{jit}.npz"
+        done = subprocess.run([sys.executable, "-c", RUN, str(path), jit], cwd=ROOT,
+                              env={"HERDPHYS_JIT": jit, "PATH": ""}, capture_output=True,
+                              text=True)
+        assert done.returncode == 0, done.stderr
+        with np.load(path) as data:
+            got[jit] = {k: data[k] for k in data.files}
+    for key in ("cows", "cow_velocities"):
+        assert np.array_equal(got["never"][key], got["always"][key]), key

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from herdphys import kernels
 from herdphys.loading import load_world
 from herdphys.placement import scatter_in_disc
 from tests.conftest import WORLDS
@@ -72,6 +73,7 @@ def test_the_grid_finds_every_neighbour_the_full_check_finds(count, radius, spac
 
 
 def test_a_large_herd_is_placed_inside_its_disc_and_apart():
+    kernels.compile_kernels()              # what a herd of thousands does (COMPILED_FROM)
     rng = np.random.default_rng(3)
     count, radius, spacing = 30_000, 250.0, 1.5
     points = scatter_in_disc(rng, count, (0.0, 0.0), radius, spacing)
