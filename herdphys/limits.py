@@ -5,15 +5,17 @@ allocated), so ``check`` answers at once even for ``herd.count=1000000000``.
 
 **Room.** Cows are placed by dart throwing (:func:`herdphys.placement.scatter_in_disc`): a dart
 closer than the spacing ``s`` to a placed cow is thrown away. Such random sequential
-placement jams when the discs of diameter ``s`` about the cows cover 54.7 % of the plane, far
-below the 90.7 % of a hexagonal packing, and the number of darts it needs grows without bound
-as it nears that: a herd that could be packed by hand cannot be placed at random. The limit
-is therefore a coverage of :data:`PLACEABLE_COVERAGE` = 45 % of the start disc itself
-(``count * (s/2)^2 <= 0.45 R^2``): measured over 100 seeds for every herd of 2 to 40 cows and
-at 200, 500, 3 000, 30 000 and 300 000 cows, none failed, and 300 000 cows took under a
-second, while at 52 % a 30-cow herd already failed and 300 000 cows took 10 s. Using the disc
-itself, not the disc grown by ``s/2``, matters for small herds: two cows in a disc hardly wider
-than their spacing fail whenever the first lands near the centre.
+placement jams when the discs of diameter ``s`` about the cows cover about 55 % of the area
+(54.7 % in the open plane), far below the 90.7 % of a hexagonal packing, and the number of
+darts it needs grows without bound as it nears that: a herd that could be packed by hand
+cannot be placed at random. Measured with coverage counted against the start disc itself
+(``count * (s/2)^2 / R^2``; ``tools/bench_placement.py``), over 100 seeds for every herd of 2 to
+39 cows and at 50, 80, 120, 200 and 500 (10 seeds at 3 000): no placement failed up to 54 %,
+and at 56 % 41 of 4 310 did (27 of the 100 at 500 cows, all 10 at 3 000). The limit,
+:data:`PLACEABLE_COVERAGE` = 50 %, keeps a tenth below where failures begin. Near it, large
+herds take a while: 300 000 cows took 11.5 s at 50 % and 2.5 s at 45 % on two busy cores.
+Counting against the disc itself, not the disc grown by ``s/2``, matters for small herds: two
+cows in a disc hardly wider than their spacing fail whenever the first lands near the centre.
 
 **Memory.** A simulation keeps about :data:`SIMULATION_BYTES_PER_COW` per cow (measured at
 100 000 cows: 1.9 KB in paper mode, 3.4 KB in contact mode with the far-field kernel, with
@@ -32,7 +34,7 @@ from dataclasses import dataclass
 
 from herdphys.world import World
 
-PLACEABLE_COVERAGE = 0.45
+PLACEABLE_COVERAGE = 0.5
 """Largest share of the start disc the cows' spacing discs may cover for random placement."""
 
 SIMULATION_BYTES_PER_COW = 4096

@@ -23,7 +23,7 @@ def test_a_billion_cows_in_the_paper_disc_are_refused_naming_the_count_and_what_
     error = refusal("herd.count=1000000000")
     assert error.source == "--set" and error.key == "herd.count"
     assert "cannot place 1000000000 cows at least 1.5 m apart" in error.message
-    assert "at most 500 fit" in error.message
+    assert "at most 555 fit" in error.message
     assert "\n" not in str(error)
 
 
@@ -31,14 +31,14 @@ def test_a_disc_made_too_small_is_refused_naming_the_radius_and_the_radius_that_
     error = refusal("herd.start.radius=3")
     assert error.key == "herd.start.radius"
     assert "cannot place 30 cows at least 1.5 m apart in a disc of radius 3 m" in error.message
-    assert "at most 7 fit" in error.message
-    assert "enlarge herd.start.radius to 6.2 m" in error.message
+    assert "at most 8 fit" in error.message
+    assert "enlarge herd.start.radius to 5.9 m" in error.message
 
 
 def test_the_count_that_fits_is_placed_and_one_more_is_refused():
     radius, spacing = 10.0, 1.5
     fits = limits.placeable_count(radius, spacing)
-    assert fits == 80
+    assert fits == 88
     base = minimal_world(herd={"count": fits, "start": {"center": [100, 100], "radius": radius}})
     world = parse_world(base, "w.yaml")
     for seed in range(5):
@@ -46,7 +46,7 @@ def test_the_count_that_fits_is_placed_and_one_more_is_refused():
                                  spacing)
         assert len(points) == fits
     base["herd"]["count"] = fits + 1
-    with pytest.raises(WorldError, match=r"herd.start.radius: cannot place 81 cows"):
+    with pytest.raises(WorldError, match=r"herd.start.radius: cannot place 89 cows"):
         parse_world(base, "w.yaml")
     assert world.herd.count == fits
 
