@@ -10,10 +10,13 @@ and the goal ``g`` attracts. Two places where the paper is loose are explicit op
 
 * ``attraction``: the paper calls the goal field conical and writes ``U_att = k_goal |p - g|``,
   but then gives ``F_att = -k_goal (p - g)``, the gradient of the quadratic bowl
-  ``1/2 k_goal |p - g|^2``. ``conical`` (the default, the potential as named and written) pulls
-  with the constant magnitude ``k_goal``, so the balance between attraction and repulsion is the
-  same everywhere on the map; ``quadratic`` uses the written force, whose pull grows with the
-  distance to the goal (far from the goal the regions then deflect the herd less).
+  ``1/2 k_goal |p - g|^2``. ``conical`` (the potential as named and written) pulls with the
+  constant magnitude ``k_goal``, so the balance between attraction and repulsion is the same
+  everywhere on the map; ``quadratic`` uses the written force, whose pull grows with the
+  distance to the goal (far from the goal the regions then deflect the herd less);
+  ``geodesic`` (Method 3's default) is the cone with the distance measured round the regions'
+  balance discs (:mod:`herdphys.geodesic`): the conical field wherever the goal is in view,
+  without the hollow in front of two close regions where the conical one holds a herd.
 * ``repulsion``: ``(1/d - 1/r)`` changes sign at ``d = r``, so as written a region *attracts*
   everything beyond its influence radius (weakly, tending to 0 far away). ``cutoff`` (the
   default, the usual rule) sets ``U_rep = F_rep = 0`` for ``d >= r``; both are continuous there.
@@ -21,7 +24,11 @@ and the goal ``g`` attracts. Two places where the paper is loose are explicit op
 
 ``d_i`` is measured from the region's centre, as in the paper (for a polygon, its vertex
 centroid), so the influence radius ``r_i`` (``danger[].influence`` in a world file) must exceed
-the region's own size for the herd to be repelled before it reaches the region.
+the region's own size for the herd to be repelled before it reaches the region. The paper gives
+no constants; unless a world sets them, :meth:`Field.from_world` derives them from the map and
+the herd: region i's repulsion balances the goal's pull the herd's clearance outside its edge
+(:func:`balancing_constant`, :func:`herdphys.spread.herd_clearance`) and reaches the leader's
+regulated distance beyond that (:func:`regulated_distance`); docs/maps.md gives the reasons.
 
 Only the direction of the total force steers the herd (the controller normalises it), so for
 the conical goal field only the ratios ``k_i / k_goal`` matter.
@@ -41,50 +48,101 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Literal
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from herdphys.geodesic import GeodesicGoal, carrot
 from herdphys.kernels import njit
 
 if TYPE_CHECKING:
     from herdphys.world import World
 
-Attraction = Literal["conical", "quadratic"]
+Attraction = Literal["conical", "quadratic", "geodesic"]
 Repulsion = Literal["cutoff", "as_written"]
 
 K_GOAL = 1.0
 """Default goal constant (the unit: only ratios to it matter for the conical field)."""
 K_OBST = 3.0e6
-"""Default repulsion constant (m^3 per unit of k_goal). For a 30 m region with a 90 m influence
-radius it balances the conical goal pull of 1 about 76.5 m from the centre, 47 m outside the edge:
-a herd centre kept that far off keeps its stragglers (up to ~30 m out) out of the region."""
-ATTRACTION: Attraction = "conical"
+"""The repulsion constant the paper worlds set (m^3 per unit of k_goal): for a 30 m region with
+a 90 m influence radius it balances the conical goal pull of 1 about 76.5 m from the centre, 47
+m outside the edge. Without such a setting each region gets its own constant (see
+:func:`balancing_constant`)."""
+ATTRACTION: Attraction = "geodesic"
+COMPILE_ABOVE = 200_000
+"""Point-corner pairs of one :meth:`Field.evaluate` above which the kernels are compiled: a
+geodesic pull costs about 2 us per pair in plain Python, 100 times less compiled."""
 REPULSION: Repulsion = "cutoff"
 
 
 @dataclass(frozen=True)
 class FieldConstants:
     """The constants a field is built with (a controller that navigates by one supplies its
-    own through ``ControllerSpec.field_constants``)."""
+    own through ``ControllerSpec.field_constants``). ``None`` means: derive it from the map and
+    the herd when the field is built (:meth:`Field.from_world`)."""
 
     k_goal: float = K_GOAL
-    k_obst: float = K_OBST
+    k_obst: float | None = None
+    """One repulsion constant for every region that sets none; None: each region its own,
+    balancing the goal's pull ``clearance`` outside its edge."""
     attraction: Attraction = ATTRACTION
     repulsion: Repulsion = REPULSION
+    clearance: float | None = None
+    """How far (m) outside a region's edge its repulsion balances the goal's pull; None: the
+    herd's (:func:`herdphys.spread.herd_clearance`)."""
+    reach: float | None = None
+    """How far (m) beyond that balance a region's influence reaches; None: the leader's
+    regulated distance (:func:`regulated_distance`)."""
+    k_L: float = 3.0
+    """The leader's gain, for its regulated distance ``k_L / v``."""
+
+
+def _herd_start(world: World) -> tuple[float, float]:
+    herd = world.herd
+    if herd.start is not None:
+        return (float(herd.start.center[0]), float(herd.start.center[1]))
+    points = herd.positions or [(0.0, 0.0)]
+    return (sum(p[0] for p in points) / len(points), sum(p[1] for p in points) / len(points))
+
+
+def regulated_distance(world: World, k_L: float) -> float:
+    """The leader's regulated distance from the herd, ``k_L / v`` (m), ``v`` the herd's walking
+    speed (:func:`herdphys.spread.herd_walking_speed`); the herd's radius if it does not walk."""
+    from herdphys.spread import expected_herd_radius, herd_walking_speed
+
+    speed = herd_walking_speed(world)
+    if not 0.0 < speed < math.inf:
+        return expected_herd_radius(world)
+    return k_L / speed
+
+
+def balancing_constant(size: float, balance: float, influence: float, pull: float) -> float:
+    """The ``k`` whose repulsion equals ``pull`` at ``balance`` m from the region's centre.
+
+    With the cutoff, ``F_rep(d) = k (1/d - 1/r) / d^2`` falls from infinity at the centre to 0
+    at the influence radius ``r``, so it crosses any pull once: ``k = pull d^3 r / (r - d)``.
+    A balance at or beyond the influence radius cannot be had; the balance is then put halfway
+    from the region's edge (``size``) to ``r``."""
+    if balance >= influence:
+        balance = 0.5 * (max(size, 0.0) + influence)
+    return pull * balance ** 3 * influence / (influence - balance)
 
 
 @njit(cache=True)
 def _at(x: float, y: float, gx: float, gy: float, k_goal: float, conical: bool,
         centers: np.ndarray, influence: np.ndarray, k_obst: np.ndarray,
-        cutoff: bool) -> tuple[float, float, float]:
+        cutoff: bool, geodesic: bool, g_centers: np.ndarray, g_radii: np.ndarray,
+        g_verts: np.ndarray, g_to_goal: np.ndarray) -> tuple[float, float, float]:
     """(U, Fx, Fy) of the total field at (x, y)."""
+    rest = 0.0
+    if geodesic:
+        gx, gy, rest = carrot(x, y, gx, gy, g_centers, g_radii, g_verts, g_to_goal)
     dx = x - gx
     dy = y - gy
     dist = math.sqrt(dx * dx + dy * dy)
     if conical:
-        u = k_goal * dist
+        u = k_goal * (dist + rest)
         if dist > 0.0:
             fx = -k_goal * dx / dist
             fy = -k_goal * dy / dist
@@ -116,10 +174,12 @@ def _at(x: float, y: float, gx: float, gy: float, k_goal: float, conical: bool,
 @njit(cache=True)
 def _evaluate(xy: np.ndarray, gx: float, gy: float, k_goal: float, conical: bool,
               centers: np.ndarray, influence: np.ndarray, k_obst: np.ndarray, cutoff: bool,
+              geodesic: bool, g_centers: np.ndarray, g_radii: np.ndarray,
+              g_verts: np.ndarray, g_to_goal: np.ndarray,
               u_out: np.ndarray, f_out: np.ndarray) -> None:
     for j in range(xy.shape[0]):
         u, fx, fy = _at(xy[j, 0], xy[j, 1], gx, gy, k_goal, conical, centers, influence,
-                        k_obst, cutoff)
+                        k_obst, cutoff, geodesic, g_centers, g_radii, g_verts, g_to_goal)
         u_out[j] = u
         f_out[j, 0] = fx
         f_out[j, 1] = fy
@@ -137,13 +197,21 @@ class Field:
     k_obst: np.ndarray
     """(k,) repulsion constants k_obst,i."""
     names: tuple[str, ...] = ()
+    sizes: np.ndarray | Sequence[float] = ()
+    """(k,) each region's size (a circle's radius, a polygon's largest centroid-to-vertex
+    distance), for the balance's distance from its edge; zeros if not given."""
     k_goal: float = K_GOAL
-    attraction: Attraction = ATTRACTION
+    attraction: Attraction = "conical"
+    """How the goal pulls (a field built by hand is the paper's cone unless it says so)."""
     repulsion: Repulsion = REPULSION
+    geodesic: GeodesicGoal | None = None
+    """For the ``geodesic`` attraction: the discs the way to the goal goes round (None: the
+    regions' balance discs, built here)."""
 
     def __post_init__(self) -> None:
-        if self.attraction not in ("conical", "quadratic"):
-            raise ValueError(f"attraction must be conical or quadratic, not {self.attraction!r}")
+        if self.attraction not in ("conical", "quadratic", "geodesic"):
+            raise ValueError("attraction must be conical, quadratic or geodesic, not "
+                             f"{self.attraction!r}")
         if self.repulsion not in ("cutoff", "as_written"):
             raise ValueError(f"repulsion must be cutoff or as_written, not {self.repulsion!r}")
         k = len(self.influence)
@@ -156,6 +224,13 @@ class Field:
             raise ValueError("centers, influence and k_obst need one entry per region")
         if not self.names:
             object.__setattr__(self, "names", tuple(f"region {i}" for i in range(k)))
+        sizes = np.zeros(k) if len(self.sizes) == 0 else np.asarray(self.sizes, dtype=float)
+        if len(sizes) != k:
+            raise ValueError("sizes needs one entry per region")
+        object.__setattr__(self, "sizes", sizes)
+        if self.attraction == "geodesic" and self.geodesic is None:
+            object.__setattr__(self, "geodesic", GeodesicGoal.build(
+                self.goal, self.centers, self.balance_distances()))
 
     @classmethod
     def from_world(cls, world: World) -> Field:
@@ -163,8 +238,12 @@ class Field:
 
         The constants and options come from the world's controller when it navigates by a
         field (``field_constants()``: Method 3 and its subclasses), else the defaults of this
-        module. A region's ``influence`` and ``k_obst`` default to its size and the constants'
-        ``k_obst``.
+        module. Region i (size ``s_i``: a circle's radius, a polygon's largest centroid-to-vertex
+        distance) gets, unless it sets its own:
+
+        * ``influence`` ``r_i = s_i + clearance + reach``;
+        * ``k_obst`` the constants' ``k_obst`` if given, else :func:`balancing_constant`: the
+          repulsion equals the goal's pull at ``s_i + clearance`` from the centre.
         """
         from herdphys.geometry import Regions
 
@@ -172,24 +251,80 @@ class Field:
             raise ValueError(f"world {world.name!r} has no goal, so it has no potential field")
         consts = world.controller.field_constants() or FieldConstants()
         regions = Regions.of_danger(world.danger)
-        influence = [d.influence if d.influence is not None else float(regions.circles[i, 2])
-                     for i, d in enumerate(world.danger)]
-        k_obst = [d.k_obst if d.k_obst is not None else consts.k_obst for d in world.danger]
-        return cls(
-            goal=(float(world.goal.center[0]), float(world.goal.center[1])),
+        goal = (float(world.goal.center[0]), float(world.goal.center[1]))
+        sizes = regions.circles[:, 2]
+        influence = np.empty(len(sizes))
+        k_obst = np.empty(len(sizes))
+        if len(sizes):
+            from herdphys.spread import herd_clearance
+
+            clearance = (consts.clearance if consts.clearance is not None
+                         else herd_clearance(world))
+            reach = (consts.reach if consts.reach is not None
+                     else regulated_distance(world, consts.k_L))
+        for i, d in enumerate(world.danger):
+            size = float(sizes[i])
+            influence[i] = d.influence if d.influence is not None else size + clearance + reach
+            if d.k_obst is not None:
+                k_obst[i] = d.k_obst
+            elif consts.k_obst is not None:
+                k_obst[i] = consts.k_obst
+            else:
+                pull = consts.k_goal * (1.0 if consts.attraction != "quadratic" else math.dist(
+                    goal, regions.centers[i]))
+                k_obst[i] = balancing_constant(size, size + clearance, influence[i], pull)
+        field = cls(
+            goal=goal,
             centers=regions.centers.copy(),
-            influence=np.array(influence, dtype=float),
-            k_obst=np.array(k_obst, dtype=float),
+            influence=influence,
+            k_obst=k_obst,
             names=regions.names,
+            sizes=sizes.copy(),
             k_goal=float(consts.k_goal),
-            attraction=consts.attraction,
+            attraction="conical" if consts.attraction == "geodesic" else consts.attraction,
             repulsion=consts.repulsion,
         )
+        if consts.attraction != "geodesic":
+            return field
+        around = GeodesicGoal.build(goal, field.centers, field.balance_distances(),
+                                    keep_out=(_herd_start(world),))
+        return replace(field, attraction="geodesic", geodesic=around)
 
-    def _args(self) -> tuple[float, float, float, bool, np.ndarray, np.ndarray, np.ndarray,
-                             bool]:
-        return (self.goal[0], self.goal[1], self.k_goal, self.attraction == "conical",
-                self.centers, self.influence, self.k_obst, self.repulsion == "cutoff")
+    def balance_distances(self) -> np.ndarray:
+        """(k,) how far from each region's centre (m) its repulsion alone equals the goal's
+        pull (the pull's magnitude at the region's centre, for the quadratic field).
+
+        No field line of one region's field comes closer: nearer, the repulsion outweighs any
+        inward part of the pull, so the herd centre, which walks along the field, is pushed out.
+        """
+        out = np.empty(len(self.influence))
+        for i in range(len(out)):
+            centre = self.centers[i]
+            pull = self.k_goal * (1.0 if self.attraction != "quadratic" else math.dist(
+                self.goal, (float(centre[0]), float(centre[1]))))
+            r, k = float(self.influence[i]), float(self.k_obst[i])
+            lo, hi = 0.0, r
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                if k * (1.0 / mid - 1.0 / r) / (mid * mid) > pull:
+                    lo = mid
+                else:
+                    hi = mid
+            out[i] = 0.5 * (lo + hi)
+        return out
+
+    def _args(self) -> tuple[Any, ...]:
+        cached = self.__dict__.get("_packed")
+        if cached is not None:
+            return cached  # type: ignore[no-any-return]
+        g = self.geodesic if self.attraction == "geodesic" else None
+        empty = np.zeros((0, 2))
+        packed = (self.goal[0], self.goal[1], self.k_goal, self.attraction != "quadratic",
+                  self.centers, self.influence, self.k_obst, self.repulsion == "cutoff",
+                  g is not None, g.centers if g else empty, g.radii if g else np.zeros(0),
+                  g.verts if g else empty, g.to_goal if g else np.zeros(0))
+        object.__setattr__(self, "_packed", packed)
+        return packed
 
     def evaluate(self, xy: np.ndarray | Sequence[Sequence[float]]
                  ) -> tuple[np.ndarray, np.ndarray]:
@@ -198,9 +333,15 @@ class Field:
         if pts.shape[-1:] != (2,):
             raise ValueError(f"points must have shape (..., 2), got {pts.shape}")
         flat = np.ascontiguousarray(pts.reshape(-1, 2))
+        if self.geodesic is not None and self.attraction == "geodesic" and \
+                len(flat) * (len(self.geodesic.verts) + 1) > COMPILE_ABOVE:
+            from herdphys import kernels
+
+            kernels.compile_kernels()    # a grid for a figure: seconds in plain Python
         u = np.empty(len(flat))
         f = np.empty((len(flat), 2))
-        _evaluate(flat, *self._args(), u, f)
+        args = (flat, *self._args(), u, f)
+        _evaluate(*args)
         return u.reshape(pts.shape[:-1]), f.reshape(pts.shape)
 
     def potential(self, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:

@@ -49,7 +49,7 @@ RECORDER_COPIES = 2
 
 
 @dataclass(frozen=True)
-class Problem:
+class BrokenLimit:
     """A limit a world breaks: the key to name and the one-line message."""
 
     key: tuple[str, ...]
@@ -107,7 +107,7 @@ def size_text(n: float) -> str:
     raise AssertionError("unreachable")
 
 
-def world_limits(world: World, count_was_set: bool = False) -> Problem | None:
+def world_limits(world: World, count_was_set: bool = False) -> BrokenLimit | None:
     """The first limit ``world`` breaks, if any.
 
     A herd without room is reported at ``herd.start.radius``, or at ``herd.count`` when the
@@ -121,7 +121,7 @@ def world_limits(world: World, count_was_set: bool = False) -> Problem | None:
         fits = placeable_count(radius, spacing)
         if fits is not None and herd.count > fits:
             key = ("herd", "count") if count_was_set else ("herd", "start", "radius")
-            return Problem(key, (
+            return BrokenLimit(key, (
                 f"cannot place {herd.count} cows at least {spacing:g} m apart in a disc of "
                 f"radius {radius:g} m: at most {fits} {'fits' if fits == 1 else 'fit'} (random "
                 f"placement fills at most "
@@ -135,11 +135,11 @@ def world_limits(world: World, count_was_set: bool = False) -> Problem | None:
     if need > available:
         most = max(0, (available - SIMULATION_BYTES_BASE) // SIMULATION_BYTES_PER_COW)
         if robots > herd.size:
-            return Problem(("robots", "count"), (
+            return BrokenLimit(("robots", "count"), (
                 f"{robots} robots need about {size_text(need)} of memory to simulate "
                 f"({size_text(SIMULATION_BYTES_PER_COW)} a body); {size_text(available)} is "
                 f"available, enough for about {most} bodies"))
-        return Problem(("herd", "count"), (
+        return BrokenLimit(("herd", "count"), (
             f"{herd.size} cows need about {size_text(need)} of memory to simulate "
             f"({size_text(SIMULATION_BYTES_PER_COW)} a cow); {size_text(available)} is "
             f"available, enough for about {most} cows"))
@@ -151,7 +151,7 @@ def world_limits(world: World, count_was_set: bool = False) -> Problem | None:
         every = math.ceil(world.max_steps / max(1, room - 2)) if room > 2 else None
         hint = (f"record every {every} steps or more, or shorten time.duration"
                 if every is not None else "shorten time.duration or simulate fewer cows")
-        return Problem(("output", "record_every"), (
+        return BrokenLimit(("output", "record_every"), (
             f"recording {rows} rows of {size_text(per_row)} needs about "
             f"{size_text(recording)} of memory besides the simulation's "
             f"{size_text(need)}; {size_text(available)} is available: {hint}"))

@@ -31,6 +31,13 @@ Definitions (per simulation step, after the bodies moved):
   ``metrics.blocked_ratio`` of the velocity its drive would have reached without contacts.
 * ``formation_error_mean``: the followers' mean distance from their formation slots (the
   leader's position plus their starting offset; ``rigid`` formation only, else null).
+* ``tracking_error_mean`` / ``tracking_error_max``: the leader's distance, after each step,
+  from where its command would have taken it, ``|p' - (p + u dt)|`` (m): 0 for the paper's
+  ideal robots, the cost of a drive's limits, of contacts and of a unicycle's heading
+  otherwise (:mod:`herdphys.unicycle`).
+* ``leader_speed_limited_seconds`` / ``leader_turn_limited_seconds``: the time the leader's
+  command asked for more than its top speed (``drive.max_speed`` in contact mode, the terrain's
+  share of it, a unicycle's ``max_speed``) or, for a unicycle, its turn rate.
 
 Per-step values a controller exposes (its gain, say) are averaged as ``mean_<name>``.
 
@@ -61,6 +68,10 @@ from herdphys.contacts import (
 )
 from herdphys.geometry import CIRCLE, project, region_contains, region_distance
 from herdphys.kernels import njit
+from herdphys.split import HerdSplit
+from herdphys.state import BLOCKED
+from herdphys.state import SPEED_LIMITED as SPEED_LIMITED_FLAG
+from herdphys.state import TURN_LIMITED as TURN_LIMITED_FLAG
 
 OK = 0
 GOAL = 1
@@ -78,20 +89,25 @@ CENTER = slice(0, 2)
 NOW_DEVIATION = 2
 NOW_LEAD = 3
 NOW_FORMATION = 4
-MAX_DEVIATION = 5
-STEPS_OUTSIDE = 6
-LEAD_SUM = 7
-STEPS = 8
-FORMATION_SUM = 9
-LEADER_BLOCKED = 10
-ROBOTS_BLOCKED = 11
-IMPULSE_TOTAL = 12
-IMPULSE_MAX = 13
-COW_FENCE_SECONDS = 14
-ROBOT_COW_CONTACTS = 15      # counts, kept as floats (exact to 2**53)
-ROBOT_COW_STRIKES = 16
-ROBOT_FENCE_CONTACTS = 17
-TELEMETRY = 18
+LEADER_BEFORE = 5            # and 6: the leader's position at the observation before
+MAX_DEVIATION = 7
+STEPS_OUTSIDE = 8
+LEAD_SUM = 9
+STEPS = 10
+FORMATION_SUM = 11
+LEADER_BLOCKED = 12
+ROBOTS_BLOCKED = 13
+IMPULSE_TOTAL = 14
+IMPULSE_MAX = 15
+COW_FENCE_SECONDS = 16
+ROBOT_COW_CONTACTS = 17      # counts, kept as floats (exact to 2**53)
+ROBOT_COW_STRIKES = 18
+ROBOT_FENCE_CONTACTS = 19
+TRACKING_SUM = 20
+TRACKING_MAX = 21
+SPEED_LIMITED = 22
+TURN_LIMITED = 23
+TELEMETRY = 24
 FIRST_SUM = MAX_DEVIATION   # floats[FIRST_SUM:TELEMETRY + t] accumulate over steps
 # Rows of the integer accumulator, one column per danger region.
 COUNTS, ENTRIES, INSIDE_STEPS, TOUCHES = 0, 1, 2, 3
@@ -108,8 +124,8 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
             path_points: np.ndarray, path_cum: np.ndarray,
             kinds: np.ndarray, circles: np.ndarray, verts: np.ndarray, offsets: np.ndarray,
             params: np.ndarray, marks: np.ndarray, ints: np.ndarray, floats: np.ndarray,
-            telemetry: np.ndarray, slots: np.ndarray, blocked: np.ndarray,
-            events: np.ndarray) -> int:
+            telemetry: np.ndarray, slots: np.ndarray, flags: np.ndarray,
+            commands: np.ndarray, events: np.ndarray) -> int:
     """One step's observation and metric update, in one compiled call.
 
     ``params`` is laid out by the ``P_*`` slots (a goal radius < 0: no goal; a cow radius < 0:
@@ -117,9 +133,11 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
     touching which region. ``floats`` and ``ints`` are the accumulators laid out by the slot
     constants; ``floats`` ends with the telemetry sums and then each region's closest approach
     of the herd centre. ``slots`` are the followers' offsets from the leader (rigid
-    formation), ``blocked`` which robots were blocked, ``events`` the contact sensor's tally of
-    the step (:mod:`herdphys.contacts`). The arguments are packed because
-    passing an array to a compiled function costs about 0.1 us, a lot at 30 cows.
+    formation), ``flags`` which robots were blocked, speed-limited and turn-limited
+    (:attr:`herdphys.state.SimState.robot_flags`), ``commands`` the robots' commands of the
+    step, ``events`` the contact sensor's tally of the step (:mod:`herdphys.contacts`). The
+    arguments are packed because passing an array to a compiled function costs about 0.1 us,
+    a lot at 30 cows.
     Returns OK, GOAL or a fault (NOT_FINITE, TOO_FAST, FAR_AWAY).
     """
     cow_v2 = params[P_COW_V2]
@@ -172,11 +190,26 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
         floats[NOW_FORMATION] = err / (n - 1)
         floats[FORMATION_SUM] += err / (n - 1)
     if n > 0:
-        if blocked[0]:
+        if flags[BLOCKED, 0]:
             floats[LEADER_BLOCKED] += dt
         for i in range(n):
-            if blocked[i]:
+            if flags[BLOCKED, i]:
                 floats[ROBOTS_BLOCKED] += dt
+        # Where the leader's command would have taken it from where it was.
+        lx = positions[m, 0]
+        ly = positions[m, 1]
+        ex = lx - (floats[LEADER_BEFORE] + commands[0, 0] * dt)
+        ey = ly - (floats[LEADER_BEFORE + 1] + commands[0, 1] * dt)
+        miss = math.sqrt(ex * ex + ey * ey)
+        floats[TRACKING_SUM] += miss
+        if miss > floats[TRACKING_MAX]:
+            floats[TRACKING_MAX] = miss
+        floats[LEADER_BEFORE] = lx
+        floats[LEADER_BEFORE + 1] = ly
+        if flags[SPEED_LIMITED_FLAG, 0]:
+            floats[SPEED_LIMITED] += dt
+        if flags[TURN_LIMITED_FLAG, 0]:
+            floats[TURN_LIMITED] += dt
     floats[ROBOT_COW_CONTACTS] += events[BEGUN_ROBOT_COW]
     floats[ROBOT_COW_STRIKES] += events[STRIKES]
     floats[ROBOT_FENCE_CONTACTS] += events[BEGUN_ROBOT_FENCE]
@@ -241,8 +274,8 @@ class Metrics:
     """
 
     def __init__(self, danger_names: tuple[str, ...], cows: int, robots: int, has_path: bool,
-                 telemetry_names: tuple[str, ...], dt: float, contact: bool, rigid: bool
-                 ) -> None:
+                 telemetry_names: tuple[str, ...], dt: float, contact: bool, rigid: bool,
+                 split: HerdSplit | None = None, split_every: int = 1) -> None:
         self.danger_names = danger_names
         self.has_path = has_path
         self.has_leader = robots > 0
@@ -268,6 +301,10 @@ class Metrics:
         self.closest_approach = self.floats[TELEMETRY + t:]
         self.min_cow_distance = math.inf
         self.time_to_goal: float | None = None
+        self.split = split
+        """Whether the herd holds together (:mod:`herdphys.split`), observed every
+        ``split_every`` steps: grouping the cows costs about a herd-force pass."""
+        self.split_every = split_every
 
     @property
     def deviation_now(self) -> float:
@@ -298,6 +335,11 @@ class Metrics:
         self.ints[ENTRIES:] = 0
         self.floats[FIRST_SUM:TELEMETRY + len(self.telemetry_names)] = 0.0
 
+    def see_herd(self, step: int, cows: np.ndarray) -> None:
+        """The herd's grouping, every ``split_every`` steps (the simulation calls it)."""
+        if self.split is not None and step % self.split_every == 0:
+            self.split.observe(cows, self.split_every * self.dt)
+
     def see_closest_cows(self, distance: float) -> None:
         """The closest pair of cows of a state (the herd-force pass measures it)."""
         if distance < self.min_cow_distance:
@@ -307,8 +349,10 @@ class Metrics:
         if self.time_to_goal is None:
             self.time_to_goal = t
 
-    def summary(self, steps: int, sim_time: float, wall_time: float,
-                complete: bool) -> dict[str, Any]:
+    def summary(self, steps: int, sim_time: float, wall_time: float, complete: bool,
+                timed: tuple[float, int] | None = None) -> dict[str, Any]:
+        """``metrics.json``: ``timed`` is (seconds, steps) of the loop after its first step,
+        which ``steps_per_second`` is measured on (the first step loads the kernels)."""
         danger: dict[str, dict[str, Any]] = {}
         for k, name in enumerate(self.danger_names):
             danger[name] = {
@@ -332,7 +376,8 @@ class Metrics:
         for k, name in enumerate(self.telemetry_names):
             out[f"mean_{name}"] = float(self.telemetry_sums[k] / self.observed_steps)
         out["wall_time_s"] = wall_time
-        out["steps_per_second"] = steps / wall_time if wall_time > 0 else None
+        seconds, timed_steps = timed if timed is not None and timed[1] > 0 else (wall_time, steps)
+        out["steps_per_second"] = timed_steps / seconds if seconds > 0 else None
         out["complete"] = complete
         return out
 
@@ -363,6 +408,10 @@ def _float(slot: int) -> Callable[[Metrics], float]:
     return lambda mx: float(mx.floats[slot])
 
 
+def _split(mx: Metrics, key: str) -> Any:
+    return mx.split.summary()[key] if mx.split is not None else None
+
+
 def _count(slot: int) -> Callable[[Metrics], int]:
     return lambda mx: int(mx.floats[slot])
 
@@ -391,6 +440,16 @@ REPORTERS: tuple[Reporter, ...] = (
              "closest pair of cow centres seen (m)",
              lambda mx: (float(mx.min_cow_distance) if math.isfinite(mx.min_cow_distance)
                          else None)),
+    Reporter("cows_left_behind", "cows left behind", "",
+             "most cows apart from the main group at once for as long as the herd takes to "
+             "walk its radius (herdphys/split.py; 0: the herd held together)",
+             lambda mx: _split(mx, "cows_left_behind")),
+    Reporter("longest_apart", "longest apart", " s",
+             "the longest time one cow was apart from the main group (s)",
+             lambda mx: _split(mx, "longest_apart")),
+    Reporter("cows_apart_at_end", "cows apart at end", "",
+             "cows apart from the main group in the last observed state",
+             lambda mx: _split(mx, "cows_apart_at_end"), terminal=False),
     Reporter("formation_error_mean", "formation error", " m",
              "followers' mean distance from their formation slots (rigid formation, m)",
              lambda mx: (float(mx.floats[FORMATION_SUM] / mx.observed_steps)
@@ -416,6 +475,21 @@ REPORTERS: tuple[Reporter, ...] = (
     Reporter("robot_blocked_seconds", "robots blocked", " robot s",
              "the same summed over every robot (robot s)", _float(ROBOTS_BLOCKED),
              terminal=False),
+    Reporter("tracking_error_mean", "tracking error", " m",
+             "the leader's mean distance from where its command would have taken it in a "
+             "step, |p' - (p + u dt)| (m)",
+             lambda mx: (float(mx.floats[TRACKING_SUM] / mx.observed_steps)
+                         if mx.has_leader else None)),
+    Reporter("tracking_error_max", "tracking error max", " m",
+             "the largest such distance (m)",
+             lambda mx: float(mx.floats[TRACKING_MAX]) if mx.has_leader else None,
+             terminal=False),
+    Reporter("leader_speed_limited_seconds", "leader at speed limit", " s",
+             "time the leader's command asked for more than its top speed (s)",
+             _float(SPEED_LIMITED)),
+    Reporter("leader_turn_limited_seconds", "leader at turn limit", " s",
+             "time the leader's command asked for more than its turn rate (unicycles, s)",
+             _float(TURN_LIMITED)),
 )
 CONTACT_REPORTERS = frozenset(r.key for r in REPORTERS if r.key.startswith(
     ("robot_cow", "robot_fence", "cow_fence", "leader_blocked", "robot_blocked")))

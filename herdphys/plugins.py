@@ -21,8 +21,6 @@ from __future__ import annotations
 
 import hashlib
 import importlib
-import importlib.metadata
-import importlib.util
 import re
 import sys
 import traceback
@@ -159,13 +157,16 @@ def _last_line(exc: BaseException) -> str:
 
 def load_entry_points() -> None:
     """Import the modules installed packages registered under ``herdphys.controllers``."""
+    import importlib.metadata  # not at import: it costs a noticeable share of start-up
+
     global _entry_points_loaded
     if _entry_points_loaded:
         return
     _entry_points_loaded = True
     for entry in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
         package = entry.dist.name if entry.dist is not None else "an installed package"
-        announce(f"loading entry point '{entry.name}' = {entry.value} (from {package})")
+        if package != "herdphys":   # herdphys's own (the policy controller) is no stranger
+            announce(f"loading entry point '{entry.name}' = {entry.value} (from {package})")
         try:
             entry.load()
         except HerdphysError as exc:

@@ -65,6 +65,7 @@ from herdphys.modes import Mode, mode_class
 from herdphys.physics import substep_force_scale
 from herdphys.placement import herd_start, robots_start
 from herdphys.robots import Formation
+from herdphys.split import HerdSplit
 from herdphys.state import SimState
 from herdphys.world import World
 
@@ -117,7 +118,8 @@ class Simulation:
         self.controller: Controller = controllers.build(world, self.context)
         self.metrics = Metrics(self.geometry.regions.names, m, n, self.geometry.path is not None,
                                self.controller.telemetry_names, self.dt,
-                               self.mode.has_contacts, self.formation.rigid)
+                               self.mode.has_contacts, self.formation.rigid,
+                               HerdSplit.from_world(world), world.output.record_every)
         self.state.herd_center = self.metrics.center
         self._observe_args = self._observe_arguments()
 
@@ -164,6 +166,7 @@ class Simulation:
             if status < OK:
                 self._raise_fault(status)
             self._reach_goal()
+        metrics.see_herd(state.step, state.cows)
 
     def finish(self) -> None:
         """Include the last state in ``min_cow_distance`` (forces only saw the earlier ones)."""
@@ -210,7 +213,7 @@ class Simulation:
             path.cum if path is not None else np.zeros(0),
             regions.kinds, regions.circles, regions.verts, regions.offsets,
             params, metrics.marks, metrics.ints, metrics.floats, self.controller.telemetry,
-            self.formation.offsets, self.state.blocked, events,
+            self.formation.offsets, self.state.robot_flags, self.state.commands, events,
         )
 
     def _raise_fault(self, status: int) -> None:

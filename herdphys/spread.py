@@ -36,6 +36,9 @@ NOISE_FACTOR = 2.25
 """Measured farthest-cow distance over ``lam ln m``: 2.3 to 2.4 for a walking herd of 10 to 30
 cows, 1.9 at 300 (a larger herd is estimated on the safe side)."""
 
+STRAY_FACTOR = 1.5
+"""The herd's clearance over its expected radius (see :func:`herd_clearance`)."""
+
 PACKING = 0.75
 """Area fraction of a noiseless herd of rigid cows packed about its centre (measured: 30 cows
 reach 4.3 m, 100 reach 8.3 m, 300 reach 14.9 m with 0.75 m cows)."""
@@ -65,6 +68,19 @@ def expected_herd_radius(world: World) -> float:
     return max(spacing, noise, packed) + body
 
 
+def herd_clearance(world: World) -> float:
+    """How far (m) from the herd centre a cow may stray over a run: :data:`STRAY_FACTOR` times
+    the expected radius R, the room a herd needs from danger beyond where its centre goes.
+
+    R is the farthest cow of a moment, on average; a run lasts thousands of seconds beside the
+    regions, and the farthest cow of a whole passage lies well beyond R: the noise throws
+    single cows out 50 to 80 m (30 cows, R = 29.4 m) before the herd's pull brings them back.
+    On generated maps no planned path or field with R alone kept every cow out of danger;
+    with 1.5 R, 44 m for 30 cows, the centre's margin covers all but the rarest strays
+    (docs/maps.md: tools/bench_maps.py, and the seeds it was chosen on)."""
+    return STRAY_FACTOR * expected_herd_radius(world)
+
+
 def _has_contacts(world: World) -> bool:
     from herdphys.modes import mode_class  # pymunk; only when an estimate is asked for
 
@@ -79,3 +95,22 @@ def _start_spread(world: World) -> float:
     cx = sum(p[0] for p in points) / len(points)
     cy = sum(p[1] for p in points) / len(points)
     return max(math.hypot(p[0] - cx, p[1] - cy) for p in points)
+
+
+def herd_walking_speed(world: World) -> float:
+    """How fast (m/s) a herd walks after leaders it has not reached: ``n theta1 / (m (1 - a))``.
+
+    Each of the ``n`` robots pulls every cow with at most ``theta1`` per step, averaged over the
+    ``m`` herd members (the model's ``1/m``), and damping ``a`` turns a steady push into the
+    speed ``push / (1 - a)``: 0.053 m/s for 5 robots and 30 cows (the calibration measures
+    0.0100 n, a few per cent less, the repulsive term's share). It is the speed Method 1's and
+    Method 3's leaders settle at, so ``k_L`` over it is their regulated distance from the herd.
+    Zero without robots or attraction; infinite without damping.
+    """
+    model = world.herd.model
+    n, m = world.robots.size, world.herd.size
+    if n == 0 or model.theta1 == 0.0:
+        return 0.0
+    if model.damping == 1.0:
+        return math.inf
+    return n * model.theta1 / (m * (1.0 - model.damping))

@@ -11,6 +11,7 @@ accelerations, so mass only matters for collisions).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
 
@@ -31,24 +32,33 @@ if TYPE_CHECKING:
 def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
               ) -> AfterValidator:
     """A check that a number lies in an interval, with the interval in the error message."""
-    left = "(" if lo_open else "["
-    right = ")" if hi_open else "]"
-    if lo is not None and hi is not None:
-        text = f"must be in {left}{_num(lo)}, {_num(hi)}{right}"
-    elif lo is not None:
-        text = f"must be {'>' if lo_open else '>='} {_num(lo)}"
-    else:
-        assert hi is not None
-        text = f"must be {'<' if hi_open else '<='} {_num(hi)}"
+    return AfterValidator(Interval(lo, hi, lo_open, hi_open))
 
-    def check(value: float) -> float:
-        below = lo is not None and (value <= lo if lo_open else value < lo)
-        above = hi is not None and (value >= hi if hi_open else value > hi)
+
+class Interval:
+    """The check behind :func:`_interval`; ``rule`` (``">= 1"``, ``"in (0, 1]"``) says what it
+    allows, so a message about a value that may be one of several kinds can say so."""
+
+    def __init__(self, lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
+                 ) -> None:
+        self.lo, self.hi, self.lo_open, self.hi_open = lo, hi, lo_open, hi_open
+        left = "(" if lo_open else "["
+        right = ")" if hi_open else "]"
+        if lo is not None and hi is not None:
+            self.rule = f"in {left}{_num(lo)}, {_num(hi)}{right}"
+        elif lo is not None:
+            self.rule = f"{'>' if lo_open else '>='} {_num(lo)}"
+        else:
+            assert hi is not None
+            self.rule = f"{'<' if hi_open else '<='} {_num(hi)}"
+
+    def __call__(self, value: float) -> float:
+        lo, hi = self.lo, self.hi
+        below = lo is not None and (value <= lo if self.lo_open else value < lo)
+        above = hi is not None and (value >= hi if self.hi_open else value > hi)
         if below or above:
-            raise ValueError(text)
+            raise ValueError(f"must be {self.rule}")
         return value
-
-    return AfterValidator(check)
 
 
 def _num(x: float) -> str:
@@ -62,27 +72,38 @@ Fraction = Annotated[float, Strict(), _interval(0, 1, False, False)]
 Damping = Annotated[float, Strict(), _interval(0, 1, True, False)]
 Count = Annotated[int, Strict(), _interval(1, None, False, False)]
 CountOrZero = Annotated[int, Strict(), _interval(0, None, False, False)]
-Vec2 = tuple[Number, Number]
+MAX_COORDINATE = 1e7
+"""Largest |x| or |y| of a point (m): 10 000 km, beyond any pasture, and small enough that
+products of coordinates (areas, squared distances) stay finite."""
+Coordinate = Annotated[float, Strict(), _interval(-MAX_COORDINATE, MAX_COORDINATE, False, False)]
+Vec2 = tuple[Coordinate, Coordinate]
+Extent = Annotated[float, Strict(), _interval(0, MAX_COORDINATE, True, False)]
+"""A map's width or height (m): no larger than the coordinates in it may be."""
+MIN_DT = 1e-6
 Name = Annotated[str, Strict(), Field(min_length=1)]
 
 
 class Section(BaseModel):
     """Base of every world section: frozen, unknown keys rejected, no NaN or infinity."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False,
+                              defer_build=True)
+    """``defer_build``: a section's validator is built when first used, so the specs of
+    controllers and layers a world does not use cost nothing at start-up."""
 
 
 class MapSpec(Section):
     """The rectangle [0, width] x [0, height] the scenario lives in (drawn, not a wall)."""
 
-    width: Positive = 600.0
-    height: Positive = 400.0
+    width: Extent = 600.0
+    height: Extent = 400.0
 
 
 class TimeSpec(Section):
     """Time stepping. ``dt`` is the paper's step (its herd data was logged at 1 s)."""
 
-    dt: Positive = 1.0
+    dt: Annotated[float, Strict(), _interval(MIN_DT, None, False, False)] = 1.0
+    """Seconds per step, at least a microsecond (shorter steps only lose precision)."""
     duration: Positive = 30000.0
     substeps: Count | Literal["auto"] = "auto"
     """pymunk steps per ``dt``; ``auto`` is 1 in paper mode (exact) and, in contact mode, enough
@@ -162,6 +183,57 @@ class DriveSpec(Section):
     max_accel: Positive = 0.5
 
 
+class UnicycleSpec(Section):
+    """A robot with a heading, a top speed, a turn rate and acceleration limits
+    (``robots.dynamics: unicycle``; see :mod:`herdphys.unicycle` and docs/robots.md).
+
+    Angles are radians, counter-clockwise from the x axis (east)."""
+
+    max_speed: Positive = 2.0
+    """Top forward speed (m/s); terrain scales it down (``terrain[].speed_factor``)."""
+    max_reverse_speed: NonNegative = 0.0
+    """Top reverse speed (m/s). 0 (the default): the robot drives forward only and turns on
+    the spot toward a command behind it; above 0 it backs toward a command more than 135
+    degrees behind its heading, for as long as the command stays there."""
+    max_turn_rate: Positive = 0.5
+    """Largest turn rate (rad/s)."""
+    max_accel: Positive = 0.5
+    """Largest change of forward speed (m/s^2)."""
+    max_turn_accel: Positive = 0.5
+    """Largest change of turn rate (rad/s^2)."""
+    tolerance: NonNegative = 0.01
+    """A command that would move the robot less than this (m) in a step is not followed: the
+    robot holds (a real one does not resolve millimetres; without it a unicycle beside its
+    goal would turn on the spot for ever)."""
+    grip: Positive = 5.0
+    """Contact mode: the largest sideways acceleration (m/s^2) the wheels hold before the
+    robot slides (a cow or a fence pushing it sideways)."""
+    shape: Literal["circle", "box"] = "circle"
+    """The footprint in contact mode: a circle of ``robots.radius`` or a box of ``length``
+    (along the heading) by ``width``."""
+    length: Positive | None = None
+    width: Positive | None = None
+    heading: Number | list[Number] = 0.0
+    """Starting heading (rad): one for every robot, or a list with one per robot."""
+
+    @model_validator(mode="after")
+    def _footprint(self) -> UnicycleSpec:
+        if self.shape == "box" and (self.length is None or self.width is None):
+            missing = "length" if self.length is None else "width"
+            raise ValueError(f"{missing}: a box needs a length and a width (m)")
+        if self.shape == "circle" and (self.length is not None or self.width is not None):
+            given = "length" if self.length is not None else "width"
+            raise ValueError(f"{given}: only a box has a length and width (a circle robot "
+                             "has robots.radius)")
+        return self
+
+    def headings(self, count: int) -> list[float]:
+        """Every robot's starting heading (rad)."""
+        if isinstance(self.heading, list):
+            return [float(h) for h in self.heading]
+        return [float(self.heading)] * count
+
+
 class RobotsSpec(Section):
     """The robots: the first is the overall leader, the others follow it in a formation."""
 
@@ -173,15 +245,60 @@ class RobotsSpec(Section):
     mass: Positive = 1.0
     formation: Literal["paper", "rigid"] = "rigid"
     drive: DriveSpec = DriveSpec()
+    dynamics: Literal["holonomic", "unicycle"] = "holonomic"
+    """``holonomic``: the paper's robots (paper mode: velocity is the command; contact mode:
+    ``drive``); ``unicycle``: a heading and ``unicycle``'s limits, commands tracked."""
+    unicycle: UnicycleSpec = UnicycleSpec()
 
     @model_validator(mode="after")
     def _placement(self) -> RobotsSpec:
         _check_placement(self.count, self.positions, self.start, minimum=0)
+        _check_robots_apart(self)
         return self
 
     @property
     def size(self) -> int:
         return len(self.positions) if self.positions is not None else int(self.count or 0)
+
+    @property
+    def top_speed(self) -> float:
+        """The fastest a robot moves in contact mode (m/s)."""
+        if self.dynamics == "unicycle":
+            return float(max(self.unicycle.max_speed, self.unicycle.max_reverse_speed))
+        return float(self.drive.max_speed)
+
+    @property
+    def half_width(self) -> float:
+        """Half a robot's narrowest extent (m): its radius, or half a box's shorter side."""
+        spec = self.unicycle
+        if self.dynamics == "unicycle" and spec.shape == "box":
+            assert spec.length is not None and spec.width is not None
+            return 0.5 * float(min(spec.length, spec.width))
+        return float(self.radius)
+
+
+def _check_robots_apart(spec: RobotsSpec) -> None:
+    """Robots start no closer than their size, as cows do: two robots at one point feel the
+    herd model's pair force ``theta2 / r`` without bound."""
+    size = 2.0 * spec.radius
+    if spec.positions is not None:
+        points = spec.positions
+        for i in range(len(points)):
+            for j in range(i):
+                gap = math.dist(points[i], points[j])
+                if gap < size:
+                    raise ValueError(f"positions: entries {j} and {i} are {gap:g} m apart; "
+                                     f"robots of radius {spec.radius:g} m need {size:g} m")
+        return
+    count = int(spec.count or 0)
+    if count < 2 or spec.start is None:
+        return
+    followers = count - 1
+    needed = size if followers == 1 else max(size, spec.radius / math.sin(math.pi / followers))
+    if spec.start.radius < needed * (1.0 - 1e-9):
+        raise ValueError(f"start.radius: {spec.start.radius:g} m puts {count} robots of radius "
+                         f"{spec.radius:g} m closer than their size; it needs at least "
+                         f"{needed:.4g} m")
 
 
 def _check_placement(
@@ -199,11 +316,21 @@ def _check_placement(
         raise ValueError("start: required with count (a disc {center, radius})")
 
 
+MIN_SEGMENT = 1e-6
+"""Shortest stretch of path (m): closer waypoints are one point (and a zero-length segment has
+no direction to follow)."""
+
+
+PlanMethod = Literal["visibility", "rrt_star"]
+SAMPLING: dict[str, bool] = {"visibility": False, "rrt_star": True}
+"""Whether each plan method samples (and so takes ``iterations``)."""
+
+
 class PlanSpec(Section):
     """How to plan the path from the herd's start centre to the goal centre (see
     :mod:`herdphys.planning` and docs/planning.md for the defaults' reasoning)."""
 
-    method: Literal["visibility", "rrt_star"] = "visibility"
+    method: PlanMethod = "visibility"
     """``visibility``: the shortest path around the inflated obstacles; ``rrt_star``: OMPL's
     sampling-based RRT* (the ``planning`` extra: OMPL 2)."""
     clearance: NonNegative | None = None
@@ -221,9 +348,14 @@ class PlanSpec(Section):
 
     @model_validator(mode="after")
     def _iterations_for_sampling(self) -> PlanSpec:
-        if self.iterations is not None and self.method != "rrt_star":
+        if self.iterations is not None and not self.samples:
             raise ValueError("iterations: only method rrt_star takes iterations")
         return self
+
+    @property
+    def samples(self) -> bool:
+        """Whether the planner samples (RRT*): it then takes ``iterations``."""
+        return SAMPLING[self.method]
 
 
 class PlannedSpec(Section):
@@ -263,8 +395,9 @@ class PathSpec(Section):
             raise ValueError("planned: records a finished plan and goes with waypoints, "
                              "not with plan")
         for i in range(1, len(self.waypoints)):
-            if self.waypoints[i] == self.waypoints[i - 1]:
-                raise ValueError(f"waypoints: entries {i - 1} and {i} are the same point")
+            if math.dist(self.waypoints[i], self.waypoints[i - 1]) < MIN_SEGMENT:
+                raise ValueError(f"waypoints: entries {i - 1} and {i} are the same point "
+                                 f"(less than {MIN_SEGMENT:g} m apart)")
         return self
 
 
@@ -289,11 +422,25 @@ class DangerSpec(Section):
         if (self.circle is None) == (self.polygon is None):
             raise ValueError("give exactly one of circle or polygon")
         if self.polygon is not None:
+            points = self.polygon
+            for i in range(len(points)):
+                j = (i + 1) % len(points)
+                if math.dist(points[i], points[j]) < MIN_SEGMENT:
+                    raise ValueError(f"polygon: vertices {min(i, j)} and {max(i, j)} are the "
+                                     f"same point (less than {MIN_SEGMENT:g} m apart)")
             crossing = _first_crossing(self.polygon)
             if crossing is not None:
                 raise ValueError(f"polygon: edges {crossing[0]} and {crossing[1]} cross; "
                                  "a region's outline must not cross itself")
+            if abs(_signed_area(points)) < MIN_SEGMENT**2:
+                raise ValueError("polygon: its vertices lie on one line; a region needs an area")
         return self
+
+
+def _signed_area(points: list[tuple[float, float]]) -> float:
+    n = len(points)
+    return 0.5 * sum(points[i][0] * points[(i + 1) % n][1] - points[(i + 1) % n][0] * points[i][1]
+                     for i in range(n))
 
 
 def _first_crossing(points: list[tuple[float, float]]) -> tuple[int, int] | None:
@@ -312,6 +459,34 @@ def _first_crossing(points: list[tuple[float, float]]) -> tuple[int, int] | None
             if (orient(a, b, c) * orient(a, b, d) < 0) and (orient(c, d, a) * orient(c, d, b) < 0):
                 return i, j
     return None
+
+
+class TerrainSpec(Section):
+    """Ground that slows what crosses it (mud, a slope): a circle or a polygon.
+
+    Where regions overlap, the slowest applies. See docs/robots.md for the model."""
+
+    name: Name
+    circle: CircleSpec | None = None
+    polygon: Annotated[list[Vec2], Field(min_length=3)] | None = None
+    speed_factor: Annotated[float, Strict(), _interval(0, 1, True, False)]
+    """Inside, a robot's top speed is this share of its own (``robots.unicycle.max_speed``,
+    or ``robots.drive.max_speed`` for holonomic robots, which have no cap elsewhere in paper
+    mode)."""
+    cow_speed_factor: Annotated[float, Strict(), _interval(0, 1, True, False)] = 1.0
+    """Inside, the herd drifts at this share of its speed outside: a cow's velocity damping
+    ``a`` becomes ``1 - (1 - a) / cow_speed_factor`` (1: cows do not feel the terrain)."""
+
+    @model_validator(mode="after")
+    def _one_shape(self) -> TerrainSpec:
+        if (self.circle is None) == (self.polygon is None):
+            raise ValueError("give exactly one of circle or polygon")
+        if self.polygon is not None:
+            crossing = _first_crossing(self.polygon)
+            if crossing is not None:
+                raise ValueError(f"polygon: edges {crossing[0]} and {crossing[1]} cross; "
+                                 "a region's outline must not cross itself")
+        return self
 
 
 class FenceSpec(Section):
@@ -413,6 +588,7 @@ class World(Section):
     robots: RobotsSpec = RobotsSpec(count=0)
     path: PathSpec | None = None
     danger: list[DangerSpec] = []
+    terrain: list[TerrainSpec] = []
     fences: list[FenceSpec] = []
     goal: GoalSpec | None = None
     controller: SerializeAsAny[ControllerSpec]
@@ -481,19 +657,21 @@ def safe_substeps(world: World) -> SubstepNeed:
     """The fewest substeps (at least ``MIN_CONTACT_SUBSTEPS``) at which no body travels more
     than ``SAFE_TRAVEL`` of the thinnest obstacle it can meet in one substep.
 
-    Robots move at most ``robots.drive.max_speed``. A cow moves at ``FASTEST_COW_SIGMAS`` times
-    the herd's speed spread on its own, and as fast as a robot when one pushes it. The thinnest
-    obstacle is the body's radius plus the thinnest of half a fence, another cow or a robot.
+    Robots move at most their top speed (``robots.drive.max_speed``, a unicycle's
+    ``max_speed``) and are as thin as half their narrowest side. A cow moves at
+    ``FASTEST_COW_SIGMAS`` times the herd's speed spread on its own, and as fast as a robot when
+    one pushes it. The thinnest obstacle is the body's half-width plus the thinnest of half a
+    fence, another cow or a robot.
     """
     import math
 
     from herdphys.herd import stationary_speed_spread
 
     fence = min((f.thickness / 2.0 for f in world.fences), default=math.inf)
-    cow_r, robot_r = world.herd.radius, world.robots.radius
+    cow_r, robot_r = world.herd.radius, world.robots.half_width
     robots = world.robots.size
     model = world.herd.model
-    robot_speed = world.robots.drive.max_speed if robots else 0.0
+    robot_speed = world.robots.top_speed if robots else 0.0
     cow_speed = max(FASTEST_COW_SIGMAS * stationary_speed_spread(model.damping, model.noise_var)
                     * math.sqrt(2.0), robot_speed)
     needs = [("cows", cow_speed, cow_r + min(fence, cow_r, robot_r if robots else math.inf))]
