@@ -22,6 +22,7 @@ from pydantic import BaseModel, ValidationError
 
 from herdphys import controllers, plugins
 from herdphys.errors import Problem, WorldError
+from herdphys.limits import world_limits
 from herdphys.world import Interval, World
 from herdphys.world_paths import FOLDERS
 
@@ -290,6 +291,13 @@ def validate_world(raw: dict[str, Any], source: str,
     problems[:] = [*problems[controller_problems:], *problems[:controller_problems]]
     if world is not None and not problems:
         _check_consistency(world, add)
+    if world is not None and not problems:
+        # What the machine can give (room to place the herd, memory) once the world is sound.
+        radius_set = any(p[:3] == ("herd", "start", "radius")[: len(p)] for p in set_paths)
+        count_set = any(p[:2] == ("herd", "count")[: len(p)] for p in set_paths)
+        limit = world_limits(world, count_was_set=count_set and not radius_set)
+        if limit is not None:
+            add(limit.key, limit.message)
     if problems:
         raise WorldError.of(problems)
     assert world is not None
