@@ -262,7 +262,7 @@ def _herd_clearance(o: MapOptions) -> float:
     from herdphys.spread import herd_clearance
 
     raw = {"name": "size", "herd": {"count": o.cows, "start": {"center": [0.0, 0.0],
-                                                                "radius": 1.0}},
+                                                                "radius": HERD_START_RADIUS}},
            "physics": {"collisions": True}, "controller": {"method": "hold"}}
     return herd_clearance(parse_world(raw, "size", plan=False))
 

@@ -70,9 +70,15 @@ def test_more_cows_than_the_memory_holds_are_refused_with_the_memory_they_need()
 
 
 def test_a_billion_robots_are_refused_too():
-    error = refusal("robots.count=1000000000")
+    error = refusal("robots.count=1000000000", "robots.start.radius=1e9")
     assert error.key == "robots.count"
     assert "1000000000 robots need about 4.1 TB of memory" in error.message
+
+
+def test_a_billion_robots_in_the_default_disc_are_refused_for_room_first():
+    error = refusal("robots.count=1000000000")
+    assert error.key == "robots.start.radius"
+    assert "closer than their size" in error.message
 
 
 def test_a_recording_beyond_the_memory_is_refused_naming_record_every(monkeypatch):
