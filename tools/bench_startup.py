@@ -4,7 +4,7 @@
 
 Each command runs in a fresh interpreter, best of ``--repeats``, interleaved with the bare
 ``python -c "import numpy, pymunk, yaml"`` so that a neighbour's load falls on both alike. The
-targets (issue 9): ``check`` within 2x the bare import, a short run within 3x.
+targets: ``check`` within 2x the bare import, a short run within 3x.
 """
 
 from __future__ import annotations
@@ -36,7 +36,8 @@ def main() -> int:
     out = Path(tempfile.mkdtemp()) / "run"
     cases = {
         "bare import numpy, pymunk, yaml": [py, "-c", "import numpy, pymunk, yaml"],
-        "herdphys --version": [py, "-m", "herdphys", "--help"],
+        "herdphys --version": [py, "-m", "herdphys", "--version"],
+        "herdphys --help (every command)": [py, "-m", "herdphys", "--help"],
         "check paper world": [py, "-m", "herdphys", "check", "worlds/paper-fixed-gain.yaml"],
         "run paper world, 100 s": [py, "-m", "herdphys", "worlds/paper-fixed-gain.yaml",
                                    "--headless", "--quiet", "--force", "--out", str(out),
