@@ -20,7 +20,8 @@ cows in a disc hardly wider than their spacing fail whenever the first lands nea
 **Memory.** A simulation keeps about :data:`SIMULATION_BYTES_PER_COW` per cow (measured at
 100 000 cows: 1.9 KB in paper mode, 3.4 KB in contact mode with the far-field kernel, with
 room for the contacts of a packed herd). The recorder keeps two position and two velocity
-numbers per cow per recorded row (32 bytes a cow: 320 KB a row at 10 000 cows), for up to
+numbers per recorded cow (every cow, or the ``output.record_cows`` subset) and robot per
+recorded row (32 bytes a cow: 320 KB a row at 10 000 cows), for up to
 ``duration / (dt * record_every) + 2`` rows, and saving stacks the rows into one array, so a
 full recording needs about twice that. Both are compared with the memory the system says is
 available (``MemAvailable`` in ``/proc/meminfo``, else the free physical pages).
@@ -77,10 +78,25 @@ def recorded_rows(world: World) -> int:
     return world.max_steps // world.output.record_every + 2
 
 
+def recorded_agents(world: World) -> int:
+    """The cows (``output.record_cows``) and robots each recorded row holds."""
+    return len(world.output.recorded_cows(world.herd.size)) + world.robots.size
+
+
 def recorder_bytes(world: World) -> int:
     """Memory a recorded run of the whole duration needs for its trajectory."""
-    agents = world.herd.size + world.robots.size
-    return RECORDER_COPIES * recorded_rows(world) * RECORDED_BYTES_PER_AGENT * agents
+    return (RECORDER_COPIES * recorded_rows(world) * RECORDED_BYTES_PER_AGENT
+            * recorded_agents(world))
+
+
+def _subset_hint(world: World, room: int) -> str:
+    """The ``output.record_cows`` that lets every row of the run fit in ``room`` bytes."""
+    m, robots = world.herd.size, world.robots.size
+    fit = room // (RECORDER_COPIES * recorded_rows(world) * RECORDED_BYTES_PER_AGENT) - robots
+    if fit < 1:
+        return "output.record_cows"
+    k = math.ceil(m / fit)
+    return f"output.record_cows: {{every: {k}}} keeps {len(range(0, m, k))} of {m}"
 
 
 def available_memory() -> int | None:
@@ -146,13 +162,17 @@ def world_limits(world: World, count_was_set: bool = False) -> BrokenLimit | Non
     recording = recorder_bytes(world)
     if need + recording > available:
         rows = recorded_rows(world)
-        per_row = RECORDED_BYTES_PER_AGENT * (herd.size + world.robots.size)
+        cows = len(world.output.recorded_cows(herd.size))
+        per_row = RECORDED_BYTES_PER_AGENT * (cows + robots)
         room = (available - need) // (RECORDER_COPIES * per_row)
         every = math.ceil(world.max_steps / max(1, room - 2)) if room > 2 else None
-        hint = (f"record every {every} steps or more, or shorten time.duration"
-                if every is not None else "shorten time.duration or simulate fewer cows")
+        hints = [f"record every {every} steps or more"] if every is not None else []
+        if cows > 1:
+            hints.append(f"record some of the cows ({_subset_hint(world, available - need)})")
+        hints.append("shorten time.duration")
+        whose = f" ({cows} of {herd.size} cows)" if cows < herd.size else ""
         return BrokenLimit(("output", "record_every"), (
-            f"recording {rows} rows of {size_text(per_row)} needs about "
+            f"recording {rows} rows of {size_text(per_row)}{whose} needs about "
             f"{size_text(recording)} of memory besides the simulation's "
-            f"{size_text(need)}; {size_text(available)} is available: {hint}"))
+            f"{size_text(need)}; {size_text(available)} is available: {', or '.join(hints)}"))
     return None

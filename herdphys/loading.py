@@ -535,8 +535,9 @@ def _describe(annotation: Any) -> str:
         return " or ".join(repr(value) for value in typing.get_args(annotation))
     if origin in (list, tuple):
         return "a list"
-    if _as_model(annotation) is not None:
-        return "a mapping of keys"
+    model = _as_model(annotation)
+    if model is not None:
+        return str(getattr(model, "described", "a mapping of keys"))
     words = {bool: "true or false", int: "a whole number", float: "a number", str: "text"}
     return words.get(annotation, getattr(annotation, "__name__", str(annotation)))
 
@@ -739,6 +740,10 @@ def _check_consistency(world: World, add: Callable[[Loc, str], None]) -> None:
             add(("danger", i, "name"),
                 f"{_show(region.name)} is already the name of danger[{seen[region.name]}]")
         seen[region.name] = i
+    subset = world.output.record_cows
+    if subset != "all" and subset.first is not None and subset.first > world.herd.size:
+        add(("output", "record_cows", "first"),
+            f"{subset.first} is more than the herd's {world.herd.size} cows")
     _check_robots_and_terrain(world, add)
 
 

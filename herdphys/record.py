@@ -10,7 +10,9 @@ the last), one array per column of :class:`herdphys.rows.Row` (``step``, ``t``, 
 (T, m, 2), ``robots`` (T, n, 2), ``robot_headings`` (T, n), ``herd_center`` (T, 2),
 ``path_deviation``, ``danger_counts``
 (T, k), ``contacts``, ``last_strike`` (T, m), ...), one (T,) array per controller telemetry
-value (``gain``, ...), ``danger_names`` (k,) and ``telemetry_names``.
+value (``gain``, ...), ``danger_names`` (k,) and ``telemetry_names``. With ``output.record_cows``
+set to a subset, the per-cow arrays hold only those cows, ``m`` is their number, and
+``cow_ids`` (m,) says which they are; the herd centre and the counts are still the whole herd's.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from herdphys.errors import UsageError
-from herdphys.rows import COLUMNS, NAMES_KEY, TELEMETRY_KEY, Row, empty_column
+from herdphys.rows import COLUMNS, COW_IDS_KEY, NAMES_KEY, TELEMETRY_KEY, Row, empty_column
 
 if TYPE_CHECKING:
     from herdphys.sim import Simulation
@@ -102,7 +104,13 @@ class Recorder:
         self.rows: list[Row] = []
         self.last_step = -1
         self.last_row: Row | None = None
-        self._no_strikes = np.full(sim.m, np.nan)
+        ids = sim.world.output.recorded_cows(sim.m)
+        self.cow_ids: np.ndarray | None = (
+            None if sim.world.output.record_cows == "all" else np.array(ids, dtype=np.int64))
+        """The recorded cows' ids; None: every cow."""
+        self._cows = slice(ids.start, ids.stop, ids.step)
+        """The recorded cows as a slice of the herd's arrays (a range of ids is one)."""
+        self._no_strikes = np.full(len(ids), np.nan)
 
     def due(self) -> bool:
         return self.sim.state.step % self.every == 0
@@ -116,11 +124,12 @@ class Recorder:
         metrics = sim.metrics
         sensor = sim.sensor
         has_path = sim.geometry.path is not None
+        cows = self._cows
         row = Row(
             step=state.step,
             t=state.t,
-            cows=state.cows.copy(),
-            cow_velocities=state.cow_velocities.copy(),
+            cows=state.cows[cows].copy(),
+            cow_velocities=state.cow_velocities[cows].copy(),
             robots=state.robots.copy(),
             robot_velocities=state.robot_velocities.copy(),
             robot_commands=state.commands.copy(),
@@ -134,7 +143,7 @@ class Recorder:
             contacts=len(state.contacts),
             robot_cow_strikes=metrics.strikes_so_far,
             leader_blocked_seconds=metrics.leader_blocked_so_far,
-            last_strike=(sensor.last_strike.copy() if sensor is not None
+            last_strike=(sensor.last_strike[cows].copy() if sensor is not None
                          else self._no_strikes),
             telemetry={name: float(sim.controller.telemetry[k])
                        for k, name in enumerate(self.telemetry_names)},
@@ -154,12 +163,14 @@ class Recorder:
                 out[column.name] = np.array([getattr(r, column.name) for r in rows],
                                             dtype=column.dtype)
             else:
-                out[column.name] = empty_column(column, 0, sim.m, sim.n,
+                out[column.name] = empty_column(column, 0, len(self._no_strikes), sim.n,
                                                 len(sim.geometry.regions))
         for name in self.telemetry_names:
             out[name] = np.array([r.telemetry[name] for r in rows], dtype=np.float64)
         out[NAMES_KEY] = np.array(sim.geometry.regions.names, dtype=str)
         out[TELEMETRY_KEY] = np.array(self.telemetry_names, dtype=str)
+        if self.cow_ids is not None:
+            out[COW_IDS_KEY] = self.cow_ids.copy()
         return out
 
     def save(self, path: Path) -> None:

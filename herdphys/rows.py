@@ -6,6 +6,11 @@ each with what it is (:class:`Column`: the array it becomes in ``trajectory.npz`
 unit in the frame's panel, and when it means something), so that the recorder writes, and the
 renderer, the timeline and the plots read, the same names. A controller's telemetry (``gain``,
 ...) travels in :attr:`Row.telemetry` and is saved as one (T,) array per name.
+
+The per-cow columns (``cows``, ``cow_velocities``, ``last_strike``) hold the recorded cows
+only: every cow by default, or the subset ``output.record_cows`` names, whose ids a saved
+trajectory keeps in ``cow_ids`` (:func:`cow_ids`). The other columns (the herd centre, the
+danger counts, ...) are the simulation's, over the whole herd.
 """
 
 from __future__ import annotations
@@ -117,6 +122,18 @@ COLUMN_NAMES = frozenset(c.name for c in COLUMNS)
 PANEL_COLUMNS = tuple(c for c in COLUMNS if c.label)
 NAMES_KEY = "danger_names"
 TELEMETRY_KEY = "telemetry_names"
+COW_IDS_KEY = "cow_ids"
+"""The recorded cows' ids (int64, ascending), in a trajectory that holds only some of the herd
+(``output.record_cows``); absent when it holds every cow."""
+
+
+def cow_ids(trajectory: Mapping[str, np.ndarray]) -> np.ndarray:
+    """The ids of the cows whose columns a saved trajectory holds (all of them: 0 to m - 1,
+    unless it says otherwise)."""
+    if COW_IDS_KEY in trajectory:
+        return np.asarray(trajectory[COW_IDS_KEY], dtype=np.int64)
+    cows = trajectory["cows"]
+    return np.arange(cows.shape[1] if cows.ndim == 3 else 0, dtype=np.int64)
 
 
 def empty_column(column: Column, steps: int, m: int, n: int, k: int) -> np.ndarray:
@@ -136,7 +153,8 @@ def telemetry_names(trajectory: Mapping[str, np.ndarray]) -> tuple[str, ...]:
         return tuple(str(x) for x in trajectory[TELEMETRY_KEY])
     steps = len(trajectory["t"])
     return tuple(key for key, value in trajectory.items()
-                 if key not in COLUMN_NAMES and key != NAMES_KEY and value.shape == (steps,))
+                 if key not in COLUMN_NAMES and key not in (NAMES_KEY, COW_IDS_KEY)
+                 and value.shape == (steps,))
 
 
 def complete_trajectory(trajectory: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:

@@ -21,7 +21,9 @@ from pydantic import (
     ConfigDict,
     Field,
     SerializeAsAny,
+    SerializerFunctionWrapHandler,
     Strict,
+    model_serializer,
     model_validator,
 )
 
@@ -518,8 +520,53 @@ class GoalSpec(Section):
     radius: Positive
 
 
+class CowSubset(Section):
+    """Some of the cows, for a recording that must fit in memory: every ``every``-th cow
+    (cows 0, k, 2k, ...) or the ``first`` N (cows 0 to N - 1). Exactly one of the two."""
+
+    every: Count | None = None
+    first: Count | None = None
+    described: ClassVar[str] = "{every: k} or {first: N}"
+    """What an error message says this kind of value is."""
+
+    @model_validator(mode="after")
+    def _one(self) -> CowSubset:
+        if (self.every is None) == (self.first is None):
+            raise ValueError("give one of every (every k-th cow) or first (the first N cows)"
+                             + (", not both" if self.every is not None else ""))
+        return self
+
+    @model_serializer(mode="wrap")
+    def _given(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """The one key given (a resolved world file reads ``{every: 10}``)."""
+        return {k: v for k, v in handler(self).items() if v is not None}
+
+    def ids(self, m: int) -> range:
+        """The recorded cows of a herd of ``m``, in order."""
+        if self.every is not None:
+            return range(0, m, self.every)
+        assert self.first is not None
+        return range(min(self.first, m))
+
+
 class OutputSpec(Section):
     record_every: Count = 10
+    record_cows: Literal["all"] | CowSubset = "all"
+    """Which cows each recorded row holds: ``all``, ``{every: k}`` or ``{first: N}``. Only the
+    recording is thinned: the simulation, its metrics and the herd centre use every cow."""
+
+    @model_serializer(mode="wrap")
+    def _without_all(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """``record_cows`` only when it is a subset: a world recording every cow resolves to
+        the same file as before the key existed."""
+        out: dict[str, Any] = handler(self)
+        if self.record_cows == "all":
+            out.pop("record_cows", None)
+        return out
+
+    def recorded_cows(self, m: int) -> range:
+        """The ids of the cows a run of ``m`` cows records, in order."""
+        return range(m) if self.record_cows == "all" else self.record_cows.ids(m)
 
 
 class MetricsSpec(Section):

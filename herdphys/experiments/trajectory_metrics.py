@@ -18,6 +18,10 @@ cost nothing during a run and can be recomputed from any saved ``trajectory.npz`
   radius: cows overlapping by more than half their width, which bodies cannot do;
 * ``closest_approach``: the smallest over the danger regions of the herd centre's closest
   approach (m, 0 if it went inside), from ``metrics.json``.
+
+``herd_radius``, ``nearest_neighbour``, ``touch_share`` and ``overlap_share`` are None for a
+run that recorded only some of the cows (``output.record_cows``): the gaps between some of the
+cows are not the herd's.
 """
 
 from __future__ import annotations
@@ -44,7 +48,10 @@ def trajectory_metrics(world: World, arrays: Mapping[str, np.ndarray],
         "mean_separation": mean_separation(arrays),
         "turn_speed_ratio": turn_speed_ratio(world, arrays),
     }
-    out.update(herd_shape(cows, world.herd.radius))
+    if world.output.record_cows == "all":
+        out.update(herd_shape(cows, world.herd.radius))
+    else:   # distances between some of the cows are not the herd's
+        out.update(herd_shape(cows[:, :0], world.herd.radius))
     closest = [d["closest_approach"] for d in metrics.get("danger", {}).values()]
     out["closest_approach"] = float(min(closest)) if closest else None
     return out

@@ -33,7 +33,7 @@ from herdphys.herd import equilibrium_distance, pair_force_magnitude
 from herdphys.modes import mode_class
 from herdphys.render import style
 from herdphys.render.view import world_extent
-from herdphys.rows import telemetry_names
+from herdphys.rows import COW_IDS_KEY, telemetry_names
 from herdphys.world import World
 
 if TYPE_CHECKING:
@@ -195,10 +195,11 @@ def _draw_run(ax: Axes, traj: Mapping[str, np.ndarray], cows: bool = True,
             zorder=5, label=label or "herd centre $p_f$")
     if cows:
         c = traj["cows"]
+        some = f" ({len(traj[COW_IDS_KEY])} recorded)" if COW_IDS_KEY in traj else ""
         ax.scatter(c[0, :, 0], c[0, :, 1], s=3, color=style.mpl(style.TEXT_DIM), zorder=5,
-                   label="cows at start")
+                   label=f"cows at start{some}")
         ax.scatter(c[-1, :, 0], c[-1, :, 1], s=3, color=style.mpl(style.COW), zorder=5,
-                   label=f"cows at t = {float(traj['t'][-1]):.0f} s")
+                   label=f"cows at t = {float(traj['t'][-1]):.0f} s{some}")
 
 
 def _title(world: World, metrics: Mapping[str, object] | None) -> str:

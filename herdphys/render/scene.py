@@ -202,6 +202,16 @@ def _inside_any(regions: Regions, pts: np.ndarray) -> np.ndarray:
     return inside
 
 
+def _subset_note(world: World) -> str:
+    """What the legend adds to "cow" when the run recorded only some of the herd."""
+    subset = world.output.record_cows
+    if subset == "all":
+        return ""
+    if subset.every is not None:
+        return f" (1 in {subset.every} shown)"
+    return f" (the first {subset.first} shown)"
+
+
 @dataclass(frozen=True)
 class _Footprint:
     """A unicycle's outline (m): a box of length by width, or a circle of radius."""
@@ -492,7 +502,8 @@ class Scene:
     def _legend_items(self) -> list[tuple[pygame.Surface, float]]:
         """Symbol-and-name pictures for the legend line, each with its vertical middle."""
         fonts, world = self.fonts, self.world
-        entries: list[tuple[pygame.Surface | None, float, str]] = [(*self._cow, "cow")]
+        entries: list[tuple[pygame.Surface | None, float, str]] = [
+            (*self._cow, "cow" + _subset_note(world))]
         if world.robots.size:
             entries.append((*self._leader, "leader"))
             if world.robots.size > 1:
