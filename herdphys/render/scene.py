@@ -9,6 +9,13 @@ to their heading, with a nose line), the herd centre, and the heads-up panel.
 Cows and robots are drawn to scale but never smaller than a few pixels: on the paper's 600 m
 map a 0.75 m cow would otherwise be one and a half pixels wide. The map itself is to scale
 (see the scale bar).
+
+A large herd (:data:`POINT_HERD` cows drawn or more) whose cows are narrower than a pixel at the
+frame's scale is drawn as points instead: one pixel a cow, written into the frame's pixels in
+one numpy assignment, rather than a disc blitted per cow. Enlarged to a few pixels, ten
+thousand cows would only merge into a blot; as points the herd's density shows, and the frame
+costs a fraction of the blits (docs/scale.md, "Rendering"). A smaller herd keeps its discs at
+any scale, so that every cow stays visible.
 """
 
 from __future__ import annotations
@@ -32,6 +39,9 @@ from herdphys.terrain import Terrain
 from herdphys.world import World
 
 SUPERSAMPLE = 2
+POINT_HERD = 1000
+"""The fewest cows drawn as points when a cow is narrower than a pixel (see the module's
+description); fewer keep their discs."""
 TELEMETRY_UNITS = {"s_min": " m", "separation": " m"}
 STRIKE_FLASH = 10.0
 """Sim seconds a struck cow stays marked (at least half a second of playback)."""
@@ -202,6 +212,13 @@ def _inside_any(regions: Regions, pts: np.ndarray) -> np.ndarray:
     return inside
 
 
+def cows_as_points_at(world: World, scale: float) -> bool:
+    """Whether a frame at ``scale`` (pixels a metre) draws the world's cows as points: a large
+    herd (:data:`POINT_HERD` recorded cows or more) of cows narrower than a pixel."""
+    drawn = len(world.output.recorded_cows(world.herd.size))
+    return drawn >= POINT_HERD and 2.0 * world.herd.radius * scale < 1.0
+
+
 def _subset_note(world: World) -> str:
     """What the legend adds to "cow" when the run recorded only some of the herd."""
     subset = world.output.record_cows
@@ -251,8 +268,10 @@ class Scene:
     """Draws frames of one world at one size. :meth:`draw` returns the same surface each time
     (overwritten by the next call)."""
 
-    def __init__(self, world: World, size: tuple[int, int], speed: float | None = None
-                 ) -> None:
+    def __init__(self, world: World, size: tuple[int, int], speed: float | None = None,
+                 cows_as_points: bool | None = None) -> None:
+        """``cows_as_points``: draw every cow as a point (True) or a disc (False); None: as the
+        world's herd and the frame's scale say (:func:`cows_as_points`)."""
         self.world = world
         self.view = View.fit(world_extent(world), size)
         self.size = size
@@ -264,6 +283,8 @@ class Scene:
         self.regions = Regions.of_danger(world.danger)
         self.terrain = Terrain.from_world(world).regions
         self.footprint = _Footprint.of(world)
+        self.cows_as_points = (cows_as_points_at(world, self.view.scale)
+                               if cows_as_points is None else cows_as_points)
         w, h = size
         self.unit = max(1.0, w / 640)
         """One 'pixel' of line width at 640 px wide; lines scale with the frame."""
@@ -601,14 +622,17 @@ class Scene:
         cows = view.px(frame.cows)
         self._draw_strikes(surf, frame, cows)
         danger = _inside_any(self.regions, frame.cows) if len(self.regions) else None
-        sprite, half = self._cow
-        red, _ = self._cow_danger
-        corners = np.rint(cows - half).astype(int).tolist()
-        if danger is None or not danger.any():
-            surf.fblits([(sprite, c) for c in corners])
+        if self.cows_as_points:
+            self._draw_cow_points(surf, cows, danger)
         else:
-            surf.fblits([(red if bad else sprite, c)
-                         for c, bad in zip(corners, danger.tolist(), strict=True)])
+            sprite, half = self._cow
+            red, _ = self._cow_danger
+            corners = np.rint(cows - half).astype(int).tolist()
+            if danger is None or not danger.any():
+                surf.fblits([(sprite, c) for c in corners])
+            else:
+                surf.fblits([(red if bad else sprite, c)
+                             for c, bad in zip(corners, danger.tolist(), strict=True)])
         if len(frame.robots):
             robots = view.px(frame.robots)
             headings = frame.headings
@@ -628,6 +652,25 @@ class Scene:
         assert self._scale_bar is not None
         surf.blit(self._scale_bar, self._scale_bar_pos)
         return surf
+
+    def _draw_cow_points(self, surf: pygame.Surface, cows: np.ndarray,
+                         danger: np.ndarray | None) -> None:
+        """Each cow as the one pixel its centre falls in (red inside a danger region), in one
+        assignment to the frame's pixels; cows off the frame are left out."""
+        w, h = self.size
+        ix = np.floor(cows[:, 0]).astype(np.intp)
+        iy = np.floor(cows[:, 1]).astype(np.intp)
+        on = (ix >= 0) & (ix < w) & (iy >= 0) & (iy < h)
+        cow = surf.map_rgb(style.COW)
+        if danger is None:
+            color: np.ndarray | int = cow
+        else:
+            color = np.where(danger[on], surf.map_rgb(style.COW_IN_DANGER), cow)
+        pixels = pygame.surfarray.pixels2d(surf)
+        try:
+            pixels[ix[on], iy[on]] = color
+        finally:
+            del pixels   # unlocks the surface
 
     def _draw_unicycles(self, surf: pygame.Surface, robots: np.ndarray,
                         headings: np.ndarray) -> None:
