@@ -15,7 +15,8 @@ With ``--cows``, each herd size is the world with that many cows at the paper's 
 (a disc of 25 m for 30 cows), the approximate herd force, on a ``--map`` large enough that a
 cow is narrower than a pixel (3 km x 2 km: 0.6 px at 1280 wide). Its frames are drawn twice in
 turn, ``--repeat`` times each: with every cow a disc (the drawing before points existed) and as
-the scene draws them (points from ``scene.POINT_HERD`` cows on), in the same process.
+the scene draws them (points from ``scene.POINT_HERD`` cows on), in the same process; each
+``--formats`` encoder (mp4 by default) is then timed on the frames as drawn now.
 """
 
 from __future__ import annotations
@@ -148,23 +149,32 @@ def herd_sizes(args: argparse.Namespace, size: tuple[int, int]) -> int:
     print(f"world {args.world.name} on a {args.map[0]}x{args.map[1]} m map, {size[0]}x{size[1]}, "
           f"{frames} frames per trial at {speed:g}x, best and median of {args.repeat}; "
           f"points from {POINT_HERD} cows")
+    encode = [fmt for fmt in args.formats if fmt != "draw"]
     print(f"{'cows':>7}  {'cow px':>6}  {'discs best':>10}  {'median':>7}  {'drawn as':>8}  "
-          f"{'best':>7}  {'median':>7}  {'best / discs':>12}")
+          f"{'best':>7}  {'median':>7}  {'best / discs':>12}"
+          + "".join(f"  {'+ ' + fmt + ' best':>11}" for fmt in encode))
     for cows in args.cows:
         world, rows = simulate(args.world, frames, speed, args.fps,
                                herd_overrides(cows, args.map))
         scene = Scene(world, size)  # type: ignore[arg-type]
         drawn = "points" if scene.cows_as_points else "discs"
         rates: dict[bool | None, list[float]] = {False: [], None: []}
-        for _ in range(args.repeat):
-            for mode, found in rates.items():
-                elapsed, n = time_draw(world, rows, size, frames, args.fps, speed, mode)
-                found.append(n / elapsed)
+        encoded: dict[str, list[float]] = {fmt: [] for fmt in encode}
+        with tempfile.TemporaryDirectory() as tmp:
+            for _ in range(args.repeat):
+                for mode, found in rates.items():
+                    elapsed, n = time_draw(world, rows, size, frames, args.fps, speed, mode)
+                    found.append(n / elapsed)
+                for fmt, found in encoded.items():
+                    elapsed, n = time_encode(world, rows, size, frames, args.fps, speed,
+                                             f".{fmt}", Path(tmp))
+                    found.append(n / elapsed)
         discs, now = rates[False], rates[None]
         width = 2.0 * world.herd.radius * scene.view.scale  # type: ignore[attr-defined]
         print(f"{cows:>7}  {width:>6.2f}  {max(discs):>10.1f}  "
               f"{statistics.median(discs):>7.1f}  {drawn:>8}  {max(now):>7.1f}  "
-              f"{statistics.median(now):>7.1f}  {max(now) / max(discs):>11.1f}x")
+              f"{statistics.median(now):>7.1f}  {max(now) / max(discs):>11.1f}x"
+              + "".join(f"  {max(found):>11.1f}" for found in encoded.values()))
     return 0
 
 
