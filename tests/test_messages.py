@@ -84,7 +84,7 @@ def test_unknown_keys_come_before_the_other_problems():
 def test_an_unknown_key_without_a_near_name_lists_the_known_ones():
     raw = minimal_world(output={"every": 3})
     assert problems(raw) == ["w.yaml: output.every: unknown key 'every'; known keys here: "
-                             "record_every"]
+                             "record_every, record_cows"]
 
 
 def test_problems_in_the_controller_and_the_sections_are_all_listed_in_file_order():
