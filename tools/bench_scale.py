@@ -2,7 +2,7 @@
 
     python tools/bench_scale.py [--cows 300 1000 3000 10000 30000 100000]
                                 [--modes paper contact] [--seconds 4] [--exact-max 30000]
-                                [--theta 0.5]
+                                [--theta 0.6]
 
 Each world is the paper world (Method 1, robots, path) with ``--cows`` cows in a start disc
 grown to keep the paper's density (25 m for 30 cows), no goal, on a map large enough to hold
@@ -104,7 +104,7 @@ def main() -> int:
                         help="approximate time per measurement")
     parser.add_argument("--exact-max", type=int, default=30_000,
                         help="largest herd the exact kernel is measured at")
-    parser.add_argument("--theta", type=float, default=0.5)
+    parser.add_argument("--theta", type=float, default=0.6)   # the world default
     args = parser.parse_args()
 
     measure(scaled_world(30, "paper", "approximate", args.theta, 3), 2)   # numba caches loaded
