@@ -21,8 +21,8 @@ from typing import Any
 
 from herdphys.experiments.executors import Executor
 from herdphys.experiments.plan import Axis, SweepPlan, plan_sweep
-from herdphys.experiments.stats import Estimate, summarize, summarize_proportion
-from herdphys.experiments.sweep import SweepResult, run_sweep
+from herdphys.experiments.stats import row_number, summarize, summarize_proportion
+from herdphys.experiments.sweep import SweepResult, run_sweeps
 
 WORLDS = ("crossing.yaml", "gate.yaml", "paper-fenced-lane.yaml")
 METHODS: dict[str, str] = {
@@ -91,25 +91,8 @@ def run_layer_study(plans: Mapping[str, SweepPlan], *, executor: Executor,
                     out: Path | None = None, force: bool = False, progress: bool = False,
                     log: Callable[[str], None] | None = None) -> dict[str, SweepResult]:
     """Run every planned sweep; with ``out``, each in ``out/sweeps/<world>/``."""
-    results = {}
-    for name, plan in plans.items():
-        if log is not None:
-            log(f"layer study: {name} ({plan.size} runs)")
-        results[name] = run_sweep(plan.world_path, plan=plan,
-                                  out=out / "sweeps" / name if out is not None else None,
-                                  executor=executor, force=force, progress=progress)
-    return results
-
-
-def _value(row: Mapping[str, Any], key: str) -> float | None:
-    value = row.get(key)
-    if value is None or value == "":
-        return None
-    return float(value)
-
-
-def _estimate(e: Estimate) -> dict[str, float | int | None]:
-    return {"n": e.n, "mean": e.mean, "low": e.low, "high": e.high}
+    return run_sweeps(plans, executor=executor, what="layer study", out=out,
+                      force=force, progress=progress, log=log)
 
 
 def analyse(results: Mapping[str, SweepResult], settings: StudySettings) -> dict[str, Any]:
@@ -132,21 +115,21 @@ def analyse(results: Mapping[str, SweepResult], settings: StudySettings) -> dict
                 seeds = sorted(k for (v, k) in by if v == value)
                 entry: dict[str, Any] = {
                     "runs": len(seeds),
-                    "reached_goal": _estimate(summarize_proportion(
-                        [bool(by[(value, k)]["reached_goal"]) for k in seeds])),
+                    "reached_goal": summarize_proportion(
+                        [bool(by[(value, k)]["reached_goal"]) for k in seeds]).as_json(),
                     "metrics": {},
                 }
                 for key, _, _ in METRICS:
-                    values = [_value(by[(value, k)], key) for k in seeds]
+                    values = [row_number(by[(value, k)], key) for k in seeds]
                     mean = summarize([v for v in values if v is not None])
                     diffs = []
                     for k, v in zip(seeds, values, strict=True):
-                        base = _value(by[(bare, k)], key) if (bare, k) in by else None
+                        base = row_number(by[(bare, k)], key) if (bare, k) in by else None
                         if v is not None and base is not None:
                             diffs.append(v - base)
                     entry["metrics"][key] = {
-                        "mean": _estimate(mean),
-                        "paired_difference": (_estimate(summarize(diffs))
+                        "mean": mean.as_json(),
+                        "paired_difference": (summarize(diffs).as_json()
                                               if name != "none" else None),
                     }
                 method_out[name] = entry

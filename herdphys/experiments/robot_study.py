@@ -27,8 +27,8 @@ from typing import Any
 from herdphys.experiments.executors import Executor
 from herdphys.experiments.methods import ADAPTIVE_GAIN, FIELD_A, FIXED_GAIN
 from herdphys.experiments.plan import Axis, SweepPlan, plan_sweep
-from herdphys.experiments.stats import Estimate, summarize, summarize_proportion
-from herdphys.experiments.sweep import SweepResult, run_sweep
+from herdphys.experiments.stats import row_number, summarize, summarize_proportion
+from herdphys.experiments.sweep import SweepResult, run_sweeps
 
 METHODS: dict[str, str] = {
     "Method 1": FIXED_GAIN,
@@ -93,25 +93,9 @@ def run_robot_study(plans: Mapping[str, SweepPlan], *, executor: Executor,
                     out: Path | None = None, force: bool = False, progress: bool = False,
                     log: Callable[[str], None] | None = None) -> dict[str, SweepResult]:
     """Run every planned sweep; with ``out``, each in ``out/sweeps/<method>/``."""
-    results = {}
-    for method, plan in plans.items():
-        if log is not None:
-            log(f"robot study: {method} ({plan.size} runs)")
-        folder = out / "sweeps" / method.lower().replace(" ", "-") if out is not None else None
-        results[method] = run_sweep(plan.world_path, plan=plan, out=folder, executor=executor,
-                                    force=force, progress=progress)
-    return results
-
-
-def _value(row: Mapping[str, Any], key: str) -> float | None:
-    value = row.get(key)
-    if value is None or value == "":
-        return None
-    return float(value)
-
-
-def _estimate(e: Estimate) -> dict[str, float | int | None]:
-    return {"n": e.n, "mean": e.mean, "low": e.low, "high": e.high}
+    return run_sweeps(plans, executor=executor, what="robot study", out=out,
+                      folder_of=lambda method: method.lower().replace(" ", "-"),
+                      force=force, progress=progress, log=log)
 
 
 def analyse(results: Mapping[str, SweepResult], settings: StudySettings) -> dict[str, Any]:
@@ -139,22 +123,22 @@ def analyse(results: Mapping[str, SweepResult], settings: StudySettings) -> dict
                     rows = [by[(mode, dynamics, ground, k)] for k in seeds]
                     entry: dict[str, Any] = {
                         "runs": len(rows),
-                        "reached_goal": _estimate(summarize_proportion(
-                            [bool(r["reached_goal"]) for r in rows])),
+                        "reached_goal": summarize_proportion(
+                            [bool(r["reached_goal"]) for r in rows]).as_json(),
                         "metrics": {},
                     }
                     for key, _, _ in METRICS:
-                        values = [_value(r, key) for r in rows]
+                        values = [row_number(r, key) for r in rows]
                         diffs = []
                         for k, v in zip(seeds, values, strict=True):
                             base = by.get((mode, *BASELINE, k))
-                            b = _value(base, key) if base is not None else None
+                            b = row_number(base, key) if base is not None else None
                             if v is not None and b is not None:
                                 diffs.append(v - b)
                         entry["metrics"][key] = {
-                            "mean": _estimate(summarize([v for v in values if v is not None])),
+                            "mean": summarize([v for v in values if v is not None]).as_json(),
                             "paired_difference": (None if (dynamics, ground) == BASELINE
-                                                  else _estimate(summarize(diffs))),
+                                                  else summarize(diffs).as_json()),
                         }
                     mode_out[f"{dynamics}, {ground}"] = entry
             method_out["modes"][mode] = mode_out
@@ -166,10 +150,10 @@ def analyse(results: Mapping[str, SweepResult], settings: StudySettings) -> dict
                         other = by.get((mode, "holonomic", ground, k))
                         if (m, d, g) != (mode, "unicycle", ground) or other is None:
                             continue
-                        v, b = _value(row, key), _value(other, key)
+                        v, b = row_number(row, key), row_number(other, key)
                         if v is not None and b is not None:
                             diffs.append(v - b)
-                    contrast[key] = _estimate(summarize(diffs))
+                    contrast[key] = summarize(diffs).as_json()
                 method_out["unicycle_cost"][f"{mode}, {ground}"] = contrast
         out["methods"][method] = method_out
     return out

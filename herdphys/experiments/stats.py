@@ -11,10 +11,11 @@ runs.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from statistics import NormalDist
+from typing import Any
 
 Z_975 = NormalDist().inv_cdf(0.975)
 
@@ -28,6 +29,18 @@ class Estimate:
     std: float | None
     low: float | None
     high: float | None
+
+    def as_json(self) -> dict[str, float | int | None]:
+        """The estimate as a study's ``report.json`` holds it."""
+        return {"n": self.n, "mean": self.mean, "low": self.low, "high": self.high}
+
+
+def row_number(row: Mapping[str, Any], key: str) -> float | None:
+    """One run's metric as a number; None where the run has none (an empty cell)."""
+    value = row.get(key)
+    if value is None or value == "":
+        return None
+    return float(value)
 
 
 def summarize(values: Sequence[float]) -> Estimate:

@@ -24,7 +24,7 @@ from __future__ import annotations
 import json
 import shutil
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -328,3 +328,19 @@ def load_results(folder: str | Path) -> list[dict[str, str]]:
 def comparable(rows: Sequence[Row]) -> list[Row]:
     """Rows without the timing columns: what must be identical across executors and resumes."""
     return [{k: v for k, v in row.items() if k not in TIMING} for row in rows]
+
+
+def run_sweeps(plans: Mapping[str, SweepPlan], *, executor: Executor, what: str,
+               out: Path | None = None, folder_of: Callable[[str], str] = str,
+               force: bool = False, progress: bool = False,
+               log: Callable[[str], None] | None = None) -> dict[str, SweepResult]:
+    """A study's planned sweeps one after the other; with ``out``, each in
+    ``out/sweeps/<folder_of(name)>/`` (so a stopped study resumes where it stopped)."""
+    results = {}
+    for name, plan in plans.items():
+        if log is not None:
+            log(f"{what}: {name} ({plan.size} runs)")
+        folder = out / "sweeps" / folder_of(name) if out is not None else None
+        results[name] = run_sweep(plan.world_path, plan=plan, out=folder, executor=executor,
+                                  force=force, progress=progress)
+    return results
