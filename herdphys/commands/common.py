@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Iterator
+from pathlib import Path
 
 from herdphys.errors import UsageError
 from herdphys.loading import load_world
@@ -30,6 +31,23 @@ def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--executor", default="processes", metavar="WHERE",
                         help="processes (default), serial, dask-local (a Dask LocalCluster) "
                              "or dask://HOST:PORT (an existing Dask scheduler)")
+
+
+def add_study_arguments(parser: argparse.ArgumentParser, *, quick: str, worlds: str) -> None:
+    """What every study command takes: its output folder, seeds, ``--quick``, where its
+    worlds are, an executor, ``--force`` and ``--quiet``."""
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR",
+                        help="output folder: report.md, report.json, sweeps/")
+    parser.add_argument("--seeds", type=int, default=20, metavar="N",
+                        help="seeds per combination (default 20)")
+    parser.add_argument("--seed", type=int, default=None, metavar="BASE",
+                        help="base seed the runs' seeds derive from (default the worlds' own)")
+    parser.add_argument("--quick", action="store_true", help=quick)
+    parser.add_argument("--worlds", type=Path, default=None, metavar="DIR", help=worlds)
+    add_executor_arguments(parser)
+    parser.add_argument("--force", action="store_true",
+                        help="discard what DIR holds and start over")
+    parser.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
 def check_executor_arguments(args: argparse.Namespace) -> None:

@@ -13,25 +13,14 @@ import shlex
 import sys
 from pathlib import Path
 
-from herdphys.commands.common import add_executor_arguments, check_executor_arguments
+from herdphys.commands.common import add_study_arguments, check_executor_arguments
 from herdphys.errors import UsageError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", type=Path, required=True, metavar="DIR",
-                        help="output folder: report.md, report.json, sweeps/")
-    parser.add_argument("--seeds", type=int, default=20, metavar="N",
-                        help="seeds per combination (default 20)")
-    parser.add_argument("--seed", type=int, default=None, metavar="BASE",
-                        help="base seed the runs' seeds derive from (default the worlds' own)")
-    parser.add_argument("--quick", action="store_true",
-                        help="3 seeds, runs cut at 1500 s, Method 1 only: a minute or two")
-    parser.add_argument("--worlds", type=Path, default=None, metavar="DIR",
-                        help="folder of the study's world files (default the shipped ones)")
-    add_executor_arguments(parser)
-    parser.add_argument("--force", action="store_true",
-                        help="discard what DIR holds and start over")
-    parser.add_argument("--quiet", action="store_true", help="no progress bars")
+    add_study_arguments(
+        parser, quick="3 seeds, runs cut at 1500 s, Method 1 only: a minute or two",
+        worlds="folder of the study's world files (default the shipped ones)")
 
 
 def main(args: argparse.Namespace) -> int:

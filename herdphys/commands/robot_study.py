@@ -14,27 +14,15 @@ import shlex
 import sys
 from pathlib import Path
 
-from herdphys.commands.common import add_executor_arguments, check_executor_arguments
+from herdphys.commands.common import add_study_arguments, check_executor_arguments
 from herdphys.errors import UsageError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", type=Path, required=True, metavar="DIR",
-                        help="output folder: report.md, report.json, sweeps/")
-    parser.add_argument("--seeds", type=int, default=20, metavar="N",
-                        help="seeds per combination (default 20)")
-    parser.add_argument("--seed", type=int, default=None, metavar="BASE",
-                        help="base seed the runs' seeds derive from (default the worlds' own)")
+    add_study_arguments(parser, quick="3 seeds: a few minutes on 2 cores",
+                        worlds="folder of the paper's world files (default the shipped ones)")
     parser.add_argument("--methods", nargs="+", default=None, metavar="M",
                         help="which methods: 1 2 3 (default all three)")
-    parser.add_argument("--quick", action="store_true",
-                        help="3 seeds: a few minutes on 2 cores")
-    parser.add_argument("--worlds", type=Path, default=None, metavar="DIR",
-                        help="folder of the paper's world files (default the shipped ones)")
-    add_executor_arguments(parser)
-    parser.add_argument("--force", action="store_true",
-                        help="discard what DIR holds and start over")
-    parser.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
 def main(args: argparse.Namespace) -> int:
