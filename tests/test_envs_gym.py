@@ -218,7 +218,7 @@ def test_human_mode_plays_in_the_live_window(world_file):
     env = make(world_file(), render_mode="human", render_speed=1e6)
     env.reset(seed=0)
     env.step(np.zeros(2))
-    assert env.unwrapped._live.window.frames_drawn >= 1
+    assert env.unwrapped.display.live.window.frames_drawn >= 1
     env.close()
 
 

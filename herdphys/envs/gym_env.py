@@ -21,7 +21,7 @@ import numpy as np
 from herdphys.envs import spaces
 from herdphys.envs.episode import MAX_WORLD_SEED, Episode
 from herdphys.envs.options import parse_options
-from herdphys.envs.rendering import RENDER_MODES, Frames, Live
+from herdphys.envs.rendering import RENDER_MODES, Display
 from herdphys.errors import UsageError
 from herdphys.world import World
 
@@ -38,8 +38,6 @@ class HerdingEnv(gym.Env[ObsType, np.ndarray]):
     def __init__(self, world: str | Path | World, render_mode: str | None = None,
                  **options: Any) -> None:
         self.options = parse_options(options)
-        if render_mode is not None and render_mode not in RENDER_MODES:
-            raise UsageError(f"herdphys env: render_mode: must be one of {RENDER_MODES}")
         self.render_mode = render_mode
         self.episode = Episode(world, self.options, self.options.action == "robots")
         self.builder = self.episode.builder
@@ -49,8 +47,7 @@ class HerdingEnv(gym.Env[ObsType, np.ndarray]):
             self.builder, self.options.observation))
         self._dict = self.options.observation == "dict"
         self._shape = (1, self.builder.size)
-        self._frames: Frames | None = None
-        self._live: Live | None = None
+        self.display = Display(render_mode, self.episode)
 
     @property
     def sim(self) -> Any:
@@ -73,8 +70,7 @@ class HerdingEnv(gym.Env[ObsType, np.ndarray]):
         episode.reset(world_seed)
         out = np.empty((1, self.builder.size), dtype=np.float32)
         episode.builder.build(episode.state, LEADER, out)
-        if self.render_mode == "human":
-            self._show()
+        self.display.after_step()
         return self._observation(out), {"t": 0.0, "world_seed": world_seed}
 
     def step(self, action: np.ndarray) -> tuple[ObsType, SupportsFloat, bool, bool,
@@ -90,30 +86,16 @@ class HerdingEnv(gym.Env[ObsType, np.ndarray]):
             info["metrics"] = episode.metrics()
             if episode.error is not None:
                 info["error"] = str(episode.error)
-        if self.render_mode == "human":
-            self._show()
+        self.display.after_step()
         obs = self.builder.as_dict(out[0]) if self._dict else out[0]
         return obs, reward, episode.terminated, episode.truncated, info
 
     def render(self) -> np.ndarray | None:
-        if self.render_mode != "rgb_array" or self.episode.sim is None:
-            return None
-        if self._frames is None:
-            self._frames = Frames(self.episode.base_world, self.options.render_size)
-        return self._frames.draw(self.episode.sim)
-
-    def _show(self) -> None:
-        if self._live is None:
-            self._live = Live(self.episode.base_world, self.options.render_speed)
-        assert self.episode.sim is not None
-        self._live.show(self.episode.sim)
+        return self.display.frame()
 
     def metrics(self) -> dict[str, Any]:
         """The run's metrics so far (``metrics.json``'s keys)."""
         return self.episode.metrics()
 
     def close(self) -> None:
-        if self._live is not None:
-            self._live.close()
-            self._live = None
-        self._frames = None
+        self.display.close()

@@ -24,7 +24,7 @@ from pettingzoo import ParallelEnv
 from herdphys.envs import spaces
 from herdphys.envs.episode import MAX_WORLD_SEED, Episode
 from herdphys.envs.options import parse_options
-from herdphys.envs.rendering import RENDER_MODES, Frames, Live
+from herdphys.envs.rendering import RENDER_MODES, Display
 from herdphys.errors import UsageError
 from herdphys.world import World
 
@@ -40,8 +40,6 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
     def __init__(self, world: str | Path | World, render_mode: str | None = None,
                  **options: Any) -> None:
         self.options = parse_options({**options, "action": "robots"})
-        if render_mode is not None and render_mode not in RENDER_MODES:
-            raise UsageError(f"herdphys env: render_mode: must be one of {RENDER_MODES}")
         self.render_mode = render_mode
         self.episode = Episode(world, self.options, all_robots=True, observe_all=True)
         self.builder = self.episode.builder
@@ -57,8 +55,7 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
         self._actions = np.zeros((n, 2))
         self._dict = self.options.observation == "dict"
         self._np_random: np.random.Generator | None = None
-        self._frames: Frames | None = None
-        self._live: Live | None = None
+        self.display = Display(render_mode, self.episode)
 
     def observation_space(self, agent: str) -> gym.Space[Any]:
         return self._observation_spaces[agent]
@@ -91,8 +88,7 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
         self.agents = list(self.possible_agents)
         out = np.empty((len(self._observers), self.builder.size), dtype=np.float32)
         self.builder.build(self.episode.state, self._observers, out)
-        if self.render_mode == "human":
-            self._show()
+        self.display.after_step()
         infos = {a: {"t": 0.0, "world_seed": world_seed} for a in self.agents}
         return self._observations(out), infos
 
@@ -124,22 +120,11 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
         infos = {a: (dict(info) if k else info) for k, a in enumerate(agents)}
         if terminated or truncated:
             self.agents = []
-        if self.render_mode == "human":
-            self._show()
+        self.display.after_step()
         return observations, rewards, terminations, truncations, infos
 
     def render(self) -> np.ndarray | None:
-        if self.render_mode != "rgb_array" or self.episode.sim is None:
-            return None
-        if self._frames is None:
-            self._frames = Frames(self.episode.base_world, self.options.render_size)
-        return self._frames.draw(self.episode.sim)
-
-    def _show(self) -> None:
-        if self._live is None:
-            self._live = Live(self.episode.base_world, self.options.render_speed)
-        assert self.episode.sim is not None
-        self._live.show(self.episode.sim)
+        return self.display.frame()
 
     def state(self) -> np.ndarray:
         """Every body's position and velocity, (2 (m + n) 2,) flattened (a global state)."""
@@ -149,7 +134,4 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
         return self.episode.metrics()
 
     def close(self) -> None:
-        if self._live is not None:
-            self._live.close()
-            self._live = None
-        self._frames = None
+        self.display.close()

@@ -14,10 +14,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from herdphys.errors import UsageError
 from herdphys.record import Recorder
 from herdphys.render.options import RenderOptions
 
 if TYPE_CHECKING:
+    from herdphys.envs.episode import Episode
     from herdphys.sim import Simulation
     from herdphys.world import World
 
@@ -87,3 +89,39 @@ class Live:
     def close(self) -> None:
         self.window.quit = True           # close now, without waiting on the last frame
         self.window.close()
+
+
+class Display:
+    """An environment's ``render_mode``: frames or the window, made when first asked for (the
+    Gymnasium and the PettingZoo environment show their episode alike)."""
+
+    def __init__(self, render_mode: str | None, episode: Episode) -> None:
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise UsageError(f"herdphys env: render_mode: must be one of {RENDER_MODES}")
+        self.render_mode = render_mode
+        self.episode = episode
+        self.frames: Frames | None = None
+        self.live: Live | None = None
+
+    def frame(self) -> np.ndarray | None:
+        """``render()``: the current state as an RGB array (``rgb_array`` mode, else None)."""
+        if self.render_mode != "rgb_array" or self.episode.sim is None:
+            return None
+        if self.frames is None:
+            self.frames = Frames(self.episode.base_world, self.episode.options.render_size)
+        return self.frames.draw(self.episode.sim)
+
+    def after_step(self) -> None:
+        """In ``human`` mode, show the state a reset or step has just reached."""
+        if self.render_mode != "human":
+            return
+        if self.live is None:
+            self.live = Live(self.episode.base_world, self.episode.options.render_speed)
+        assert self.episode.sim is not None
+        self.live.show(self.episode.sim)
+
+    def close(self) -> None:
+        if self.live is not None:
+            self.live.close()
+            self.live = None
+        self.frames = None
