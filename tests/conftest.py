@@ -75,6 +75,15 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
+def as_at_a_terminal() -> None:
+    """``preexec_fn`` of a child that a test stops with Ctrl-C: SIGINT as a terminal's
+    foreground process has it, even when the tests themselves run in the background (where
+    the shell starts them with SIGINT ignored, and a child would inherit that)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def wait_for(condition: Callable[[], bool], proc: subprocess.Popen[str]) -> None:
     """Poll until ``condition`` holds or the process ends (no wall-clock deadline)."""
     import time

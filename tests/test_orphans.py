@@ -10,7 +10,7 @@ import time
 import psutil
 import pytest
 
-from tests.conftest import PAPER_WORLD, ROOT
+from tests.conftest import PAPER_WORLD, ROOT, as_at_a_terminal
 
 POLL = 0.1
 POLLS = 3000          # a bound on polls, not a deadline: 300 s even if every poll were slow
@@ -46,7 +46,8 @@ def start_sweep(out, executor: str) -> subprocess.Popen[bytes]:
         [sys.executable, "-m", "herdphys", "sweep", str(PAPER_WORLD), "--out", str(out),
          "--grid", "controller.k_L=2,4", "--seeds", "100", "--set", "time.duration=2000",
          "--workers", "2", "--executor", executor, "--quiet"],
-        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        preexec_fn=as_at_a_terminal)
 
 
 @pytest.mark.parametrize(("executor", "how"), [

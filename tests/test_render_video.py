@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tests.conftest import PAPER_WORLD, let_it_work, run_cli, wait_for
+from tests.conftest import PAPER_WORLD, as_at_a_terminal, let_it_work, run_cli, wait_for
 
 SHORT = ("--set", "time.duration=200")
 # 200 s at 20 sim s per video second and 10 fps: a frame every 2 s, t = 0, 2, ..., 200.
@@ -168,7 +168,7 @@ def test_ctrl_c_during_a_run_still_finishes_the_video_with_the_last_recorded_row
          "--out", str(out), "--set", "goal=null", "--set", "time.duration=100000000",
          "--video", str(video), "--size", "320", "--fps", "30", "--speed", "3000"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
-        start_new_session=True)
+        start_new_session=True, preexec_fn=as_at_a_terminal)
     wait_for(lambda: bool(list(tmp_path.glob(".run.partial-*.mp4"))), proc)
     let_it_work(proc, 1.0)   # well past the first frames, however busy the machine is
     os.killpg(proc.pid, signal.SIGINT)

@@ -10,7 +10,14 @@ import yaml
 
 from herdphys.loading import load_world, parse_world
 from herdphys.run import run_world
-from tests.conftest import PAPER_WORLD, let_it_work, minimal_world, run_cli, wait_for
+from tests.conftest import (
+    PAPER_WORLD,
+    as_at_a_terminal,
+    let_it_work,
+    minimal_world,
+    run_cli,
+    wait_for,
+)
 
 METRICS = ("reached_goal", "time_to_goal", "steps", "sim_time", "max_path_deviation",
            "fraction_outside_bounds", "mean_lead_distance", "danger", "min_cow_distance",
@@ -128,7 +135,8 @@ def test_ctrl_c_ends_a_cli_run_with_exit_130_and_an_incomplete_folder(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-m", "herdphys", str(PAPER_WORLD), "--headless", "--out", str(out),
          "--set", "goal=null", "--set", "time.duration=100000000"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+        preexec_fn=as_at_a_terminal)
     wait_for(lambda: (out / "world.yaml").exists(), proc)
     let_it_work(proc, 1.0)   # past the first steps, however busy the machine is
     proc.send_signal(signal.SIGINT)
