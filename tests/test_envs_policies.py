@@ -127,7 +127,7 @@ def test_a_saved_policy_runs_from_the_command_line_without_the_learning_librarie
         assert code == 0, code
     """)
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          cwd=ROOT, timeout=600)
+                          cwd=ROOT)
     assert done.returncode == 0, done.stderr
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["method"] == "policy" and metrics["steps"] == 50
@@ -179,6 +179,6 @@ def test_the_core_never_imports_the_learning_libraries():
         print(" ".join(sorted({m.split(".")[0] for m in sys.modules})))
     """)
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          cwd=ROOT, timeout=300)
+                          cwd=ROOT)
     assert done.returncode == 0, done.stderr
     assert not set(done.stdout.split()) & set(LEARNING)

@@ -9,12 +9,8 @@ docs/robots.md.
 from __future__ import annotations
 
 import argparse
-import json
-import shlex
-import sys
-from pathlib import Path
 
-from herdphys.commands.common import add_study_arguments, check_executor_arguments
+from herdphys.commands.common import add_study_arguments, check_study_arguments, run_study
 from herdphys.errors import UsageError
 
 
@@ -26,7 +22,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.experiments.executors import make_executor
     from herdphys.experiments.methods import worlds_folder
     from herdphys.experiments.robot_study import (
         METHODS,
@@ -37,11 +32,8 @@ def main(args: argparse.Namespace) -> int:
         render,
         run_robot_study,
     )
-    from herdphys.record import atomic_write_text, write_json
 
-    check_executor_arguments(args)
-    if args.seeds < 1:
-        raise UsageError(f"--seeds {args.seeds}: must be >= 1")
+    check_study_arguments(args)
     try:
         methods = methods_from(args.methods) if args.methods else tuple(METHODS)
     except ValueError as exc:
@@ -50,20 +42,4 @@ def main(args: argparse.Namespace) -> int:
                              methods=methods)
     folder = worlds_folder(args.worlds, tuple(METHODS[m] for m in methods))
     plans = plan_robot_study(folder, settings)
-    out: Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
-    executor = make_executor(args.executor, args.workers)
-    try:
-        results = run_robot_study(plans, executor=executor, out=out, force=args.force,
-                                  progress=not args.quiet and sys.stdout.isatty(),
-                                  log=None if args.quiet else print)
-    finally:
-        executor.close()
-    report = analyse(results, settings)
-    command = shlex.join(["python", "-m", "herdphys", "robot-study", *sys.argv[2:]])
-    report["command"] = command
-    write_json(out / "report.json", json.loads(json.dumps(report)))
-    atomic_write_text(out / "report.md", render(report, command))
-    if not args.quiet:
-        print(f"report: {out / 'report.md'}")
-    return 0
+    return run_study(args, "robot-study", plans, settings, run_robot_study, analyse, render)
