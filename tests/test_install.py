@@ -8,7 +8,9 @@ import importlib.metadata
 import importlib.resources
 import io
 import json
+import sysconfig
 import tomllib
+from pathlib import Path
 
 import pytest
 
@@ -29,12 +31,27 @@ def cli(*args: object) -> tuple[int, str, str]:
     return code, out.getvalue(), err.getvalue()
 
 
-def test_the_package_data_holds_every_world_of_the_worlds_folder_byte_for_byte():
+def installed_worlds() -> dict[str, bytes]:
+    """The world files the installed herdphys holds: those a wheel install recorded (the tests
+    may import herdphys from the source tree beside it), else, for an editable install, what
+    its finder maps ``herdphys.worlds`` to."""
+    site = sysconfig.get_paths()["purelib"]    # not a source tree's herdphys.egg-info
+    dist = next(iter(importlib.metadata.distributions(name="herdphys", path=[site])))
+    recorded = [f for f in dist.files or ()
+                if tuple(f.parts[:2]) == ("herdphys", "worlds") and f.suffix == ".yaml"]
+    if recorded:
+        return {f.name: Path(str(dist.locate_file(f))).read_bytes() for f in recorded}
     packaged = importlib.resources.files("herdphys.worlds")
+    return {p.name: p.read_bytes() for p in packaged.iterdir() if p.name.endswith(".yaml")}
+
+
+def test_the_package_data_holds_every_world_of_the_worlds_folder_byte_for_byte():
     names = sorted(p.name for p in WORLDS.glob("*.yaml"))
     assert set(PAPER_WORLDS) <= set(names)
+    installed = installed_worlds()
+    assert sorted(installed) == names
     for name in names:
-        assert (packaged / name).read_bytes() == (WORLDS / name).read_bytes()
+        assert installed[name] == (WORLDS / name).read_bytes()
 
 
 def test_the_build_maps_the_worlds_folder_into_the_package_and_finds_every_other_package():
