@@ -133,11 +133,13 @@ def balancing_constant(size: float, balance: float, influence: float, pull: floa
 def _at(x: float, y: float, gx: float, gy: float, k_goal: float, conical: bool,
         centers: np.ndarray, influence: np.ndarray, k_obst: np.ndarray,
         cutoff: bool, geodesic: bool, g_centers: np.ndarray, g_radii: np.ndarray,
-        g_verts: np.ndarray, g_to_goal: np.ndarray) -> tuple[float, float, float]:
+        g_verts: np.ndarray, g_to_goal: np.ndarray, g_fences: np.ndarray, g_clear: float,
+        g_goal_clear: float, g_vert_clear: np.ndarray) -> tuple[float, float, float]:
     """(U, Fx, Fy) of the total field at (x, y)."""
     rest = 0.0
     if geodesic:
-        gx, gy, rest = carrot(x, y, gx, gy, g_centers, g_radii, g_verts, g_to_goal)
+        gx, gy, rest = carrot(x, y, gx, gy, g_centers, g_radii, g_verts, g_to_goal, g_fences,
+                              g_clear, g_goal_clear, g_vert_clear)
     dx = x - gx
     dy = y - gy
     dist = math.sqrt(dx * dx + dy * dy)
@@ -175,11 +177,13 @@ def _at(x: float, y: float, gx: float, gy: float, k_goal: float, conical: bool,
 def _evaluate(xy: np.ndarray, gx: float, gy: float, k_goal: float, conical: bool,
               centers: np.ndarray, influence: np.ndarray, k_obst: np.ndarray, cutoff: bool,
               geodesic: bool, g_centers: np.ndarray, g_radii: np.ndarray,
-              g_verts: np.ndarray, g_to_goal: np.ndarray,
+              g_verts: np.ndarray, g_to_goal: np.ndarray, g_fences: np.ndarray,
+              g_clear: float, g_goal_clear: float, g_vert_clear: np.ndarray,
               u_out: np.ndarray, f_out: np.ndarray) -> None:
     for j in range(xy.shape[0]):
         u, fx, fy = _at(xy[j, 0], xy[j, 1], gx, gy, k_goal, conical, centers, influence,
-                        k_obst, cutoff, geodesic, g_centers, g_radii, g_verts, g_to_goal)
+                        k_obst, cutoff, geodesic, g_centers, g_radii, g_verts, g_to_goal,
+                        g_fences, g_clear, g_goal_clear, g_vert_clear)
         u_out[j] = u
         f_out[j, 0] = fx
         f_out[j, 1] = fy
@@ -286,8 +290,21 @@ class Field:
         )
         if consts.attraction != "geodesic":
             return field
+        fences = np.zeros((0, 4))
+        fence_clearance = 0.0
+        if world.fences:
+            from herdphys.split import holding_fences
+            from herdphys.spread import herd_clearance
+
+            fences = holding_fences(world)
+            if len(fences):
+                fence_clearance = (consts.clearance if consts.clearance is not None
+                                   else herd_clearance(world))
         around = GeodesicGoal.build(goal, field.centers, field.balance_distances(),
-                                    keep_out=(_herd_start(world),))
+                                    keep_out=(_herd_start(world),), fences=fences,
+                                    clearance=fence_clearance,
+                                    bounds=(0.0, float(world.map.width), 0.0,
+                                            float(world.map.height)))
         return replace(field, attraction="geodesic", geodesic=around)
 
     def balance_distances(self) -> np.ndarray:
@@ -322,7 +339,9 @@ class Field:
         packed = (self.goal[0], self.goal[1], self.k_goal, self.attraction != "quadratic",
                   self.centers, self.influence, self.k_obst, self.repulsion == "cutoff",
                   g is not None, g.centers if g else empty, g.radii if g else np.zeros(0),
-                  g.verts if g else empty, g.to_goal if g else np.zeros(0))
+                  g.verts if g else empty, g.to_goal if g else np.zeros(0),
+                  g.fences if g else np.zeros((0, 4)), g.clearance if g else 0.0,
+                  g.goal_clear if g else 0.0, g.vert_clear if g else np.zeros(0))
         object.__setattr__(self, "_packed", packed)
         return packed
 

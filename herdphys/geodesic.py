@@ -19,12 +19,27 @@ if the goal is in view), one compiled loop; the pull points at that corner, the 
 point inside a disc (the herd centre can be pushed a few metres in) is first moved radially
 out to the polygon. A disc that holds the goal is left out (the herd must be let in to reach
 it), and so is a disc that holds the herd's start.
+
+**Fences.** Where fences hold (contact mode; :func:`herdphys.split.holding_fences`), ``L`` goes
+round them too: a fence segment is an occluder, and about every fence corner and end stands a
+ring of :data:`FENCE_SIDES` graph nodes, radius ``r`` (over ``cos(pi / FENCE_SIDES)``, so the
+ring's sides keep ``r`` from the corner). ``r`` is the clearance, by default the field's (1.5
+times the herd's expected radius, the room it keeps from a region's edge), but no more than
+:data:`PASSAGE_SHARE` of the way from that corner to the nearest other fence, so a lane
+narrower than the herd still has nodes down its middle. Nodes nearer a fence than their ``r``,
+in a disc, or off the map are dropped (a fence that runs to the map's edge is not walked
+round outside it). A leg of the way (between two nodes, or from ``p`` or a node to the goal)
+is blocked if it crosses a fence segment or comes nearer one than the smaller clearance of its
+two ends; a node's is its ring's ``r``, that of ``p``, the goal or a disc corner is the
+clearance or its own distance to the nearest fence if that is less (a herd pressed against a
+fence still sees the way along it). In paper mode, or without fences, nothing of this applies
+and ``L`` is the one round the discs alone.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -33,6 +48,11 @@ from herdphys.kernels import njit
 SIDES = 36
 """Sides of the polygon that stands for a balance disc (10 degrees each)."""
 _OUT = 1.0 / math.cos(math.pi / SIDES)
+FENCE_SIDES = 16
+"""Corners of the ring about each fence corner or end the way goes round it by."""
+PASSAGE_SHARE = 0.45
+"""A fence corner's ring is no wider than this share of the way to the nearest other fence
+(the passage past it stays open down its middle)."""
 _GRAZE = 1.0 - 1e-9
 """Segments that only touch a disc (a polygon's own sides) do not count as crossing it."""
 
@@ -58,8 +78,60 @@ def _blocked(ax: float, ay: float, bx: float, by: float, centers: np.ndarray,
 
 
 @njit(cache=True)
+def _point_segment2(x: float, y: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """The squared distance from (x, y) to the segment a-b."""
+    dx = bx - ax
+    dy = by - ay
+    length2 = dx * dx + dy * dy
+    u = ((x - ax) * dx + (y - ay) * dy) / length2 if length2 > 0.0 else 0.0
+    u = min(max(u, 0.0), 1.0)
+    px = ax + u * dx - x
+    py = ay + u * dy - y
+    return px * px + py * py
+
+
+@njit(cache=True)
+def _near_fence(ax: float, ay: float, bx: float, by: float, fences: np.ndarray,
+                clear: float) -> bool:
+    """Whether the segment a-b crosses a fence segment or comes nearer one than ``clear``."""
+    r2 = (clear * _GRAZE) * (clear * _GRAZE)
+    ex = bx - ax
+    ey = by - ay
+    for k in range(fences.shape[0]):
+        f0x = fences[k, 0]
+        f0y = fences[k, 1]
+        f1x = fences[k, 2]
+        f1y = fences[k, 3]
+        o1 = ex * (f0y - ay) - ey * (f0x - ax)
+        o2 = ex * (f1y - ay) - ey * (f1x - ax)
+        gx = f1x - f0x
+        gy = f1y - f0y
+        o3 = gx * (ay - f0y) - gy * (ax - f0x)
+        o4 = gx * (by - f0y) - gy * (bx - f0x)
+        if o1 * o2 < 0.0 and o3 * o4 < 0.0:
+            return True
+        if r2 > 0.0 and (_point_segment2(ax, ay, f0x, f0y, f1x, f1y) < r2
+                         or _point_segment2(bx, by, f0x, f0y, f1x, f1y) < r2
+                         or _point_segment2(f0x, f0y, ax, ay, bx, by) < r2
+                         or _point_segment2(f1x, f1y, ax, ay, bx, by) < r2):
+            return True
+    return False
+
+
+@njit(cache=True)
+def _fence_gap(x: float, y: float, fences: np.ndarray, clear: float) -> float:
+    """``min(clear, distance from (x, y) to the nearest fence)``."""
+    best = clear * clear
+    for k in range(fences.shape[0]):
+        best = min(best, _point_segment2(x, y, fences[k, 0], fences[k, 1], fences[k, 2],
+                                         fences[k, 3]))
+    return math.sqrt(best)
+
+
+@njit(cache=True)
 def carrot(x: float, y: float, gx: float, gy: float, centers: np.ndarray, radii: np.ndarray,
-           verts: np.ndarray, to_goal: np.ndarray) -> tuple[float, float, float]:
+           verts: np.ndarray, to_goal: np.ndarray, fences: np.ndarray, clear: float,
+           goal_clear: float, vert_clear: np.ndarray) -> tuple[float, float, float]:
     """(cx, cy, rest): the point the shortest way from (x, y) to the goal heads for first, and
     the length of the way on from there (0 when the carrot is the goal)."""
     for _ in range(4):                       # out of the discs it is in (overlaps: a few times)
@@ -78,7 +150,10 @@ def carrot(x: float, y: float, gx: float, gy: float, centers: np.ndarray, radii:
                 moved = True
         if not moved:
             break
-    if not _blocked(x, y, gx, gy, centers, radii):
+    fenced = fences.shape[0] > 0
+    own = _fence_gap(x, y, fences, clear) if fenced else 0.0
+    if not _blocked(x, y, gx, gy, centers, radii) and not (
+            fenced and _near_fence(x, y, gx, gy, fences, min(own, goal_clear))):
         return gx, gy, 0.0
     best = np.inf
     bx = gx
@@ -92,6 +167,8 @@ def carrot(x: float, y: float, gx: float, gy: float, centers: np.ndarray, radii:
         d = math.sqrt((vx - x) * (vx - x) + (vy - y) * (vy - y))
         if d + rest >= best or _blocked(x, y, vx, vy, centers, radii):
             continue
+        if fenced and _near_fence(x, y, vx, vy, fences, min(own, vert_clear[v])):
+            continue
         best = d + rest
         bx = vx
         by = vy
@@ -101,23 +178,62 @@ def carrot(x: float, y: float, gx: float, gy: float, centers: np.ndarray, radii:
 
 
 @njit(cache=True)
-def _visible_pairs(verts: np.ndarray, centers: np.ndarray, radii: np.ndarray
+def _visible_pairs(verts: np.ndarray, centers: np.ndarray, radii: np.ndarray,
+                   fences: np.ndarray, vert_clear: np.ndarray
                    ) -> tuple[np.ndarray, np.ndarray]:
     n = verts.shape[0]
+    fenced = fences.shape[0] > 0
     a = []
     b = []
     for i in range(n):
         for j in range(i + 1, n):
-            if not _blocked(verts[i, 0], verts[i, 1], verts[j, 0], verts[j, 1], centers,
-                            radii):
-                a.append(i)
-                b.append(j)
+            if _blocked(verts[i, 0], verts[i, 1], verts[j, 0], verts[j, 1], centers, radii):
+                continue
+            if fenced and _near_fence(verts[i, 0], verts[i, 1], verts[j, 0], verts[j, 1],
+                                      fences, min(vert_clear[i], vert_clear[j])):
+                continue
+            a.append(i)
+            b.append(j)
     return np.array(a, dtype=np.int64), np.array(b, dtype=np.int64)
+
+
+def _fence_nodes(fences: np.ndarray, clear: float, centers: np.ndarray, radii: np.ndarray,
+                 bounds: tuple[float, float, float, float] | None
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """The nodes the way goes round the fences by, with each one's clearance: about every
+    fence corner and end a ring of :data:`FENCE_SIDES` corners, those that keep the corner's
+    clearance from every fence, lie in no disc and (with ``bounds``) on the map."""
+    if not len(fences) or clear <= 0.0:
+        return np.zeros((0, 2)), np.zeros(0)
+    ends = np.unique(np.concatenate([fences[:, :2], fences[:, 2:]]), axis=0)
+    angles = 2.0 * math.pi * np.arange(FENCE_SIDES) / FENCE_SIDES
+    ring = np.stack([np.cos(angles), np.sin(angles)], 1) / math.cos(math.pi / FENCE_SIDES)
+    nodes: list[np.ndarray] = []
+    gaps: list[np.ndarray] = []
+    for end in ends:
+        others = [k for k in range(len(fences))
+                  if _point_segment2(end[0], end[1], *fences[k]) > 1e-12]
+        room = min((math.sqrt(_point_segment2(end[0], end[1], *fences[k])) for k in others),
+                   default=math.inf)
+        r = min(clear, PASSAGE_SHARE * room)
+        corners = end + r * ring
+        keep = np.array([_fence_gap(cx, cy, fences, r) >= r * _GRAZE for cx, cy in corners])
+        if len(radii):
+            keep &= (np.hypot(corners[:, None, 0] - centers[None, :, 0],
+                              corners[:, None, 1] - centers[None, :, 1])
+                     >= radii[None, :] * _GRAZE).all(axis=1)
+        if bounds is not None:
+            x0, x1, y0, y1 = bounds
+            keep &= ((corners[:, 0] >= x0) & (corners[:, 0] <= x1)
+                     & (corners[:, 1] >= y0) & (corners[:, 1] <= y1))
+        nodes.append(corners[keep])
+        gaps.append(np.full(int(keep.sum()), r))
+    return np.concatenate(nodes), np.concatenate(gaps)
 
 
 @dataclass(frozen=True)
 class GeodesicGoal:
-    """The goal and the discs the way to it goes round, with the graph's distances."""
+    """The goal and the discs and fences the way to it goes round, with the graph's distances."""
 
     goal: tuple[float, float]
     centers: np.ndarray
@@ -125,19 +241,34 @@ class GeodesicGoal:
     radii: np.ndarray
     """(k,) their radii (m)."""
     verts: np.ndarray
-    """(v, 2) the polygons' corners that lie in no disc."""
+    """(v, 2) the polygons' corners that lie in no disc, then the fence nodes."""
     to_goal: np.ndarray
     """(v,) the shortest way from each corner to the goal (m; inf if none)."""
+    fences: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+    """(f, 4) the fence segments ``(ax, ay, bx, by)`` the way may not cross."""
+    clearance: float = 0.0
+    """How far (m) the way keeps from a fence where there is room."""
+    goal_clear: float = 0.0
+    """The clearance of a leg that ends at the goal: ``min(clearance, its distance to a
+    fence)``."""
+    vert_clear: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    """(v,) the clearance of a leg that ends at each corner."""
 
     @classmethod
     def build(cls, goal: tuple[float, float], centers: np.ndarray, radii: np.ndarray,
-              keep_out: tuple[tuple[float, float], ...] = ()) -> GeodesicGoal:
+              keep_out: tuple[tuple[float, float], ...] = (),
+              fences: np.ndarray | None = None, clearance: float = 0.0,
+              bounds: tuple[float, float, float, float] | None = None) -> GeodesicGoal:
         """The discs (centres, radii) round which the way to ``goal`` goes; a disc holding the
-        goal or a point of ``keep_out`` (the herd's start) is left out."""
+        goal or a point of ``keep_out`` (the herd's start) is left out. ``fences`` (f, 4): the
+        segments the way goes round too, ``clearance`` (m) off them where there is room;
+        ``bounds`` ``(x0, x1, y0, y1)``: the map, which the fence nodes must lie on."""
         import networkx as nx
 
         centers = np.ascontiguousarray(centers, dtype=np.float64).reshape(-1, 2)
         radii = np.ascontiguousarray(radii, dtype=np.float64).reshape(-1)
+        fences = np.ascontiguousarray(fences if fences is not None else np.zeros((0, 4)),
+                                      dtype=np.float64).reshape(-1, 4)
         keep = np.ones(len(radii), dtype=bool)
         for point in (goal, *keep_out):
             keep &= np.hypot(centers[:, 0] - point[0], centers[:, 1] - point[1]) >= radii
@@ -151,25 +282,39 @@ class GeodesicGoal:
                                verts[:, None, 1] - centers[None, :, 1])
                       < radii[None, :] * _GRAZE).any(axis=1)
             verts = np.ascontiguousarray(verts[~inside])
+        vert_clear = np.array([_fence_gap(vx, vy, fences, clearance) for vx, vy in verts])
+        nodes, node_clear = _fence_nodes(fences, clearance, centers, radii, bounds)
+        if len(nodes):
+            verts = np.ascontiguousarray(np.concatenate([verts, nodes]))
+            vert_clear = np.concatenate([vert_clear, node_clear])
+        vert_clear = np.ascontiguousarray(vert_clear, dtype=np.float64).reshape(-1)
+        goal_clear = _fence_gap(goal[0], goal[1], fences, clearance)
+        fenced = len(fences) > 0
         to_goal = np.full(len(verts), np.inf)
         if len(verts):
             graph: nx.Graph[int] = nx.Graph()
-            a, b = _visible_pairs(verts, centers, radii)
+            a, b = _visible_pairs(verts, centers, radii, fences, vert_clear)
             lengths = np.hypot(*(verts[a] - verts[b]).T)
             graph.add_weighted_edges_from(zip(a.tolist(), b.tolist(), lengths.tolist(),
                                               strict=True))
             g = len(verts)
             for v in range(len(verts)):
-                if not _blocked(verts[v, 0], verts[v, 1], goal[0], goal[1], centers, radii):
-                    graph.add_edge(v, g, weight=float(math.dist(verts[v], goal)))
+                if _blocked(verts[v, 0], verts[v, 1], goal[0], goal[1], centers, radii):
+                    continue
+                if fenced and _near_fence(verts[v, 0], verts[v, 1], goal[0], goal[1], fences,
+                                          min(goal_clear, float(vert_clear[v]))):
+                    continue
+                graph.add_edge(v, g, weight=float(math.dist(verts[v], goal)))
             if graph.has_node(g):
                 for v, dist in nx.single_source_dijkstra_path_length(graph, g).items():
                     if v != g:
                         to_goal[v] = dist
-        return cls(goal, centers, radii, verts, to_goal)
+        return cls(goal, centers, radii, verts, to_goal, fences, float(clearance), goal_clear,
+                   vert_clear)
 
     def distance(self, x: float, y: float) -> float:
-        """``L(p)``: the shortest way from (x, y) to the goal round the discs (m)."""
+        """``L(p)``: the shortest way from (x, y) to the goal round the discs and fences (m)."""
         cx, cy, rest = carrot(float(x), float(y), self.goal[0], self.goal[1], self.centers,
-                              self.radii, self.verts, self.to_goal)
+                              self.radii, self.verts, self.to_goal, self.fences, self.clearance,
+                              self.goal_clear, self.vert_clear)
         return math.hypot(cx - x, cy - y) + rest

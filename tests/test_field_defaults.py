@@ -105,6 +105,50 @@ def test_the_conical_pull_holds_the_herd_in_the_hollow_the_geodesic_pull_leads_i
     assert round_["reached_goal"] and round_["danger_entries"] == 0
 
 
+def l_fence_world(mode: str) -> dict:
+    """An L-shaped fence between the herd's start and the goal: the way goes round its end."""
+    return {
+        "name": "l-fence", "seed": 3,
+        "map": {"width": 600, "height": 400},
+        "time": {"dt": 1.0, "duration": 100},
+        "physics": {"collisions": mode == "contact"},
+        "herd": {"count": 10, "start": {"center": [100, 200], "radius": 10}},
+        "robots": {"count": 5, "start": {"center": [130, 200], "radius": 3}},
+        "fences": [{"polyline": [[300, 20], [300, 300], [200, 300]]}],
+        "goal": {"center": [500, 200], "radius": 20},
+        "controller": {"method": "potential_field"},
+    }
+
+
+def test_the_geodesic_distance_goes_round_a_fence_that_holds():
+    world = parse_world(l_fence_world("contact"), "w")
+    around = Field.from_world(world).geodesic
+    assert around is not None and len(around.fences) == 2
+    clearance = herd_clearance(world)
+    assert around.clearance == pytest.approx(clearance)
+    # from behind the fence: up to its corner, along the top arm and down past its end
+    p, goal = (250.0, 200.0), (500.0, 200.0)
+    walk = (math.dist(p, (200.0 - clearance, 300.0 + clearance))
+            + 100.0 + 2 * clearance + math.dist((300.0 + clearance, 300.0 + clearance), goal))
+    assert around.distance(*p) > math.dist(p, goal) + 100.0
+    assert around.distance(*p) == pytest.approx(walk, rel=0.1)
+    assert around.distance(*p) <= walk * 1.001        # no longer than one walkable way
+    # where the goal is in plain view (clear of the fence by its clearance): |p - g|
+    for seen in ((450.0, 200.0), (400.0, 50.0), (520.0, 380.0)):
+        assert around.distance(*seen) == pytest.approx(math.dist(seen, goal), abs=1e-9)
+    # the pull points away from the goal, up round the fence
+    (fx, fy), = Field.from_world(world).direction([p])
+    assert fy > 0.5 and fx < 0.5
+
+
+def test_in_paper_mode_the_geodesic_distance_ignores_fences():
+    world = parse_world(l_fence_world("paper"), "w")
+    around = Field.from_world(world).geodesic
+    assert around is not None and len(around.fences) == 0 and len(around.verts) == 0
+    p = (250.0, 200.0)
+    assert around.distance(*p) == pytest.approx(250.0, abs=1e-9)
+
+
 def explore_world(explore: dict | None, regions: bool) -> dict:
     world = {
         "name": "explore", "seed": 5,
