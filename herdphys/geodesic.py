@@ -25,7 +25,8 @@ round them too: a fence segment is an occluder, and about every fence corner and
 ring of :data:`FENCE_SIDES` graph nodes, radius ``r`` (over ``cos(pi / FENCE_SIDES)``, so the
 ring's sides keep ``r`` from the corner). ``r`` is the clearance, by default the field's (1.5
 times the herd's expected radius, the room it keeps from a region's edge), but no more than
-:data:`PASSAGE_SHARE` of the way from that corner to the nearest other fence, so a lane
+:data:`PASSAGE_SHARE` of the way from that corner to the nearest other fence (one that neither
+touches nor crosses a segment of the corner's own), so a lane
 narrower than the herd still has nodes down its middle. Nodes nearer a fence than their ``r``,
 in a disc, or off the map are dropped (a fence that runs to the map's edge is not walked
 round outside it). A leg of the way (between two nodes, or from ``p`` or a node to the goal)
@@ -52,7 +53,10 @@ FENCE_SIDES = 16
 """Corners of the ring about each fence corner or end the way goes round it by."""
 PASSAGE_SHARE = 0.45
 """A fence corner's ring is no wider than this share of the way to the nearest other fence
-(the passage past it stays open down its middle)."""
+(the passage past it stays open down its middle). Fences that touch or cross one of the
+corner's own segments are not other fences: no passage runs between them."""
+_TOUCH = 1e-6
+"""Fence segments nearer each other than this (m) are joined."""
 _GRAZE = 1.0 - 1e-9
 """Segments that only touch a disc (a polygon's own sides) do not count as crossing it."""
 
@@ -210,9 +214,12 @@ def _fence_nodes(fences: np.ndarray, clear: float, centers: np.ndarray, radii: n
     ring = np.stack([np.cos(angles), np.sin(angles)], 1) / math.cos(math.pi / FENCE_SIDES)
     nodes: list[np.ndarray] = []
     gaps: list[np.ndarray] = []
+    touch = np.array([[_near_fence(*fences[i], fences[j:j + 1], _TOUCH)
+                       for j in range(len(fences))] for i in range(len(fences))])
     for end in ends:
-        others = [k for k in range(len(fences))
-                  if _point_segment2(end[0], end[1], *fences[k]) > 1e-12]
+        own = [k for k in range(len(fences))
+               if _point_segment2(end[0], end[1], *fences[k]) <= _TOUCH * _TOUCH]
+        others = [k for k in range(len(fences)) if not touch[own, k].any()]
         room = min((math.sqrt(_point_segment2(end[0], end[1], *fences[k])) for k in others),
                    default=math.inf)
         r = min(clear, PASSAGE_SHARE * room)
