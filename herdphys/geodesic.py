@@ -201,6 +201,24 @@ def _visible_pairs(verts: np.ndarray, centers: np.ndarray, radii: np.ndarray,
     return np.array(a, dtype=np.int64), np.array(b, dtype=np.int64)
 
 
+def _room(end: np.ndarray, unit: np.ndarray, fences: np.ndarray) -> float:
+    """How far (m) from ``end`` the nearest of ``fences`` lies on the side ``unit`` faces."""
+    best = math.inf
+    for ax, ay, bx, by in fences:
+        da = (ax - end[0]) * unit[0] + (ay - end[1]) * unit[1]
+        db = (bx - end[0]) * unit[0] + (by - end[1]) * unit[1]
+        if da <= 0.0 and db <= 0.0:
+            continue
+        if da < 0.0:
+            t = da / (da - db)
+            ax, ay = ax + t * (bx - ax), ay + t * (by - ay)
+        elif db < 0.0:
+            t = db / (db - da)
+            bx, by = bx + t * (ax - bx), by + t * (ay - by)
+        best = min(best, _point_segment2(end[0], end[1], ax, ay, bx, by))
+    return math.sqrt(best)
+
+
 def _fence_nodes(fences: np.ndarray, clear: float, centers: np.ndarray, radii: np.ndarray,
                  bounds: tuple[float, float, float, float] | None
                  ) -> tuple[np.ndarray, np.ndarray]:
@@ -220,11 +238,11 @@ def _fence_nodes(fences: np.ndarray, clear: float, centers: np.ndarray, radii: n
         own = [k for k in range(len(fences))
                if _point_segment2(end[0], end[1], *fences[k]) <= _TOUCH * _TOUCH]
         others = [k for k in range(len(fences)) if not touch[own, k].any()]
-        room = min((math.sqrt(_point_segment2(end[0], end[1], *fences[k])) for k in others),
-                   default=math.inf)
-        r = min(clear, PASSAGE_SHARE * room)
-        corners = end + r * ring
-        keep = np.array([_fence_gap(cx, cy, fences, r) >= r * _GRAZE for cx, cy in corners])
+        r = np.array([min(clear, PASSAGE_SHARE * _room(end, unit, fences[others]))
+                      for unit in ring * math.cos(math.pi / FENCE_SIDES)])
+        corners = end + r[:, None] * ring
+        keep = np.array([_fence_gap(cx, cy, fences, rc) >= rc * _GRAZE
+                         for (cx, cy), rc in zip(corners, r, strict=True)])
         if len(radii):
             keep &= (np.hypot(corners[:, None, 0] - centers[None, :, 0],
                               corners[:, None, 1] - centers[None, :, 1])
@@ -234,7 +252,7 @@ def _fence_nodes(fences: np.ndarray, clear: float, centers: np.ndarray, radii: n
             keep &= ((corners[:, 0] >= x0) & (corners[:, 0] <= x1)
                      & (corners[:, 1] >= y0) & (corners[:, 1] <= y1))
         nodes.append(corners[keep])
-        gaps.append(np.full(int(keep.sum()), r))
+        gaps.append(r[keep])
     return np.concatenate(nodes), np.concatenate(gaps)
 
 
