@@ -232,8 +232,8 @@ def _fence_nodes(fences: np.ndarray, clear: float, centers: np.ndarray, radii: n
     ring = np.stack([np.cos(angles), np.sin(angles)], 1) / math.cos(math.pi / FENCE_SIDES)
     nodes: list[np.ndarray] = []
     gaps: list[np.ndarray] = []
-    touch = np.array([[_near_fence(*fences[i], fences[j:j + 1], _TOUCH)
-                       for j in range(len(fences))] for i in range(len(fences))])
+    touch = np.array([[_near_fence(a[0], a[1], a[2], a[3], fences[j:j + 1], _TOUCH)
+                       for j in range(len(fences))] for a in fences])
     for end in ends:
         own = [k for k in range(len(fences))
                if _point_segment2(end[0], end[1], *fences[k]) <= _TOUCH * _TOUCH]
