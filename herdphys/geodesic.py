@@ -241,8 +241,8 @@ def _fence_nodes(fences: np.ndarray, clear: float, centers: np.ndarray, radii: n
         r = np.array([min(clear, PASSAGE_SHARE * _room(end, unit, fences[others]))
                       for unit in ring * math.cos(math.pi / FENCE_SIDES)])
         corners = end + r[:, None] * ring
-        keep = np.array([_fence_gap(cx, cy, fences, rc) >= rc * _GRAZE
-                         for (cx, cy), rc in zip(corners, r, strict=True)])
+        keep = np.array([rc > 0.0 and _fence_gap(cx, cy, fences, rc) >= rc * _GRAZE
+                         for (cx, cy), rc in zip(corners, r, strict=True)], dtype=bool)
         if len(radii):
             keep &= (np.hypot(corners[:, None, 0] - centers[None, :, 0],
                               corners[:, None, 1] - centers[None, :, 1])
