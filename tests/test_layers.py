@@ -44,6 +44,16 @@ def test_followers_wider_than_the_gate_get_through_it_and_back_into_their_slots(
     assert helped["formation_error_mean"] < 0.5
 
 
+def test_followers_on_the_trail_do_not_box_in_a_leader_pressed_into_a_corner():
+    # Method 3 drives its leader into the lane's first corner; followers cut off from their
+    # slots keep their distance instead of closing on it, so the leader gets out again.
+    world = load_world(WORLDS / "paper-fenced-lane.yaml", [
+        "controller={method: potential_field, k_L: 3.0, collision_aware: [slide]}",
+        "time.duration=4000"])
+    metrics = run_world(world).metrics
+    assert metrics["leader_blocked_seconds"] < 1000       # 2546 s when they closed in
+
+
 def test_slide_removes_a_followers_push_into_a_fence_and_keeps_the_rest():
     raw = minimal_world(
         physics={"collisions": True}, time={"dt": 1.0, "duration": 40},

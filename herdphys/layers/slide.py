@@ -8,7 +8,9 @@ Two rules, for every robot but the leader:
 * **re-form**: a follower whose formation slot (the leader's position plus its starting offset)
   lies beyond a fence, so that going straight at it would hit the fence, follows the leader's
   own trail instead, heading for the farthest point of the trail it can see, until its slot is
-  in sight again. The leader went through the gate, so its trail does.
+  in sight again. The leader went through the gate, so its trail does. It goes no nearer the
+  leader along the trail than its slot's distance, and holds where it would: followers that
+  closed on a leader pressed into a corner would box it in.
 
 Why this design: a rigid formation is narrower than the herd but can be wider than a gate; the
 followers' base commands (the formation's) already say where they should be, so the layer
@@ -80,12 +82,24 @@ def slide_followers(robots: np.ndarray, offsets: np.ndarray, reform: bool,
                                            0.0):
                         target = k
                         break
+                # Not onto the leader: the follower goes no nearer the leader along the trail
+                # than its slot's distance, and holds where the trail it could reach is all
+                # nearer, so followers never crowd the leader into a corner.
+                keep2 = offsets[i, 0] ** 2 + offsets[i, 1] ** 2
+                lx = robots[0, 0]
+                ly = robots[0, 1]
+                while target > start and (trail[target, 0] - lx) ** 2 + \
+                        (trail[target, 1] - ly) ** 2 < keep2:
+                    target -= 1
                 on_trail[i] = target
                 following += 1
                 dx = trail[target, 0] - x
                 dy = trail[target, 1] - y
                 dist = math.sqrt(dx * dx + dy * dy)
-                if dist > 0.0:
+                if (trail[target, 0] - lx) ** 2 + (trail[target, 1] - ly) ** 2 < keep2:
+                    commands[i, 0] = 0.0
+                    commands[i, 1] = 0.0
+                elif dist > 0.0:
                     speed = math.sqrt(commands[i, 0] ** 2 + commands[i, 1] ** 2)
                     speed = min(max(speed, 0.5), max_speed, dist / dt)
                     commands[i, 0] = dx / dist * speed
