@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from herdphys.kernels import njit
+from herdphys.mapgeometry import point_segment2
 
 SIDES = 36
 """Sides of the polygon that stands for a balance disc (10 degrees each)."""
@@ -65,33 +66,11 @@ _GRAZE = 1.0 - 1e-9
 def _blocked(ax: float, ay: float, bx: float, by: float, centers: np.ndarray,
              radii: np.ndarray) -> bool:
     """Whether the segment a-b passes through any disc."""
-    dx = bx - ax
-    dy = by - ay
-    length2 = dx * dx + dy * dy
     for k in range(centers.shape[0]):
-        cx = centers[k, 0]
-        cy = centers[k, 1]
-        u = ((cx - ax) * dx + (cy - ay) * dy) / length2 if length2 > 0.0 else 0.0
-        u = min(max(u, 0.0), 1.0)
-        px = ax + u * dx - cx
-        py = ay + u * dy - cy
         r = radii[k] * _GRAZE
-        if px * px + py * py < r * r:
+        if point_segment2(centers[k, 0], centers[k, 1], ax, ay, bx, by) < r * r:
             return True
     return False
-
-
-@njit(cache=True)
-def _point_segment2(x: float, y: float, ax: float, ay: float, bx: float, by: float) -> float:
-    """The squared distance from (x, y) to the segment a-b."""
-    dx = bx - ax
-    dy = by - ay
-    length2 = dx * dx + dy * dy
-    u = ((x - ax) * dx + (y - ay) * dy) / length2 if length2 > 0.0 else 0.0
-    u = min(max(u, 0.0), 1.0)
-    px = ax + u * dx - x
-    py = ay + u * dy - y
-    return px * px + py * py
 
 
 @njit(cache=True)
@@ -114,10 +93,10 @@ def _near_fence(ax: float, ay: float, bx: float, by: float, fences: np.ndarray,
         o4 = gx * (by - f0y) - gy * (bx - f0x)
         if o1 * o2 < 0.0 and o3 * o4 < 0.0:
             return True
-        if r2 > 0.0 and (_point_segment2(ax, ay, f0x, f0y, f1x, f1y) < r2
-                         or _point_segment2(bx, by, f0x, f0y, f1x, f1y) < r2
-                         or _point_segment2(f0x, f0y, ax, ay, bx, by) < r2
-                         or _point_segment2(f1x, f1y, ax, ay, bx, by) < r2):
+        if r2 > 0.0 and (point_segment2(ax, ay, f0x, f0y, f1x, f1y) < r2
+                         or point_segment2(bx, by, f0x, f0y, f1x, f1y) < r2
+                         or point_segment2(f0x, f0y, ax, ay, bx, by) < r2
+                         or point_segment2(f1x, f1y, ax, ay, bx, by) < r2):
             return True
     return False
 
@@ -127,7 +106,7 @@ def _fence_gap(x: float, y: float, fences: np.ndarray, clear: float) -> float:
     """``min(clear, distance from (x, y) to the nearest fence)``."""
     best = clear * clear
     for k in range(fences.shape[0]):
-        best = min(best, _point_segment2(x, y, fences[k, 0], fences[k, 1], fences[k, 2],
+        best = min(best, point_segment2(x, y, fences[k, 0], fences[k, 1], fences[k, 2],
                                          fences[k, 3]))
     return math.sqrt(best)
 
@@ -215,7 +194,7 @@ def _room(end: np.ndarray, unit: np.ndarray, fences: np.ndarray) -> float:
         elif db < 0.0:
             t = db / (db - da)
             bx, by = bx + t * (ax - bx), by + t * (ay - by)
-        best = min(best, _point_segment2(end[0], end[1], ax, ay, bx, by))
+        best = min(best, point_segment2(end[0], end[1], ax, ay, bx, by))
     return math.sqrt(best)
 
 
@@ -236,7 +215,7 @@ def _fence_nodes(fences: np.ndarray, clear: float, centers: np.ndarray, radii: n
                        for j in range(len(fences))] for a in fences])
     for end in ends:
         own = [k for k in range(len(fences))
-               if _point_segment2(end[0], end[1], *fences[k]) <= _TOUCH * _TOUCH]
+               if point_segment2(end[0], end[1], *fences[k]) <= _TOUCH * _TOUCH]
         others = [k for k in range(len(fences)) if not touch[own, k].any()]
         r = np.array([min(clear, PASSAGE_SHARE * _room(end, unit, fences[others]))
                       for unit in ring * math.cos(math.pi / FENCE_SIDES)])

@@ -81,8 +81,9 @@ def nearest_fence(segments: np.ndarray, half: np.ndarray, owner: np.ndarray, xy:
 
 
 @njit(cache=True)
-def _point_segment2(px: float, py: float, ax: float, ay: float, bx: float, by: float
-                    ) -> float:
+def point_segment2(px: float, py: float, ax: float, ay: float, bx: float, by: float
+                   ) -> float:
+    """The squared distance from (px, py) to the segment a-b."""
     dx = bx - ax
     dy = by - ay
     length2 = dx * dx + dy * dy
@@ -109,10 +110,10 @@ def line_hits_fence(segments: np.ndarray, half: np.ndarray, px: float, py: float
         d4 = (bx - ax) * (qy - ay) - (by - ay) * (qx - ax)
         if d1 * d2 < 0.0 and d3 * d4 < 0.0:
             return True
-        near = min(_point_segment2(px, py, ax, ay, bx, by),
-                   _point_segment2(qx, qy, ax, ay, bx, by),
-                   _point_segment2(ax, ay, px, py, qx, qy),
-                   _point_segment2(bx, by, px, py, qx, qy))
+        near = min(point_segment2(px, py, ax, ay, bx, by),
+                   point_segment2(qx, qy, ax, ay, bx, by),
+                   point_segment2(ax, ay, px, py, qx, qy),
+                   point_segment2(bx, by, px, py, qx, qy))
         if near < reach * reach:
             return True
     return False
