@@ -38,7 +38,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from herdphys.herd import herd_forces
+from herdphys.herd import add_robots_pull, herd_forces
 from herdphys.kernels import njit, prange
 from herdphys.world import HerdSpec
 
@@ -321,18 +321,7 @@ def _finish(t: int, order: np.ndarray, xs: np.ndarray, ys: np.ndarray, robots: n
     i = order[t]
     xi = xs[t]
     yi = ys[t]
-    fx = ax[t]
-    fy = ay[t]
-    for j in range(robots.shape[0]):
-        dx = robots[j, 0] - xi
-        dy = robots[j, 1] - yi
-        d2 = dx * dx + dy * dy
-        if d2 == 0.0:
-            continue
-        dist = math.sqrt(d2)
-        mag = theta1 - theta2 / dist
-        fx += mag * (dx / dist)
-        fy += mag * (dy / dist)
+    fx, fy = add_robots_pull(xi, yi, robots, theta1, theta2, ax[t], ay[t])
     out[i, 0] = (fx / m + sigma * noise[i, 0]) * scale
     out[i, 1] = (fy / m + sigma * noise[i, 1]) * scale
 

@@ -25,6 +25,24 @@ from herdphys.kernels import njit
 
 
 @njit(cache=True)
+def add_robots_pull(x: float, y: float, robots: np.ndarray, theta1: float, theta2: float,
+                    fx: float, fy: float) -> tuple[float, float]:
+    """``(fx, fy)`` plus the pair force of every robot on a cow at ``(x, y)``: robots are herd
+    members to the cows. (Not yet divided by m.)"""
+    for j in range(robots.shape[0]):
+        dx = robots[j, 0] - x
+        dy = robots[j, 1] - y
+        d2 = dx * dx + dy * dy
+        if d2 == 0.0:
+            continue
+        dist = math.sqrt(d2)
+        mag = theta1 - theta2 / dist
+        fx += mag * (dx / dist)
+        fy += mag * (dy / dist)
+    return fx, fy
+
+
+@njit(cache=True)
 def herd_forces(cows: np.ndarray, robots: np.ndarray, theta1: float, theta2: float,
                 noise: np.ndarray, sigma: float, scale: float, out: np.ndarray) -> float:
     """Write every cow's ``F_i * scale`` into ``out`` (m, 2), with the herd force
@@ -40,7 +58,6 @@ def herd_forces(cows: np.ndarray, robots: np.ndarray, theta1: float, theta2: flo
     (their direction is undefined).
     """
     m = cows.shape[0]
-    n = robots.shape[0]
     for i in range(m):
         out[i, 0] = 0.0
         out[i, 1] = 0.0
@@ -67,18 +84,7 @@ def herd_forces(cows: np.ndarray, robots: np.ndarray, theta1: float, theta2: flo
     for i in range(m):
         xi = cows[i, 0]
         yi = cows[i, 1]
-        ax = out[i, 0]
-        ay = out[i, 1]
-        for j in range(n):
-            dx = robots[j, 0] - xi
-            dy = robots[j, 1] - yi
-            d2 = dx * dx + dy * dy
-            if d2 == 0.0:
-                continue
-            dist = math.sqrt(d2)
-            mag = theta1 - theta2 / dist
-            ax += mag * (dx / dist)
-            ay += mag * (dy / dist)
+        ax, ay = add_robots_pull(xi, yi, robots, theta1, theta2, out[i, 0], out[i, 1])
         out[i, 0] = (ax / m + sigma * noise[i, 0]) * scale
         out[i, 1] = (ay / m + sigma * noise[i, 1]) * scale
     return math.sqrt(best)
