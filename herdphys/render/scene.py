@@ -36,7 +36,7 @@ from herdphys.render.timeline import Frame, History
 from herdphys.render.view import View, world_extent
 from herdphys.rows import COLUMNS, PANEL_COLUMNS
 from herdphys.terrain import Terrain
-from herdphys.world import World
+from herdphys.world import DangerSpec, TerrainSpec, World
 
 SUPERSAMPLE = 2
 POINT_HERD = 1000
@@ -345,36 +345,11 @@ class Scene:
             _thick_polyline(big, style.BOUND_FILL, pts, r)
 
         if world.terrain:
-            layer = pygame.Surface(big.get_size(), pygame.SRCALPHA)
-            fill = (*style.TERRAIN, style.TERRAIN_FILL_ALPHA)
-            edge_w = max(1, round(0.8 * u))
-            for t in world.terrain:
-                if t.circle is not None:
-                    c = view.point(*t.circle.center)
-                    r = t.circle.radius * view.scale
-                    pygame.draw.circle(layer, fill, c, r)
-                    pygame.draw.circle(layer, style.TERRAIN, c, r, edge_w)
-                else:
-                    poly = [tuple(p) for p in view.px(np.asarray(t.polygon))]
-                    pygame.draw.polygon(layer, fill, poly)
-                    pygame.draw.polygon(layer, style.TERRAIN, poly, edge_w)
-            big.blit(layer, (0, 0))
-
+            _draw_regions(big, view, world.terrain, style.TERRAIN, style.TERRAIN_FILL_ALPHA,
+                          max(1, round(0.8 * u)))
         if world.danger:
-            layer = pygame.Surface(big.get_size(), pygame.SRCALPHA)
-            fill = (*style.DANGER, style.DANGER_FILL_ALPHA)
-            edge_w = max(1, round(1.0 * u))
-            for d in world.danger:
-                if d.circle is not None:
-                    c = view.point(*d.circle.center)
-                    r = d.circle.radius * view.scale
-                    pygame.draw.circle(layer, fill, c, r)
-                    pygame.draw.circle(layer, style.DANGER, c, r, edge_w)
-                else:
-                    poly = [tuple(p) for p in view.px(np.asarray(d.polygon))]
-                    pygame.draw.polygon(layer, fill, poly)
-                    pygame.draw.polygon(layer, style.DANGER, poly, edge_w)
-            big.blit(layer, (0, 0))
+            _draw_regions(big, view, world.danger, style.DANGER, style.DANGER_FILL_ALPHA,
+                          max(1, round(1.0 * u)))
 
         if world.path is not None:
             pts = view.px(np.asarray(world.path.waypoints))
@@ -790,3 +765,21 @@ class Scene:
         if self.status:
             surf.blit(fonts.text(self.status, style.TEXT, bold=True),
                       (x + panel.label_x, ty + panel.line))
+
+
+def _draw_regions(big: pygame.Surface, view: View, regions: Iterable[DangerSpec | TerrainSpec],
+                  colour: tuple[int, int, int], alpha: int, edge_w: int) -> None:
+    """Circles and polygons (danger regions, terrain) filled see-through, edged solid."""
+    layer = pygame.Surface(big.get_size(), pygame.SRCALPHA)
+    fill = (*colour, alpha)
+    for region in regions:
+        if region.circle is not None:
+            c = view.point(*region.circle.center)
+            r = region.circle.radius * view.scale
+            pygame.draw.circle(layer, fill, c, r)
+            pygame.draw.circle(layer, colour, c, r, edge_w)
+        else:
+            poly = [tuple(p) for p in view.px(np.asarray(region.polygon))]
+            pygame.draw.polygon(layer, fill, poly)
+            pygame.draw.polygon(layer, colour, poly, edge_w)
+    big.blit(layer, (0, 0))
