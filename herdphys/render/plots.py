@@ -20,7 +20,7 @@ import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib import patches
@@ -34,7 +34,7 @@ from herdphys.modes import mode_class
 from herdphys.render import style
 from herdphys.render.view import world_extent
 from herdphys.rows import COW_IDS_KEY, telemetry_names
-from herdphys.world import World
+from herdphys.world import DangerSpec, TerrainSpec, World
 
 if TYPE_CHECKING:
     from herdphys.fields import Field
@@ -118,13 +118,7 @@ def draw_map(ax: Axes, world: World, labels: bool = True) -> None:
     for t in world.terrain:
         ground = dict(facecolor=style.mpl(style.TERRAIN, 0.28), edgecolor=style.mpl(style.TERRAIN),
                       lw=0.9, hatch="..", zorder=2)
-        if t.circle is not None:
-            patch: patches.Patch = patches.Circle(t.circle.center, t.circle.radius, **ground)
-            middle = t.circle.center
-        else:
-            outline = np.asarray(t.polygon, dtype=float)
-            patch = patches.Polygon(outline, closed=True, **ground)
-            middle = tuple(outline.mean(axis=0))
+        patch, middle = _region_patch(t, ground)
         ax.add_patch(patch)
         if labels:
             ax.annotate(f"{t.name} ×{t.speed_factor:g}", middle, ha="center", va="center",
@@ -134,13 +128,7 @@ def draw_map(ax: Axes, world: World, labels: bool = True) -> None:
     for d in world.danger:
         kw = dict(facecolor=style.mpl(style.DANGER, 0.25), edgecolor=style.mpl(style.DANGER),
                   lw=1.0, hatch="///", zorder=2)
-        if d.circle is not None:
-            shape: patches.Patch = patches.Circle(d.circle.center, d.circle.radius, **kw)
-            centre = d.circle.center
-        else:
-            poly = np.asarray(d.polygon, dtype=float)
-            shape = patches.Polygon(poly, closed=True, **kw)
-            centre = tuple(poly.mean(axis=0))
+        shape, centre = _region_patch(d, kw)
         ax.add_patch(shape)
         if labels:
             ax.annotate(d.name, centre, ha="center", va="center", color=style.mpl(style.DANGER),
@@ -483,3 +471,13 @@ def plot_all(world: World, traj: Mapping[str, np.ndarray] | None, out_dir: Path,
         make("field", lambda: field_figure(world))
     return results
 
+
+def _region_patch(region: DangerSpec | TerrainSpec, style_kw: dict[str, Any]
+                  ) -> tuple[patches.Patch, tuple[float, float]]:
+    """A danger region's or terrain's circle or polygon as a patch, and where its label goes."""
+    if region.circle is not None:
+        x, y = region.circle.center
+        return patches.Circle(region.circle.center, region.circle.radius, **style_kw), (x, y)
+    outline = np.asarray(region.polygon, dtype=float)
+    x, y = outline.mean(axis=0)
+    return patches.Polygon(outline, closed=True, **style_kw), (x, y)
