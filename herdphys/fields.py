@@ -359,7 +359,7 @@ class Field:
             kernels.compile_kernels()    # a grid for a figure: seconds in plain Python
         u = np.empty(len(flat))
         f = np.empty((len(flat), 2))
-        args = (flat, *self._args(), u, f)
+        args: tuple[Any, ...] = (flat, *self._args(), u, f)
         _evaluate(*args)
         return u.reshape(pts.shape[:-1]), f.reshape(pts.shape)
 

@@ -20,12 +20,13 @@ from collections.abc import Sequence
 
 import networkx as nx
 import numpy as np
+import numpy.typing as npt
 import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.polygon import orient
 
 
-def ring_coordinates(ring: Sequence[Sequence[float]]) -> np.ndarray:
+def ring_coordinates(ring: npt.ArrayLike) -> np.ndarray:
     """A closed ring's vertices once each: no closing repeat, no repeated neighbours."""
     pts = np.asarray(ring, dtype=float)[:-1]
     keep = np.ones(len(pts), dtype=bool)
