@@ -16,7 +16,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from herdphys.loading import load_world, parse_world, read_world_file
+from herdphys.io.loading import load_world, parse_world, read_world_file
 from herdphys.run import run_world
 
 COLUMNS = [("reached_goal", "reached goal"), ("time_to_goal", "time to goal (s)"),

@@ -15,7 +15,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from herdphys.errors import HerdphysError, UsageError
+from herdphys.schema.errors import HerdphysError, UsageError
 
 COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("herdphys.commands.run", "run a world file (the default: herdphys WORLD ...)"),
@@ -86,7 +86,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 2
         args = parser.parse_args(args_list)
         if args.plugins:
-            from herdphys import plugins
+            from herdphys.io import plugins
 
             for ref in args.plugins:
                 plugins.load(ref)

@@ -5,9 +5,10 @@ Shared by ``tests/test_fuzz.py`` (a few examples, derandomized, in the suite) an
 ends in one of three ways:
 
 * ``ran``: it loaded and stepped;
-* ``bad input``: a :class:`~herdphys.errors.WorldError` of one to five one-line problems, each
+* ``bad input``: a :class:`~herdphys.schema.errors.WorldError` of one to five one-line problems,
+each
   naming the file (or ``--set``), in a user's words;
-* ``fault``: a :class:`~herdphys.errors.SimulationError` (exit 1);
+* ``fault``: a :class:`~herdphys.schema.errors.SimulationError` (exit 1);
 * ``known finding``: a world that would run into one of the simulation's ``FINDINGS`` (see
   :func:`known_finding`), left out of the stepping and counted.
 
@@ -35,8 +36,9 @@ from typing import Any
 import yaml
 from hypothesis import strategies as st
 
-from herdphys.errors import MAX_LINES, SimulationError, WorldError
-from herdphys.loading import load_world, parse_world
+from herdphys.engine.substeps import substeps
+from herdphys.io.loading import load_world, parse_world
+from herdphys.schema.errors import MAX_LINES, SimulationError, WorldError
 
 SOURCE = "fuzz.yaml"
 STEPS = 3
@@ -53,7 +55,7 @@ FINDINGS = {
                     "body reaches (small maps, short dt)",
     "auto-substeps-no-damping": "contact mode, substeps auto, herd.model.damping: 1: "
                                 "herd.stationary_speed_spread divides by 1 - a^2 = 0 "
-                                "(ZeroDivisionError from World.substeps, even in check)",
+                                "(ZeroDivisionError from the substeps, even in check)",
     "auto-substeps-unbounded": "contact mode, substeps auto: world.safe_substeps has no upper "
                                "bound (damping near 1, a huge noise_var, max_speed or dt, or a "
                                "tiny body radius ask for millions of substeps a step)",
@@ -362,9 +364,9 @@ def known_finding(world: Any) -> str | None:
     if world.physics.collisions and world.time.substeps == "auto":
         if world.herd.model.damping >= 1.0:
             return "auto-substeps-no-damping"
-        if world.substeps > MAX_SUBSTEPS:
+        if substeps(world) > MAX_SUBSTEPS:
             return "auto-substeps-unbounded"
-    elif world.substeps > MAX_SUBSTEPS:
+    elif substeps(world) > MAX_SUBSTEPS:
         return "long run"   # an explicit number, as asked: only slow
     return None
 
@@ -379,7 +381,7 @@ def expected_of_valid(world: Raw) -> set[str]:
 
 def outcome_of_world(world: Any, steps: int = STEPS) -> str:
     """Load a raw world and step it: ``ran``, ``bad input`` or ``fault`` (else it raises)."""
-    from herdphys.sim import Simulation
+    from herdphys.engine.sim import Simulation
 
     try:
         loaded = parse_world(world, SOURCE) if isinstance(world, dict) else None
@@ -400,7 +402,7 @@ def outcome_of_world(world: Any, steps: int = STEPS) -> str:
 
 def outcome_of_file(data: bytes, steps: int = STEPS) -> str:
     """Write ``data`` as a world file, load it and step it (as :func:`outcome_of_world`)."""
-    from herdphys.sim import Simulation
+    from herdphys.engine.sim import Simulation
 
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / SOURCE
@@ -482,7 +484,7 @@ def simulation_findings(world: Raw, steps: int = 50) -> list[str]:
     a number, without a fault. (Judging those is the simulation's job; this only finds them.)"""
     import numpy as np
 
-    from herdphys.sim import Simulation
+    from herdphys.engine.sim import Simulation
 
     try:
         loaded = parse_world(world, SOURCE)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from herdphys.loading import load_world
+from herdphys.io.loading import load_world
 from herdphys.run import run_world
 from tests.conftest import WORLDS
 

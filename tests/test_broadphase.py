@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from herdphys.commands.common import world_warnings
-from herdphys.herd import NoiseSource
-from herdphys.loading import parse_world
+from herdphys.engine.substeps import spatial_hash
+from herdphys.io.loading import parse_world
+from herdphys.model.herd import NoiseSource
 from herdphys.run import run_world
 from tests.conftest import minimal_world
 
@@ -21,12 +22,12 @@ def crowded_contact_world(broadphase: str) -> dict:
 
 
 def test_the_hash_is_off_by_default_and_sized_from_the_largest_body():
-    assert parse_world(minimal_world(), "w").spatial_hash is None
+    assert spatial_hash(parse_world(minimal_world(), "w")) is None
     world = parse_world(crowded_contact_world("hash"), "w")
-    assert world.spatial_hash == (3.0 * 0.75, 10 * 62)
+    assert spatial_hash(world) == (3.0 * 0.75, 10 * 62)
     sized = crowded_contact_world("hash")
     sized["physics"]["hash_cell"] = 4.0
-    assert parse_world(sized, "w").spatial_hash == (4.0, 620)
+    assert spatial_hash(parse_world(sized, "w")) == (4.0, 620)
 
 
 def test_bodies_collide_just_as_well_with_the_hash():

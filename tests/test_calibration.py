@@ -9,8 +9,8 @@ import pytest
 
 from herdphys.cli import main as cli
 from herdphys.experiments.calibration import calibrate, fit_line, fit_speed
-from herdphys.loading import load_world
-from herdphys.prediction import PAPER_SLOPE
+from herdphys.io.loading import load_world
+from herdphys.model.prediction import PAPER_SLOPE
 from tests.conftest import WORLDS
 
 CALIBRATION = WORLDS / "calibration.yaml"

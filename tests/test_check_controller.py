@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from herdphys import plugins
-from herdphys.conformance import check_controller
-from herdphys.errors import UsageError
+from herdphys.io import plugins
+from herdphys.run.conformance import check_controller
+from herdphys.schema.errors import UsageError
 from tests.conftest import ROOT, run_cli
 
 MISBEHAVING = ROOT / "tests" / "plugins" / "misbehaving.py"

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys.loading import parse_world
+from herdphys.engine.substeps import substeps
+from herdphys.io.loading import parse_world
 from herdphys.run import run_world
 from tests.conftest import ROOT, minimal_world, run_cli
 
@@ -145,7 +146,7 @@ def fast_robot_world(substeps: object) -> dict:
 
 def test_auto_substeps_keep_a_fast_robot_and_the_cow_it_pushes_on_the_near_side_of_a_fence():
     world = parse_world(fast_robot_world("auto"), "fast")
-    assert world.substeps >= 30
+    assert substeps(world) >= 30
     arrays = run_world(world, record=True).recorder.arrays()
     assert arrays["robots"][..., 0].max() < 120 - 0.1 - 0.5 + 0.05
     assert arrays["cows"][..., 0].max() < 120 - 0.1 - 0.75 + 0.05

@@ -6,13 +6,13 @@ import numpy as np
 import pymunk.batch as batch
 import pytest
 
-from herdphys import plugins
-from herdphys.bulk import BulkReader
-from herdphys.contacts import _FIELDS
-from herdphys.loading import parse_world
+from herdphys.engine.bulk import BulkReader
+from herdphys.engine.contacts import _FIELDS
+from herdphys.engine.sim import Simulation
+from herdphys.io import plugins
+from herdphys.io.loading import parse_world
+from herdphys.model.state import COW, FENCE, ROBOT
 from herdphys.run import run_world
-from herdphys.sim import Simulation
-from herdphys.state import COW, FENCE, ROBOT
 from tests.conftest import ROOT, minimal_world
 
 plugins.load(str(ROOT / "tests" / "plugins" / "drive.py"))

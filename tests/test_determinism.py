@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys.loading import load_world
-from herdphys.record import load_trajectory
+from herdphys.io.loading import load_world
+from herdphys.io.record import load_trajectory
 from herdphys.run import run_world
 from tests.conftest import PAPER_WORLD, run_cli
 

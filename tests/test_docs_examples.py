@@ -52,7 +52,7 @@ def test_the_docs_code_blocks_run_in_order(doc):
 
 
 def test_the_readme_explains_every_metric_a_run_reports():
-    from herdphys.metrics import REPORTERS
+    from herdphys.engine.metrics import REPORTERS
 
     text = (ROOT / "README.md").read_text()
     missing = [r.key for r in REPORTERS if f"`{r.key}`" not in text]

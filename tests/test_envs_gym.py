@@ -10,11 +10,11 @@ import pytest
 gym = pytest.importorskip("gymnasium")
 
 import herdphys.envs  # noqa: E402
+from herdphys.engine.sim import Simulation  # noqa: E402
 from herdphys.envs.gym_env import HerdingEnv  # noqa: E402
 from herdphys.envs.options import TERM_NAMES  # noqa: E402
-from herdphys.errors import UsageError  # noqa: E402
-from herdphys.loading import load_world  # noqa: E402
-from herdphys.sim import Simulation  # noqa: E402
+from herdphys.io.loading import load_world  # noqa: E402
+from herdphys.schema.errors import UsageError  # noqa: E402
 from tests.conftest import minimal_world  # noqa: E402
 
 MODES = ("paper", "contact")

@@ -11,10 +11,10 @@ import textwrap
 import numpy as np
 import pytest
 
+from herdphys.engine.metrics import REPORTERS
 from herdphys.envs.options import parse_options
 from herdphys.envs.policies import MlpPolicy
-from herdphys.loading import load_world, parse_world, read_world_file
-from herdphys.metrics import REPORTERS
+from herdphys.io.loading import load_world, parse_world, read_world_file
 from herdphys.run import run_world
 from tests.conftest import ROOT
 from tests.test_envs_gym import MODES, herding_world
@@ -149,14 +149,14 @@ def test_a_policy_for_another_world_shape_is_a_one_line_error(write_world, tmp_p
     raw = read_world_file(path)
     raw["robots"] = {"count": 2, "start": {"center": [60, 50], "radius": 3}}
     raw["controller"] = {"method": "policy", "file": str(tmp_path / "policy.npz")}
-    from herdphys.errors import HerdphysError
+    from herdphys.schema.errors import HerdphysError
 
     with pytest.raises(HerdphysError, match=r"takes 28 observed numbers.*gives 26"):
         run_world(parse_world(raw, "w.yaml"))
 
 
 def test_a_missing_policy_file_names_the_key(write_world, tmp_path):
-    from herdphys.errors import WorldError
+    from herdphys.schema.errors import WorldError
 
     raw = herding_world(controller={"method": "policy", "file": str(tmp_path / "nope.npz")})
     with pytest.raises(WorldError, match=r"controller\.file: .*no such policy file"):

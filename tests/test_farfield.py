@@ -9,13 +9,13 @@ import sys
 import numpy as np
 import pytest
 
-from herdphys import herd, kernels
-from herdphys.errors import WorldError
-from herdphys.farfield import FarFieldForces
-from herdphys.herd import herd_forces
-from herdphys.loading import parse_world
+from herdphys.engine.sim import Simulation
+from herdphys.io.loading import parse_world
+from herdphys.model import herd, kernels
+from herdphys.model.farfield import FarFieldForces
+from herdphys.model.herd import herd_forces
 from herdphys.run import run_world
-from herdphys.sim import Simulation
+from herdphys.schema.errors import WorldError
 from tests.conftest import ROOT, minimal_world
 
 THETA1, THETA2 = 0.0225, 0.0732
@@ -181,8 +181,8 @@ def test_bad_interaction_settings_are_one_line_errors(key, value, message):
 
 RUN = """
 import sys, numpy as np
-from herdphys import kernels
-from herdphys.loading import load_world
+from herdphys.model import kernels
+from herdphys.io.loading import load_world
 from herdphys.run import run_world
 world = load_world("worlds/paper-fixed-gain.yaml", ["herd.count=300", "time.duration=4",
                                                      "herd.interaction=approximate"])

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from herdphys.commands.common import world_warnings
-from herdphys.fields import Field, regulated_distance
-from herdphys.loading import load_world, parse_world
-from herdphys.maps import MapOptions, random_map
+from herdphys.io.loading import load_world, parse_world
+from herdphys.io.maps import MapOptions, random_map
+from herdphys.model.fields import Field, regulated_distance
+from herdphys.model.spread import expected_herd_radius, herd_clearance, herd_walking_speed
 from herdphys.run import run_world
-from herdphys.spread import expected_herd_radius, herd_clearance, herd_walking_speed
 from tests.conftest import WORLDS
 
 
@@ -190,7 +190,7 @@ def test_inside_a_regions_field_the_exploring_leader_is_plain_method_3():
 
 
 def test_explore_refuses_an_alpha_below_k_l():
-    from herdphys.errors import WorldError
+    from herdphys.schema.errors import WorldError
 
     with pytest.raises(WorldError, match="explore"):
         parse_world(explore_world({"alpha": 2.0}, False), "w.yaml")

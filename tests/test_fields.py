@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from herdphys.fields import Field, grid, regulated_distance
-from herdphys.loading import load_world
-from herdphys.spread import herd_clearance
+from herdphys.io.loading import load_world
+from herdphys.model.fields import Field, grid, regulated_distance
+from herdphys.model.spread import herd_clearance
 from tests.conftest import WORLDS
 
 

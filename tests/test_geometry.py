@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys.geometry import Path, Regions
+from herdphys.model.geometry import Path, Regions
 
 
 @pytest.fixture

@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys.herd import (
+from herdphys.io.loading import parse_world
+from herdphys.model.herd import (
     equilibrium_distance,
     herd_forces,
     pair_force_magnitude,
     stationary_speed_spread,
 )
-from herdphys.loading import parse_world
 from herdphys.run import run_world
 from tests.conftest import minimal_world
 

@@ -15,10 +15,10 @@ from pathlib import Path
 import pytest
 
 from herdphys.cli import main as cli_main
-from herdphys.errors import WorldError
 from herdphys.experiments.methods import PAPER_WORLDS, worlds_folder
-from herdphys.loading import dump_world, load_world
-from herdphys.world_paths import find_world, shipped_worlds
+from herdphys.io.loading import dump_world, load_world
+from herdphys.schema.errors import WorldError
+from herdphys.schema.paths import find_world, shipped_worlds
 from tests.conftest import ROOT, WORLDS, run_cli
 
 ADAPTIVE = WORLDS / "paper-adaptive-gain.yaml"

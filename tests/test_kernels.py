@@ -12,8 +12,8 @@ from tests.conftest import ROOT
 
 RUN = """
 import sys, numpy as np
-from herdphys import kernels
-from herdphys.loading import load_world
+from herdphys.model import kernels
+from herdphys.io.loading import load_world
 from herdphys.run import run_world
 out = {}
 for mode in ("false", "true"):

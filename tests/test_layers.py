@@ -6,10 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys import plugins
-from herdphys.loading import load_world, parse_world
+from herdphys.engine.sim import Simulation
+from herdphys.io import plugins
+from herdphys.io.loading import load_world, parse_world
 from herdphys.run import run_world
-from herdphys.sim import Simulation
 from tests.conftest import ROOT, WORLDS, minimal_world
 
 plugins.load(str(ROOT / "tests" / "plugins" / "drive.py"))
@@ -133,7 +133,7 @@ def test_layers_apply_in_order_and_their_telemetry_is_recorded_by_name():
 
 
 def test_an_unknown_layer_is_a_one_line_error_with_a_suggestion():
-    from herdphys.errors import WorldError
+    from herdphys.schema.errors import WorldError
 
     with pytest.raises(WorldError, match=r"controller\.collision_aware\[0\]\.name: unknown "
                                          r"layer 'gentel' \(did you mean 'gentle'\?\)"):

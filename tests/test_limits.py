@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys import limits
 from herdphys.cli import main as cli_main
-from herdphys.errors import WorldError
-from herdphys.loading import load_world, parse_world
-from herdphys.placement import scatter_in_disc
+from herdphys.io.loading import load_world, parse_world
+from herdphys.model.placement import scatter_in_disc
+from herdphys.schema import limits
+from herdphys.schema.errors import WorldError
 from tests.conftest import PAPER_WORLD, minimal_world
 
 

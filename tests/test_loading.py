@@ -5,8 +5,9 @@ from __future__ import annotations
 import pytest
 import yaml
 
-from herdphys.errors import WorldError
-from herdphys.loading import apply_override, dump_world, load_world, parse_world
+from herdphys.engine.substeps import substeps
+from herdphys.io.loading import apply_override, dump_world, load_world, parse_world
+from herdphys.schema.errors import WorldError
 from tests.conftest import PAPER_WORLD, minimal_world
 
 
@@ -23,10 +24,10 @@ def test_collisions_default_to_on_and_substeps_follow_the_mode():
     raw = minimal_world()
     del raw["physics"]
     world = parse_world(raw, "w")
-    assert world.physics.collisions is True and world.substeps == 8
-    assert parse_world(minimal_world(), "w").substeps == 1
+    assert world.physics.collisions is True and substeps(world) == 8
+    assert substeps(parse_world(minimal_world(), "w")) == 1
     explicit = parse_world({**raw, "time": {"substeps": 3}}, "w")
-    assert explicit.substeps == 3
+    assert substeps(explicit) == 3
 
 
 def test_set_reads_its_value_as_yaml_and_reaches_into_lists():

@@ -6,8 +6,8 @@ import pytest
 from shapely.geometry import LineString, Point, Polygon
 
 from herdphys import cli
-from herdphys.loading import load_world
-from herdphys.maps import MapOptions, random_map
+from herdphys.io.loading import load_world
+from herdphys.io.maps import MapOptions, random_map
 from herdphys.run import run_world
 
 

@@ -10,8 +10,8 @@ import pytest
 import yaml
 
 from herdphys.cli import main as cli_main
-from herdphys.errors import WorldError
-from herdphys.loading import load_world, parse_world
+from herdphys.io.loading import load_world, parse_world
+from herdphys.schema.errors import WorldError
 from tests.conftest import PAPER_WORLD, WORLDS, minimal_world
 
 PAPER = yaml.safe_load(PAPER_WORLD.read_text())

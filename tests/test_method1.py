@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys.geometry import Path
-from herdphys.loading import load_world, parse_world
+from herdphys.io.loading import load_world, parse_world
+from herdphys.model.geometry import Path
 from herdphys.run import run_world
 from tests.conftest import PAPER_WORLD, minimal_world
 

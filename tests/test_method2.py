@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys.geometry import Path
-from herdphys.loading import load_world
+from herdphys.io.loading import load_world
+from herdphys.model.geometry import Path
 from herdphys.run import run_world
 from tests.conftest import PAPER_WORLD, WORLDS, run_cli
 
@@ -105,7 +105,7 @@ def test_the_prediction_comes_from_the_world_or_a_calibration_file(tmp_path):
     world = load_world(ADAPTIVE, [f"controller.prediction={calibration}"])
     assert world.controller.prediction.slope == 0.011
     # v_n sets the default horizon: d / v_n.
-    from herdphys.sim import Simulation
+    from herdphys.engine.sim import Simulation
 
     assert Simulation(world).controller.horizon == pytest.approx(48.0 / (0.011 * 5 - 0.001))
 

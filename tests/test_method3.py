@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from herdphys.fields import Field
-from herdphys.geometry import Regions
-from herdphys.loading import load_world
+from herdphys.engine.sim import Simulation
+from herdphys.io.loading import load_world
+from herdphys.model.fields import Field
+from herdphys.model.geometry import Regions
 from herdphys.run import run_world
-from herdphys.sim import Simulation
 from tests.conftest import WORLDS
 
 STARTS = {"A": WORLDS / "paper-potential-field.yaml",

@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-from herdphys.loading import parse_world
+from herdphys.io.loading import parse_world
 from herdphys.run import run_world
 from tests.conftest import minimal_world
 

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from herdphys import kernels
-from herdphys.loading import load_world
-from herdphys.placement import scatter_in_disc
+from herdphys.io.loading import load_world
+from herdphys.model import kernels
+from herdphys.model.placement import scatter_in_disc
 from tests.conftest import WORLDS
 
 

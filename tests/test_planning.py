@@ -12,12 +12,12 @@ import yaml
 from shapely.geometry import LineString, Point, Polygon
 
 from herdphys import cli
-from herdphys.errors import WorldError
-from herdphys.loading import dump_world, load_world, parse_world, read_yaml
+from herdphys.io.loading import dump_world, load_world, parse_world, read_yaml
+from herdphys.model.spread import expected_herd_radius
 from herdphys.planning import sampling
 from herdphys.planning.smoothing import MAX_KINK, rounded, tightest_turn, turn_angles
 from herdphys.run import run_world
-from herdphys.spread import expected_herd_radius
+from herdphys.schema.errors import WorldError
 from tests.conftest import minimal_world
 
 CIRCLE = {"name": "C", "circle": {"center": [150.0, 100.0], "radius": 20.0}}

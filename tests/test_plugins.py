@@ -10,10 +10,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from herdphys import plugins
 from herdphys.controllers import CONTROLLERS
 from herdphys.experiments.sweep import run_sweep
-from herdphys.loading import load_world
+from herdphys.io import plugins
+from herdphys.io.loading import load_world
 from tests.conftest import ROOT, minimal_world, run_cli
 
 PLUGINS = ROOT / "tests" / "plugins"
@@ -141,8 +141,8 @@ def test_a_subclass_of_method_3_draws_and_steers_by_its_own_field():
 
     from herdphys.controllers import register
     from herdphys.controllers.potential_field import PotentialField, PotentialFieldSpec
-    from herdphys.fields import Field
-    from herdphys.loading import parse_world
+    from herdphys.io.loading import parse_world
+    from herdphys.model.fields import Field
 
     class StrongGoalSpec(PotentialFieldSpec):
         method: Literal["strong_goal"] = "strong_goal"   # type: ignore[assignment]

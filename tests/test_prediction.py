@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from herdphys.prediction import adaptive_gain, approach_speed, predicted_velocity, s_min
+from herdphys.model.prediction import adaptive_gain, approach_speed, predicted_velocity, s_min
 
 STRAIGHT = np.array([[0.0, 0.0], [100.0, 0.0]])
 ELL = np.array([[0.0, 0.0], [100.0, 0.0], [100.0, 100.0]])

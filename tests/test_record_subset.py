@@ -13,14 +13,14 @@ import numpy as np
 import pytest
 import yaml
 
-from herdphys import limits
 from herdphys.cli import main as cli_main
-from herdphys.errors import WorldError
 from herdphys.experiments.trajectory_metrics import trajectory_metrics
-from herdphys.loading import load_world, parse_world
-from herdphys.record import load_trajectory
-from herdphys.rows import COW_IDS_KEY, cow_ids, rows_of
+from herdphys.io.loading import load_world, parse_world
+from herdphys.io.record import load_trajectory
 from herdphys.run import run_world
+from herdphys.schema import limits
+from herdphys.schema.errors import WorldError
+from herdphys.schema.rows import COW_IDS_KEY, cow_ids, rows_of
 from tests.conftest import PAPER_WORLD, minimal_world
 
 PER_COW = ("cows", "cow_velocities", "last_strike")

@@ -7,8 +7,8 @@ import json
 import pytest
 
 from herdphys.cli import main
-from herdphys.loading import load_world
-from herdphys.record import load_trajectory
+from herdphys.io.loading import load_world
+from herdphys.io.record import load_trajectory
 from herdphys.render._pygame import pygame
 from herdphys.render.live import LiveWindow
 from herdphys.render.options import RenderOptions

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys.loading import load_world, parse_world
+from herdphys.io.loading import load_world, parse_world
 from herdphys.render import style, use_dummy_drivers
-from herdphys.rows import Row
+from herdphys.schema.rows import Row
 from tests.conftest import PAPER_WORLD, minimal_world
 
 use_dummy_drivers()

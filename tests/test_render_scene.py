@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys.loading import load_world, parse_world
+from herdphys.io.loading import load_world, parse_world
 from herdphys.render.options import round16
 from herdphys.render.timeline import Timeline, frame_count
 from herdphys.render.view import View, frame_size, world_extent
-from herdphys.rows import Row
+from herdphys.schema.rows import Row
 from tests.conftest import PAPER_WORLD, WORLDS, minimal_world
 
 

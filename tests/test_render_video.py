@@ -158,7 +158,7 @@ def test_ctrl_c_during_a_run_still_finishes_the_video_with_the_last_recorded_row
     import subprocess
     import sys
 
-    from herdphys.record import load_trajectory
+    from herdphys.io.record import load_trajectory
     from herdphys.render.timeline import frame_count
 
     out, video = tmp_path / "run", tmp_path / "run.mp4"
@@ -181,11 +181,11 @@ def test_ctrl_c_during_a_run_still_finishes_the_video_with_the_last_recorded_row
 
 
 def test_a_failing_encoder_lets_the_run_finish_and_leaves_no_video(tmp_path):
-    from herdphys.errors import HerdphysError
-    from herdphys.loading import load_world
+    from herdphys.io.loading import load_world
     from herdphys.render.movie import Movie
     from herdphys.render.options import RenderOptions
     from herdphys.run import run_world
+    from herdphys.schema.errors import HerdphysError
 
     world = load_world(PAPER_WORLD, ["time.duration=100"])
     movie = Movie(world, tmp_path / "run.mp4", None, RenderOptions(size=(320, None)))

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys.loading import parse_world
-from herdphys.rows import Row
+from herdphys.io.loading import parse_world
+from herdphys.schema.rows import Row
 from tests.conftest import minimal_world
 
 MUD = {"name": "mud", "polygon": [[20, 20], [80, 20], [80, 80], [20, 80]], "speed_factor": 0.3}

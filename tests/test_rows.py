@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from herdphys.loading import load_world
-from herdphys.record import load_trajectory
-from herdphys.rows import COLUMNS, Row, complete_trajectory, rows_of, telemetry_names
+from herdphys.io.loading import load_world
+from herdphys.io.record import load_trajectory
 from herdphys.run import run_world
+from herdphys.schema.rows import COLUMNS, Row, complete_trajectory, rows_of, telemetry_names
 from tests.conftest import WORLDS
 
 

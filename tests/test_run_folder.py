@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
-from herdphys.loading import load_world, parse_world
+from herdphys.io.loading import load_world, parse_world
 from herdphys.run import run_world
 from tests.conftest import (
     PAPER_WORLD,

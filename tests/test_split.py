@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herdphys.loading import parse_world
-from herdphys.split import HerdSplit, largest_gap, link_distance, main_group, patience
-from herdphys.spread import expected_herd_radius, herd_walking_speed
+from herdphys.io.loading import parse_world
+from herdphys.model.split import HerdSplit, largest_gap, link_distance, main_group, patience
+from herdphys.model.spread import expected_herd_radius, herd_walking_speed
 from tests.conftest import minimal_world
 
 FENCE = {"polyline": [[100.0, 0.0], [100.0, 200.0]], "thickness": 0.5}

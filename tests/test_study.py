@@ -20,8 +20,8 @@ from herdphys.experiments.study import (
     run_study,
 )
 from herdphys.experiments.trajectory_metrics import herd_shape, sharp_turns, turn_speed_ratio
-from herdphys.geometry import Path
-from herdphys.loading import load_world
+from herdphys.io.loading import load_world
+from herdphys.model.geometry import Path
 from tests.conftest import PAPER_WORLD, WORLDS
 
 

@@ -12,10 +12,9 @@ import numpy as np
 import pytest
 
 from herdphys.cli import main as cli_main
-from herdphys.errors import UsageError
+from herdphys.experiments.columns import TIMING
 from herdphys.experiments.executors import make_executor
 from herdphys.experiments.plan import parse_grid_option, plan_sweep
-from herdphys.experiments.results import TIMING
 from herdphys.experiments.stats import summarize, summarize_proportion, t_quantile_975
 from herdphys.experiments.sweep import (
     SweepInterrupted,
@@ -24,6 +23,7 @@ from herdphys.experiments.sweep import (
     run_one,
     run_sweep,
 )
+from herdphys.schema.errors import UsageError
 from tests.conftest import PAPER_WORLD, run_cli
 
 SHORT = ["time.duration=200"]

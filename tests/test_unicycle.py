@@ -12,13 +12,13 @@ from pydantic import Field
 
 from herdphys.controllers.base import Controller, register
 from herdphys.controllers.tracking import PathFollower
-from herdphys.errors import WorldError
-from herdphys.geometry import Path
-from herdphys.loading import parse_world
-from herdphys.record import load_trajectory
+from herdphys.engine.sim import Simulation
+from herdphys.io.loading import parse_world
+from herdphys.io.record import load_trajectory
+from herdphys.model.geometry import Path
 from herdphys.run import run_world
-from herdphys.sim import Simulation
-from herdphys.world import ControllerSpec, Positive, Vec2
+from herdphys.schema.errors import WorldError
+from herdphys.schema.world import ControllerSpec, Positive, Vec2
 
 PAPER_PATH = [[50.0, 50.0], [240.0, 50.0], [240.0, 240.0], [430.0, 240.0], [550.0, 340.0]]
 

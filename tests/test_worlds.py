@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from herdphys.loading import load_world
+from herdphys.io.loading import load_world
 from herdphys.run import run_world
 from tests.conftest import WORLDS
 

@@ -18,11 +18,12 @@ import sys
 import time
 from pathlib import Path
 
-from herdphys.herd import herd_forces
-from herdphys.loading import load_world
+from herdphys.engine.sim import Simulation
+from herdphys.engine.substeps import substeps
+from herdphys.io.loading import load_world
+from herdphys.model.herd import herd_forces
 from herdphys.run import run_world
-from herdphys.sim import Simulation
-from herdphys.world import World
+from herdphys.schema.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -105,7 +106,7 @@ def main() -> int:
                 fulls.append(full_steps_per_second(world))
                 bares.append(bare_steps_per_second(world, steps))
             full, bare = max(fulls), max(bares)
-            print(f"{mode:<8} {cows:>5} {world.substeps:>8} {full:>13.0f} {bare:>13.0f} "
+            print(f"{mode:<8} {cows:>5} {substeps(world):>8} {full:>13.0f} {bare:>13.0f} "
                   f"{full / bare:>9.2f}", flush=True)
     return 0
 

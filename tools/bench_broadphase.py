@@ -23,9 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
-from herdphys.loading import load_world
-from herdphys.sim import Simulation
-from herdphys.world import World
+from herdphys.engine.sim import Simulation
+from herdphys.engine.substeps import substeps
+from herdphys.io.loading import load_world
+from herdphys.schema.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 WORLD = ROOT / "worlds" / "paper-fixed-gain.yaml"
@@ -103,7 +104,7 @@ def main() -> int:
                 best[label] = min(best[label], seconds_per_step(here, args.steps, cell, cells))
         tree = best["tree"]
         print(f"{'packed' if packed else 'spread'} herd of {args.cows} bodies, contact mode, "
-              f"{world.substeps} substeps")
+              f"{substeps(world)} substeps")
         for label, _, _ in options:
             print(f"  {label:<32} {1e3 * best[label]:8.1f} ms/step  "
                   f"{1.0 / best[label]:7.1f} steps/s  x{tree / best[label]:.2f}", flush=True)

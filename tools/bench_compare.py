@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 MEASURE = """
 import json, math, sys, warnings
 warnings.filterwarnings("ignore")
-from herdphys.loading import load_world
+from herdphys.io.loading import load_world
 from herdphys.run import run_world
 cows, mode, steps = int(sys.argv[1]), sys.argv[2], int(sys.argv[3])
 radius = 25.0 * math.sqrt(cows / 30.0)

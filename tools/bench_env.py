@@ -27,9 +27,9 @@ import gymnasium
 import numpy as np
 
 import herdphys.envs  # noqa: F401 (registers the environment)
+from herdphys.engine.sim import Simulation
 from herdphys.envs.gym_env import HerdingEnv
-from herdphys.loading import load_world
-from herdphys.sim import Simulation
+from herdphys.io.loading import load_world
 
 ROOT = Path(__file__).resolve().parent.parent
 

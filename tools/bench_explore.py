@@ -38,11 +38,11 @@ class Task:
 def run_one(task: Task) -> dict[str, Any]:
     import numpy as np
 
-    from herdphys.fields import Field
-    from herdphys.loading import parse_world
-    from herdphys.maps import MapOptions, random_map
+    from herdphys.io.loading import parse_world
+    from herdphys.io.maps import MapOptions, random_map
+    from herdphys.model.fields import Field
+    from herdphys.model.split import split_of_rows
     from herdphys.run import run_world
-    from herdphys.split import split_of_rows
 
     raw = dict(random_map(MapOptions(seed=task.seed, width=task.size[0], height=task.size[1],
                                      regions=task.regions)).raw)
@@ -125,7 +125,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--explore", default="{}", help="the explore option, as YAML")
     parser.add_argument("--workers", type=int, default=None)
     args = parser.parse_args(argv)
-    from herdphys.maps import parse_size
+    from herdphys.io.maps import parse_size
 
     size = parse_size(args.size)
     tasks = [Task(args.first_seed + k, mode, variant, size, args.regions)

@@ -3,7 +3,7 @@
     python tools/bench_farfield_threads.py [--cows 1000 3000 10000 30000 100000]
                                            [--theta 0.6] [--repeats 15]
 
-One call of :class:`herdphys.farfield.FarFieldForces` on a uniform disc at the paper's density
+One call of :class:`herdphys.model.farfield.FarFieldForces` on a uniform disc at the paper's density
 (25 m for 30 cows), no robots; the two settings interleaved three times, best of
 ``--repeats`` calls each. ``NUMBA_THREADING_LAYER`` and ``OMP_WAIT_POLICY`` in the environment
 are honoured (herdphys sets ``OMP_WAIT_POLICY=PASSIVE`` unless it is set).
@@ -19,7 +19,7 @@ import time
 import numba
 import numpy as np
 
-from herdphys.farfield import FarFieldForces
+from herdphys.model.farfield import FarFieldForces
 
 
 def best_call(kernel: FarFieldForces, cows: np.ndarray, repeats: int) -> float:

@@ -5,7 +5,7 @@
 
 pyfmmlib (Greengard and Gimbutas' FMMLIB2D) computes the gradient of the logarithmic potential
 ``sum_j log|x - x_j|``, the ``theta2 / r`` part of the herd force, to a chosen precision
-(``iprec`` 0 to 2: about 3 to 9 digits). herdphys.farfield computes both parts, the
+(``iprec`` 0 to 2: about 3 to 9 digits). herdphys.model.farfield computes both parts, the
 logarithmic one and the sum of unit vectors (which pyfmmlib has no kernel for), in one pass.
 Both run here on the same herds (a uniform disc at the paper's density), best of ``--repeats``;
 the relative RMS error of the logarithmic field against the direct sum is shown for both.
@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from herdphys.farfield import FarFieldForces
+from herdphys.model.farfield import FarFieldForces
 
 
 def direct_log_field(cows: np.ndarray, sample: np.ndarray) -> np.ndarray:

@@ -16,7 +16,7 @@ potential_field:controller.explore={}`` sets a key for one method only).
 A run **succeeds** when the herd centre reaches the goal, no cow's centre enters a danger region
 (``danger_entries`` 0), and no cow is left behind (``cows_left_behind`` 0: no cow apart from
 the herd's main group, by single linkage at the herd's radius with fences parting cows in
-contact mode, for as long as the herd takes to walk its radius; :mod:`herdphys.split`),
+contact mode, for as long as the herd takes to walk its radius; :mod:`herdphys.model.split`),
 counted on the rows recorded every ``output.record_every`` (10) s.
 
 Printed per method and mode: successes, what failed (goal not reached, maps with a danger entry,
@@ -60,11 +60,11 @@ def run_one(task: Task) -> dict[str, Any]:
     import numpy as np
 
     from herdphys.experiments.trajectory_metrics import mean_separation
-    from herdphys.loading import parse_world
-    from herdphys.maps import MapOptions, random_map
+    from herdphys.io.loading import parse_world
+    from herdphys.io.maps import MapOptions, random_map
+    from herdphys.model.split import holding_fences, largest_gap, split_of_rows
     from herdphys.planning import plan_path, planned_world
     from herdphys.run import run_world
-    from herdphys.split import holding_fences, largest_gap, split_of_rows
 
     options = MapOptions(seed=task.seed, regions=task.regions, fences=task.fences,
                          width=task.size[0], height=task.size[1], cows=task.cows)
@@ -161,7 +161,7 @@ def report(rows: list[dict[str, Any]], maps: int) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     from herdphys.experiments.executors import ProcessExecutor, SerialExecutor, available_cores
-    from herdphys.maps import parse_size
+    from herdphys.io.maps import parse_size
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--maps", type=int, default=100)

@@ -6,8 +6,9 @@
 Coverage is ``count * (spacing / 2)^2 / radius^2``: the share of the start disc that the cows'
 spacing discs cover. ``failures`` places herds of 2 to 39 cows and of 50, 80, 120, 200 and 500
 at each coverage, ``--seeds`` times each (a tenth as many at 3 000), and counts the placements
-that ran out of darts (``herdphys.placement``: 2 000 darts a cow). ``time`` is the best of three
-placements of large herds. The limit in :mod:`herdphys.limits` is set from these.
+that ran out of darts (``herdphys.model.placement``: 2 000 darts a cow). ``time`` is the best of
+three
+placements of large herds. The limit in :mod:`herdphys.schema.limits` is set from these.
 """
 
 from __future__ import annotations
@@ -19,8 +20,8 @@ import time
 
 import numpy as np
 
-from herdphys import kernels
-from herdphys.placement import scatter_in_disc
+from herdphys.model import kernels
+from herdphys.model.placement import scatter_in_disc
 
 SPACING = 1.5
 

@@ -32,8 +32,8 @@ from typing import Any
 from shapely.geometry import LineString, Polygon
 from shapely.geometry.polygon import orient
 
-from herdphys.loading import parse_world
-from herdphys.maps import MapOptions, parse_size, random_map
+from herdphys.io.loading import parse_world
+from herdphys.io.maps import MapOptions, parse_size, random_map
 from herdphys.planning import herd_start_centre, plan_path, resolved_plan
 from herdphys.planning import obstacles as obs
 from herdphys.planning.sampling import available as ompl_available
@@ -147,7 +147,7 @@ def main() -> None:
         spread = (f"{statistics.median(r):.4f}, {max(r):.4f}" if r else "-")
         print(f"{name:22} {statistics.median(t):9.3f} {max(t):7.3f} "
               f"{failures.get(name, 0):7d} {spread:>32}")
-    print(f"generating a map (herdphys.maps.random_map): median "
+    print(f"generating a map (herdphys.io.maps.random_map): median "
           f"{statistics.median(generation):.2f} s, max {max(generation):.2f} s; "
           f"candidates drawn: median "
           f"{statistics.median(attempts):.0f}, max {max(attempts)}")

@@ -35,13 +35,13 @@ from herdphys.render import use_dummy_drivers
 
 use_dummy_drivers()
 
-from herdphys.loading import load_world  # noqa: E402  (SDL's drivers are chosen first)
+from herdphys.io.loading import load_world  # noqa: E402  (SDL's drivers are chosen first)
 from herdphys.render.movie import Movie  # noqa: E402
 from herdphys.render.options import RenderOptions, parse_size  # noqa: E402
 from herdphys.render.scene import POINT_HERD, Scene  # noqa: E402
 from herdphys.render.timeline import Timeline  # noqa: E402
-from herdphys.rows import rows_of  # noqa: E402
 from herdphys.run import run_world  # noqa: E402
+from herdphys.schema.rows import rows_of  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -29,9 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
-from herdphys.loading import load_world
-from herdphys.sim import Simulation
-from herdphys.world import World
+from herdphys.engine.sim import Simulation
+from herdphys.io.loading import load_world
+from herdphys.schema.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 WORLD = ROOT / "worlds" / "paper-fixed-gain.yaml"

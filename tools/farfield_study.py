@@ -34,13 +34,13 @@ from pathlib import Path
 
 import numpy as np
 
+from herdphys.engine.sim import Simulation
 from herdphys.experiments.results import parse_cell, read_csv
 from herdphys.experiments.stats import summarize, summarize_proportion
-from herdphys.farfield import FarFieldForces
-from herdphys.herd import herd_forces
-from herdphys.loading import load_world
-from herdphys.sim import Simulation
-from herdphys.world import World
+from herdphys.io.loading import load_world
+from herdphys.model.farfield import FarFieldForces
+from herdphys.model.herd import herd_forces
+from herdphys.schema.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 WORLD = ROOT / "worlds" / "paper-fixed-gain.yaml"

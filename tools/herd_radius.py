@@ -4,7 +4,7 @@
                                 [--steps 8000]
 
 The planner's default clearance is the path's bound plus the herd's expected radius
-(:func:`herdphys.spread.expected_herd_radius`). This measures that radius: a herd of the
+(:func:`herdphys.model.spread.expected_herd_radius`). This measures that radius: a herd of the
 paper's model led by Method 1 along a straight 1.9 km path (so it walks as it does past a
 danger region), and the same herd held still. After the first 1500 s (the start disc
 contracts), every 10 s it takes the distance of the farthest cow from the herd centre;
@@ -19,9 +19,9 @@ from typing import Any
 
 import numpy as np
 
-from herdphys.loading import parse_world
-from herdphys.sim import Simulation
-from herdphys.spread import expected_herd_radius
+from herdphys.engine.sim import Simulation
+from herdphys.io.loading import parse_world
+from herdphys.model.spread import expected_herd_radius
 
 SETTLE = 1500
 

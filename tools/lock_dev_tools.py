@@ -3,7 +3,8 @@
 CI and the README's second command install the dev extra with ``-c tools/dev-constraints.txt``,
 so a new release of mypy or of a stub package cannot break a clone of a revision that passed.
 Only the tools are pinned (those the dev extra names, and what they alone need): every package
-that herdphys itself needs (numpy included) is left out of the file, so ``pip install ".[dev]"`` keeps the versions that ``pip install .`` chose.
+that herdphys itself needs (numpy included) is left out of the file, so ``pip install ".[dev]"``
+keeps the versions that ``pip install .`` chose.
 
 Refresh (one command, in the project's venv):
 

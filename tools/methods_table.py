@@ -41,7 +41,7 @@ def run_one(task: tuple[Row, int]) -> dict[str, Any]:
     """One run's numbers (a worker process calls this)."""
     from herdphys.experiments.plan import derive_seed
     from herdphys.experiments.trajectory_metrics import mean_separation
-    from herdphys.loading import load_world
+    from herdphys.io.loading import load_world
     from herdphys.run import run_world
 
     row, k = task

@@ -19,8 +19,8 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from herdphys.errors import UsageError
-from herdphys.world_paths import find_world
+from herdphys.schema.errors import UsageError
+from herdphys.schema.paths import find_world
 
 DEFAULT_WORLD = "worlds/calibration.yaml"
 OUTPUT_FILES = ("calibration.json", "separation.csv", "fig5_separation.png",
@@ -61,7 +61,7 @@ def main(args: argparse.Namespace) -> int:
     from herdphys.commands.common import world_warnings
     from herdphys.experiments.calibration import calibrate, curves_csv
     from herdphys.experiments.calibration_plots import write_figures
-    from herdphys.record import atomic_write_text, write_json
+    from herdphys.io.record import atomic_write_text, write_json
 
     worlds = load_worlds(args)
     first = next(iter(worlds.values()))
@@ -95,7 +95,7 @@ def main(args: argparse.Namespace) -> int:
 
 def load_worlds(args: argparse.Namespace) -> dict[int, Any]:
     """One validated world per number of leaders, leaders held, in the chosen mode."""
-    from herdphys.loading import load_world, read_world_file
+    from herdphys.io.loading import load_world, read_world_file
 
     if args.runs < 1:
         raise UsageError(f"--runs {args.runs}: must be >= 1")

@@ -16,7 +16,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.sim import Simulation
+    from herdphys.engine.sim import Simulation
 
     for path in args.world:
         world = load_from_args(path, args)
@@ -28,7 +28,7 @@ def main(args: argparse.Namespace) -> int:
 
 
 def describe(world: object) -> str:
-    from herdphys.world import World
+    from herdphys.schema.world import World
 
     assert isinstance(world, World)
     return (f"{world.name}: {world.herd.size} cows, {world.robots.size} robots, "

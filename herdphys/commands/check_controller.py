@@ -1,6 +1,6 @@
 """``herdphys check-controller NAME [--world W] [--plugin X]``: does a controller conform?
 
-See :mod:`herdphys.conformance` for the checks. Exit 0 when it conforms, 1 naming the check
+See :mod:`herdphys.run.conformance` for the checks. Exit 0 when it conforms, 1 naming the check
 that failed.
 """
 
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 
-from herdphys.errors import UsageError
+from herdphys.schema.errors import UsageError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -24,7 +24,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.conformance import check_controller
+    from herdphys.run.conformance import check_controller
 
     if args.steps < 1:
         raise UsageError(f"--steps {args.steps}: must be >= 1")

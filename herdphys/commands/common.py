@@ -8,10 +8,10 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from herdphys.errors import UsageError
-from herdphys.loading import load_world
-from herdphys.world import World
-from herdphys.world_paths import find_world
+from herdphys.io.loading import load_world
+from herdphys.schema.errors import UsageError
+from herdphys.schema.paths import find_world
+from herdphys.schema.world import World
 
 
 def add_world_arguments(parser: argparse.ArgumentParser, many: bool = False) -> None:
@@ -67,7 +67,7 @@ def run_study(args: argparse.Namespace, command: str, plans: Any, settings: Any,
     import shlex
 
     from herdphys.experiments.executors import make_executor
-    from herdphys.record import atomic_write_text, write_json
+    from herdphys.io.record import atomic_write_text, write_json
 
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
@@ -105,9 +105,7 @@ def load_from_args(path: str, args: argparse.Namespace) -> World:
 
 
 def world_warnings(world: World, source: str) -> Iterator[str]:
-    from herdphys.modes import mode_class
-
-    if world.fences and not mode_class(world).enforces_fences:
+    if world.fences and not world.enforces_fences:
         yield (f"{source}: fences are not enforced in paper mode (physics.collisions: false); "
                "cows and robots pass through them")
     planned = world.path.planned if world.path is not None else None
@@ -119,13 +117,13 @@ def world_warnings(world: World, source: str) -> Iterator[str]:
         yield (f"{source}: the planned path has {turn}, tighter than path.plan.turn_radius "
                f"{planned.plan.turn_radius:g} m, where a rounder turn would cut the clearance; "
                "a herd may stray there (see herdphys plan)")
-    if world.physics.collisions and world.time.substeps != "auto":
-        from herdphys.world import SAFE_TRAVEL, safe_substeps
+    if world.has_contacts and world.time.substeps != "auto":
+        from herdphys.engine.substeps import SAFE_TRAVEL, safe_substeps, substeps
 
         need = safe_substeps(world)
-        if world.substeps < need.substeps:
-            travel = need.speed * world.time.dt / world.substeps
-            yield (f"{source}: time.substeps: {world.substeps} lets {need.body} at "
+        if substeps(world) < need.substeps:
+            travel = need.speed * world.time.dt / substeps(world)
+            yield (f"{source}: time.substeps: {substeps(world)} lets {need.body} at "
                    f"{need.speed:g} m/s travel {travel:.2g} m in a substep, more than "
                    f"{SAFE_TRAVEL:g} of the thinnest obstacle they can meet ({need.obstacle:g} "
                    f"m), so they can pass through it; use {need.substeps} or more (or auto)")
@@ -137,7 +135,7 @@ def world_warnings(world: World, source: str) -> Iterator[str]:
                f"{EXACT_SECONDS_PER_COW_SQUARED * m * m:.2g} s a step at {m} cows (every pair); "
                "herd.interaction: approximate keeps the herd force within about 0.1 % and is "
                "far faster (docs/scale.md)")
-    if world.physics.broadphase == "hash" and not mode_class(world).has_contacts:
+    if world.physics.broadphase == "hash" and not world.has_contacts:
         yield (f"{source}: physics.broadphase: hash has no effect in paper mode "
                "(nothing collides)")
 

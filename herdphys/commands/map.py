@@ -1,6 +1,6 @@
 """``herdphys map random --seed N [--regions K] [--fences] [--size WxH] --out world.yaml``.
 
-Writes a generated, solvable world (see :mod:`herdphys.maps`): the same bytes for the same
+Writes a generated, solvable world (see :mod:`herdphys.io.maps`): the same bytes for the same
 options. Without ``--out`` the world goes to standard output.
 """
 
@@ -10,13 +10,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from herdphys.errors import UsageError
+from herdphys.schema.errors import UsageError
 
 KINDS = ("random",)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from herdphys.maps import METHODS, MapOptions
+    from herdphys.io.maps import METHODS, MapOptions
 
     d = MapOptions()
     parser.add_argument("kind", choices=KINDS, help="what kind of map (random)")
@@ -45,8 +45,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.maps import MapError, MapOptions, parse_size, random_map
-    from herdphys.record import atomic_write_text
+    from herdphys.io.maps import MapError, MapOptions, parse_size, random_map
+    from herdphys.io.record import atomic_write_text
 
     out: Path | None = args.out
     if out is not None:

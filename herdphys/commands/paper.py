@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 from herdphys.commands.common import add_executor_arguments, check_executor_arguments
-from herdphys.errors import UsageError
+from herdphys.schema.errors import UsageError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

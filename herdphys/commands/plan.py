@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from herdphys.commands.common import add_world_arguments
-from herdphys.errors import UsageError
+from herdphys.schema.errors import UsageError
 
 SUFFIXES = (".png", ".svg")
 
@@ -27,7 +27,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.loading import load_world, plan_for
+    from herdphys.io.loading import load_world, plan_for
     from herdphys.planning import planned_world
 
     out: Path | None = args.out

@@ -15,11 +15,11 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from herdphys.errors import UsageError
+from herdphys.schema.errors import UsageError
 
 if TYPE_CHECKING:
     from herdphys.render.plots import Run, Written
-    from herdphys.world import World
+    from herdphys.schema.world import World
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,8 +34,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def load_run(folder: Path) -> tuple[World, dict[str, Any] | None, dict[str, Any] | None]:
     """A run folder's world, trajectory (None if it has none) and metrics (None likewise)."""
-    from herdphys.loading import load_world
-    from herdphys.record import load_trajectory
+    from herdphys.io.loading import load_world
+    from herdphys.io.record import load_trajectory
 
     if not folder.is_dir():
         raise UsageError(f"{folder}: no such run folder")
@@ -58,7 +58,7 @@ def load_run(folder: Path) -> tuple[World, dict[str, Any] | None, dict[str, Any]
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.loading import load_world
+    from herdphys.io.loading import load_world
 
     sources: list[Path] = args.sources
     if args.out is not None and args.out.exists() and not args.out.is_dir():

@@ -11,8 +11,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from herdphys.errors import UsageError
 from herdphys.render.options import add_output_arguments, add_view_arguments, options_from_args
+from herdphys.schema.errors import UsageError
 
 DEFAULT_VIDEO = "video.mp4"
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 
 from herdphys.commands.common import add_study_arguments, check_study_arguments, run_study
-from herdphys.errors import UsageError
+from herdphys.schema.errors import UsageError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -10,8 +10,9 @@ from pathlib import Path
 from typing import Any
 
 from herdphys.commands.common import add_world_arguments, load_from_args, world_warnings
-from herdphys.errors import ControllerError, UsageError
-from herdphys.render.options import add_render_arguments, render_observers
+from herdphys.render.observers import render_observers
+from herdphys.render.options import add_render_arguments
+from herdphys.schema.errors import ControllerError, UsageError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -103,8 +104,8 @@ class progress_bar:
 
 def summary_table(metrics: dict[str, Any], out: Path) -> str:
     """The run's headline numbers, one per line, for a person reading the terminal: the
-    reporters of :mod:`herdphys.metrics` marked for it (the contact ones in contact mode)."""
-    from herdphys.metrics import CONTACT_REPORTERS, REPORTERS
+    reporters of :mod:`herdphys.engine.metrics` marked for it (the contact ones in contact mode)."""
+    from herdphys.engine.metrics import CONTACT_REPORTERS, REPORTERS
 
     def fmt(value: Any, unit: str = "") -> str:
         if value is None:

@@ -6,7 +6,7 @@ import argparse
 import json
 
 from herdphys.controllers import CONTROLLERS
-from herdphys.world import World
+from herdphys.schema.world import World
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 from herdphys.commands.common import add_executor_arguments, check_executor_arguments
-from herdphys.world_paths import find_world
+from herdphys.schema.paths import find_world
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -22,7 +22,7 @@ build = build_controller
 
 # The shipped layers register themselves as any plugin would; imported last, they see the
 # interface complete.
-from herdphys import layers  # noqa: E402
+from herdphys.controllers import layers  # noqa: E402
 
 __all__ = ["CONTROLLERS", "LAYERS", "Context", "Controller", "Layer", "RegistrationError",
            "adaptive_gain", "build", "fixed_gain", "hold", "layers", "potential_field",

@@ -3,7 +3,7 @@
     u = k_L(s_min) / |p_L - p_f| * T(p_L),        k_L(s_min) = alpha * s_min / d
 
 The leader runs along the path like Method 1's, but its gain shrinks as the predicted herd
-trajectory nears the bounds: ``s_min`` (see :mod:`herdphys.prediction`) is the smallest
+trajectory nears the bounds: ``s_min`` (see :mod:`herdphys.model.prediction`) is the smallest
 distance from the ray ``p_f + p_f' t, t in [0, horizon]`` to the bounds, clipped to ``[0, d]``.
 On a straight stretch the ray stays near the path, ``s_min ~ d`` and ``k_L ~ alpha``; past a
 turn the herd heads across the inside of the corner toward the leader, the ray nears the bound,
@@ -14,7 +14,7 @@ Decisions where the paper is silent:
 * ``p_f'`` needs the leader's velocity ``p_L'``, which is what the gain decides: the gain is
   therefore the self-consistent one, ``k = alpha * s_min(k) / d`` with ``p_L' = k / |p_L - p_f|
   T(p_L)`` in the prediction (found by bisection to 0.1% of alpha; see
-  :func:`herdphys.prediction.adaptive_gain`). Feeding in last step's measured velocity instead
+  :func:`herdphys.model.prediction.adaptive_gain`). Feeding in last step's measured velocity instead
   makes a paper-mode leader chatter: moving, its long predicted ray leaves the bounds and it
   stops; stopped, the ray is short and it moves again, every other step.
 * The ray is followed for ``horizon`` seconds. The paper's ray has no end, but an endless
@@ -40,13 +40,13 @@ from pydantic import Field, Strict, ValidationError, ValidationInfo, field_valid
 
 from herdphys.controllers.base import Context, register
 from herdphys.controllers.fixed_gain import PathSpeedController
-from herdphys.geometry import tangent_at
-from herdphys.prediction import PAPER_INTERCEPT, PAPER_SLOPE, adaptive_gain, approach_speed
-from herdphys.world import ControllerSpec, Number, Positive, Section
-from herdphys.world_paths import resolve_path
+from herdphys.model.geometry import tangent_at
+from herdphys.model.prediction import PAPER_INTERCEPT, PAPER_SLOPE, adaptive_gain, approach_speed
+from herdphys.schema.paths import resolve_path
+from herdphys.schema.world import ControllerSpec, Number, Positive, Section
 
 if TYPE_CHECKING:
-    from herdphys.state import SimState
+    from herdphys.model.state import SimState
 
 
 class PredictionSpec(Section):

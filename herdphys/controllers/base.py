@@ -8,7 +8,7 @@ move the followers; one that wants all robots overrides :meth:`Controller.comman
 
 Both are built once per run with a :class:`Context` (the world, the map's built geometry, the
 formation, whether bodies touch) and may keep state between steps. Each step they read the
-:class:`~herdphys.state.SimState` (positions, velocities, contacts, commands and achieved
+:class:`~herdphys.model.state.SimState` (positions, velocities, contacts, commands and achieved
 velocities, fences near each robot); they must not write into it.
 
 To add one, subclass the spec (its parameters, with ``method: Literal["name"]`` or
@@ -37,13 +37,13 @@ from typing import TYPE_CHECKING, Any, get_args
 
 import numpy as np
 
-from herdphys.errors import HerdphysError
-from herdphys.world import ControllerSpec, LayerSpec, World
+from herdphys.schema.errors import HerdphysError
+from herdphys.schema.world import ControllerSpec, LayerSpec, World
 
 if TYPE_CHECKING:
-    from herdphys.mapgeometry import MapGeometry
-    from herdphys.robots import Formation
-    from herdphys.state import SimState
+    from herdphys.model.mapgeometry import MapGeometry
+    from herdphys.model.robots import Formation
+    from herdphys.model.state import SimState
 
 
 class RegistrationError(HerdphysError):

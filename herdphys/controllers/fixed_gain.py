@@ -14,10 +14,10 @@ from typing import TYPE_CHECKING, ClassVar, Literal
 
 from herdphys.controllers.base import Context, Controller, register
 from herdphys.controllers.tracking import PathFollower
-from herdphys.world import ControllerSpec, Positive
+from herdphys.schema.world import ControllerSpec, Positive
 
 if TYPE_CHECKING:
-    from herdphys.state import SimState
+    from herdphys.model.state import SimState
 
 
 class FixedGainSpec(ControllerSpec):

@@ -7,10 +7,10 @@ from typing import TYPE_CHECKING, ClassVar, Literal
 import numpy as np
 
 from herdphys.controllers.base import Controller, register
-from herdphys.world import ControllerSpec
+from herdphys.schema.world import ControllerSpec
 
 if TYPE_CHECKING:
-    from herdphys.state import SimState
+    from herdphys.model.state import SimState
 
 
 class HoldSpec(ControllerSpec):

@@ -1,6 +1,7 @@
 """Method 3, potential-field navigation (section VI of the paper).
 
-The herd centre should descend the total field of :mod:`herdphys.fields` (danger regions repel,
+The herd centre should descend the total field of :mod:`herdphys.model.fields` (danger regions
+repel,
 the goal attracts). The leader only steers the herd's heading, so only the field's unit
 direction ``n = F_tot(p_f) / |F_tot(p_f)|`` is used. With ``p_fL = p_L - p_f`` and
 ``d_fL = |p_fL|``:
@@ -20,11 +21,12 @@ Decisions where the paper is loose:
 * ``d_fL`` in the speed law is floored at ``min_distance``, as in Methods 1 and 2.
 * Where the total force vanishes (at a balance point of the field) the last direction is kept.
 * The goal field and the repulsion beyond a region's influence radius are the options
-  ``attraction`` and ``repulsion``; see :mod:`herdphys.fields` for what each means. The default
+  ``attraction`` and ``repulsion``; see :mod:`herdphys.model.fields` for what each means. The
+  default
   goal field, ``geodesic``, measures the distance to the goal round the regions, so two regions
   close together leave no hollow for the herd to stall in (the paper worlds keep ``conical``).
 * The paper gives no field constants. By default they come from the map and the herd
-  (:meth:`herdphys.fields.Field.from_world`): each region's repulsion balances the goal's pull
+  (:meth:`herdphys.model.fields.Field.from_world`): each region's repulsion balances the goal's pull
   ``clearance`` outside its edge (1.5 herd radii), and reaches ``reach`` beyond that (the
   leader's regulated distance).
 
@@ -51,19 +53,19 @@ from pydantic import Field as Default
 from pydantic import model_validator
 
 from herdphys.controllers.base import Context, Controller, register
-from herdphys.fields import (
+from herdphys.model.fields import Field
+from herdphys.schema.fields import (
     ATTRACTION,
     K_GOAL,
     REPULSION,
     Attraction,
-    Field,
     FieldConstants,
     Repulsion,
 )
-from herdphys.world import ControllerSpec, NonNegative, Positive, Section, World
+from herdphys.schema.world import ControllerSpec, NonNegative, Positive, Section, World
 
 if TYPE_CHECKING:
-    from herdphys.state import SimState
+    from herdphys.model.state import SimState
 
 Auto = Literal["auto"]
 
@@ -134,7 +136,7 @@ class PotentialFieldSpec(ControllerSpec):
 
     def world_warnings(self, world: World) -> list[str]:
         """Regions whose field lets the herd centre nearer their edge than the herd is wide."""
-        from herdphys.spread import expected_herd_radius
+        from herdphys.model.spread import expected_herd_radius
 
         if world.goal is None or not world.danger:
             return []
@@ -217,7 +219,7 @@ class _Explore:
     def build(cls, spec: PotentialFieldSpec, field: Field, world: World) -> _Explore | None:
         if spec.explore is None:
             return None
-        from herdphys.fields import regulated_distance
+        from herdphys.model.fields import regulated_distance
 
         alpha, k_L = float(spec.explore.alpha), float(spec.k_L)
         ramp = spec.explore.ramp

@@ -19,8 +19,8 @@ import math
 
 import numpy as np
 
-from herdphys.geometry import point_at, project_window
-from herdphys.kernels import njit
+from herdphys.model.geometry import point_at, project_window
+from herdphys.model.kernels import njit
 
 
 @njit(cache=True)

@@ -14,12 +14,12 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 
 from herdphys.controllers.base import Context, Controller, register
-from herdphys.kernels import njit
-from herdphys.robots import formation_commands
-from herdphys.world import ControllerSpec
+from herdphys.model.kernels import njit
+from herdphys.model.robots import formation_commands
+from herdphys.schema.world import ControllerSpec
 
 if TYPE_CHECKING:
-    from herdphys.state import SimState
+    from herdphys.model.state import SimState
 
 
 class ActionNotFinite(ValueError):

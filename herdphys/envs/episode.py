@@ -2,7 +2,8 @@
 
 An :class:`Episode` holds the world (with its controller swapped for the ``agent``
 controller, keeping the world's collision-aware layers), builds a fresh
-:class:`~herdphys.sim.Simulation` on each :meth:`reset`, turns actions into velocity commands,
+:class:`~herdphys.engine.sim.Simulation` on each :meth:`reset`, turns actions into velocity
+commands,
 advances ``action_repeat`` simulation steps, and measures the reward's terms from the run's own
 metric accumulators (so the reward and ``metrics.json`` never disagree).
 
@@ -20,15 +21,15 @@ from typing import Any
 import numpy as np
 
 from herdphys import __version__
+from herdphys.engine.metrics import INSIDE_STEPS, ROBOT_COW_STRIKES, STEPS_OUTSIDE
+from herdphys.engine.sim import Simulation
 from herdphys.envs.agent import ActionNotFinite, AgentController, AgentSpec
 from herdphys.envs.observation import N_Q, ObservationBuilder, build_observations
 from herdphys.envs.options import TERM_NAMES, TERM_SIGNS, EnvOptions
-from herdphys.errors import ControllerError, SimulationError, UsageError
-from herdphys.kernels import njit
-from herdphys.loading import load_world
-from herdphys.metrics import INSIDE_STEPS, ROBOT_COW_STRIKES, STEPS_OUTSIDE
-from herdphys.sim import Simulation
-from herdphys.world import World
+from herdphys.io.loading import load_world
+from herdphys.model.kernels import njit
+from herdphys.schema.errors import ControllerError, SimulationError, UsageError
+from herdphys.schema.world import World
 
 MAX_WORLD_SEED = 2**32
 """Unseeded resets draw world seeds below this."""

@@ -22,8 +22,8 @@ from herdphys.envs import spaces
 from herdphys.envs.episode import MAX_WORLD_SEED, Episode
 from herdphys.envs.options import parse_options
 from herdphys.envs.rendering import RENDER_MODES, Display
-from herdphys.errors import UsageError
-from herdphys.world import World
+from herdphys.schema.errors import UsageError
+from herdphys.schema.world import World
 
 ObsType = np.ndarray | dict[str, np.ndarray]
 
@@ -51,7 +51,7 @@ class HerdingEnv(gym.Env[ObsType, np.ndarray]):
 
     @property
     def sim(self) -> Any:
-        """The current episode's :class:`~herdphys.sim.Simulation` (None before a reset)."""
+        """The current episode's :class:`~herdphys.engine.sim.Simulation` (None before a reset)."""
         return self.episode.sim
 
     def _observation(self, out: np.ndarray) -> ObsType:

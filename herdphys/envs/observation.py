@@ -38,12 +38,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from herdphys.engine.metrics import FAR_OUTSIDE, MAX_COW_SPEED
 from herdphys.envs.options import EnvOptions
-from herdphys.geometry import point_at, project, region_distance, tangent_at
-from herdphys.kernels import njit
-from herdphys.metrics import FAR_OUTSIDE, MAX_COW_SPEED
-from herdphys.state import SimState
-from herdphys.world import World
+from herdphys.model.geometry import point_at, project, region_distance, tangent_at
+from herdphys.model.kernels import njit
+from herdphys.model.state import SimState
+from herdphys.schema.world import World
 
 # Slots of the builder's params.
 Q_LENGTH, Q_SPEED, Q_LOOKAHEAD, Q_BOUND, Q_PATH_LENGTH, Q_DURATION = 0, 1, 2, 3, 4, 5

@@ -3,7 +3,7 @@
 The options are frozen dataclasses (as Gymnasium's own parameters are), read from the keyword
 arguments of ``gymnasium.make("herdphys/Herding-v0", world=PATH, **options)`` or
 ``herdphys.envs.parallel_env(world=PATH, **options)``; an unknown or bad option is a one-line
-:class:`~herdphys.errors.UsageError` naming it. No gymnasium import here: the learned-policy
+:class:`~herdphys.schema.errors.UsageError` naming it. No gymnasium import here: the learned-policy
 controller rebuilds the same observation from these options without the ``rl`` extra.
 """
 
@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from herdphys.errors import UsageError
+from herdphys.schema.errors import UsageError
 
 ActionMode = Literal["leader", "robots"]
 ObservationMode = Literal["vector", "dict"]

@@ -25,8 +25,8 @@ from herdphys.envs import spaces
 from herdphys.envs.episode import MAX_WORLD_SEED, Episode
 from herdphys.envs.options import parse_options
 from herdphys.envs.rendering import RENDER_MODES, Display
-from herdphys.errors import UsageError
-from herdphys.world import World
+from herdphys.schema.errors import UsageError
+from herdphys.schema.world import World
 
 
 class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):

@@ -23,9 +23,9 @@ import numpy as np
 
 from herdphys import controllers
 from herdphys.envs.options import EnvOptions, options_to_dict, parse_options
-from herdphys.errors import HerdphysError
-from herdphys.loading import parse_world
-from herdphys.world import ControllerSpec
+from herdphys.io.loading import parse_world
+from herdphys.schema.errors import HerdphysError
+from herdphys.schema.world import ControllerSpec
 
 FORMAT = "herdphys-policy/1"
 ACTIVATIONS = ("tanh", "relu")

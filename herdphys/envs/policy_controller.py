@@ -25,11 +25,11 @@ from pydantic import AfterValidator
 from herdphys.controllers.base import Context, Controller, register
 from herdphys.envs.observation import ObservationBuilder
 from herdphys.envs.policies import MlpPolicy
-from herdphys.errors import HerdphysError
-from herdphys.world import ControllerSpec, Name
+from herdphys.schema.errors import HerdphysError
+from herdphys.schema.world import ControllerSpec, Name
 
 if TYPE_CHECKING:
-    from herdphys.state import SimState
+    from herdphys.model.state import SimState
 
 
 def _policy_file(text: str) -> str:

@@ -14,14 +14,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from herdphys.errors import UsageError
-from herdphys.record import Recorder
+from herdphys.io.record import Recorder
 from herdphys.render.options import RenderOptions
+from herdphys.schema.errors import UsageError
 
 if TYPE_CHECKING:
+    from herdphys.engine.sim import Simulation
     from herdphys.envs.episode import Episode
-    from herdphys.sim import Simulation
-    from herdphys.world import World
+    from herdphys.schema.world import World
 
 RENDER_MODES = ("rgb_array", "human")
 

@@ -27,12 +27,12 @@ from typing import Any
 
 import numpy as np
 
-from herdphys.errors import UsageError
+from herdphys.engine.sim import Simulation
 from herdphys.experiments.executors import Executor, make_executor
 from herdphys.experiments.plan import derive_seed
-from herdphys.prediction import PAPER_INTERCEPT, PAPER_SLOPE
-from herdphys.sim import Simulation
-from herdphys.world import World
+from herdphys.model.prediction import PAPER_INTERCEPT, PAPER_SLOPE
+from herdphys.schema.errors import UsageError
+from herdphys.schema.world import World
 
 STOP_DISTANCE = 20.0
 """Separation (m) at which a run stops: the paper's "until the followers got close (~20m)"."""

@@ -11,8 +11,8 @@ from typing import Any
 import numpy as np
 
 from herdphys.experiments.calibration import Calibration
-from herdphys.prediction import PAPER_INTERCEPT, PAPER_SLOPE
-from herdphys.record import atomic_write_bytes
+from herdphys.io.record import atomic_write_bytes
+from herdphys.model.prediction import PAPER_INTERCEPT, PAPER_SLOPE
 
 
 def _pyplot() -> Any:

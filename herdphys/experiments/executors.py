@@ -30,8 +30,8 @@ from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol, TypeVar
 
 from herdphys import __version__
-from herdphys.errors import HerdphysError, UsageError
 from herdphys.experiments.lifeline import die_with_parent
+from herdphys.schema.errors import HerdphysError, UsageError
 
 T = TypeVar("T")
 Finished = tuple[Any, Any, BaseException | None]

@@ -16,8 +16,8 @@ import numpy as np
 
 from herdphys.experiments.calibration import Calibration, fit_line
 from herdphys.experiments.study import Study
-from herdphys.prediction import PAPER_INTERCEPT, PAPER_SLOPE
-from herdphys.world import World
+from herdphys.model.prediction import PAPER_INTERCEPT, PAPER_SLOPE
+from herdphys.schema.world import World
 
 PAPER_ZERO = 3.25
 """Fig. 1's zero crossing, theta2 / theta1 = 0.0732 / 0.0225, as the paper's values give it."""
@@ -48,7 +48,7 @@ def _verdict(ok: bool, agrees: str, differs: str) -> dict[str, str]:
 
 def pair_force_zero(theta1: float, theta2: float, lo: float = 0.5, hi: float = 40.0) -> float:
     """Where the simulation's own force kernel between two cows changes sign (bisection)."""
-    from herdphys.herd import herd_forces
+    from herdphys.model.herd import herd_forces
 
     def pull(r: float) -> float:
         cows = np.array([[0.0, 0.0], [r, 0.0]])
@@ -273,7 +273,7 @@ _COMPARED = {"fraction_outside": "fraction_outside_bounds", "lead_distance": "me
 def balance_distance(world: World, index: int) -> float | None:
     """How far outside region ``index``'s edge, on its far side from the goal, the field's
     repulsion balances the goal's pull (where the herd centre would stall), or None."""
-    from herdphys.fields import Field
+    from herdphys.model.fields import Field
 
     field = Field.from_world(world)
     centre = field.centers[index]
@@ -300,7 +300,7 @@ def balance_distance(world: World, index: int) -> float | None:
 def fig12(world: World) -> dict[str, Any]:
     """Agrees if the potential's lowest point on a 1 m grid lies inside the goal circle and
     every region pushes the herd back before its edge (a balance point outside the edge)."""
-    from herdphys.fields import Field, grid
+    from herdphys.model.fields import Field, grid
 
     field = Field.from_world(world)
     g = grid(field, (0.0, world.map.width, 0.0, world.map.height),

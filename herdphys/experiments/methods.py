@@ -10,8 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from herdphys.errors import UsageError
-from herdphys.world_paths import shipped_worlds
+from herdphys.schema.errors import UsageError
+from herdphys.schema.paths import shipped_worlds
 
 FIXED_GAIN = "paper-fixed-gain.yaml"
 ADAPTIVE_GAIN = "paper-adaptive-gain.yaml"

@@ -30,7 +30,6 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from herdphys.errors import HerdphysError, UsageError
 from herdphys.experiments.executors import Executor
 from herdphys.experiments.methods import (
     ADAPTIVE_GAIN,
@@ -43,7 +42,8 @@ from herdphys.experiments.methods import (
 )
 from herdphys.experiments.plan import SweepPlan, derive_seed
 from herdphys.experiments.study import StudySweep
-from herdphys.world import World
+from herdphys.schema.errors import HerdphysError, UsageError
+from herdphys.schema.world import World
 
 FULL_GAINS = (1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 15, 20)
 FULL_ALPHAS = (2, 3, 5, 8, 10, 15, 20, 30)
@@ -119,7 +119,7 @@ class FigureRun:
 
 def figure_runs(worlds: Path, settings: PaperSettings) -> list[FigureRun]:
     """The runs of Figs. 4, 10 and 13, in both modes, on seed index 0."""
-    from herdphys.loading import load_world
+    from herdphys.io.loading import load_world
 
     specs = [
         ("fig4", f"kL{settings.low_gain:g}", FIXED_GAIN, f"controller.k_L={settings.low_gain:g}"),
@@ -158,7 +158,7 @@ def record_figure_run(task: FigureRun) -> dict[str, Any]:
 
 def calibration_worlds(worlds: Path, settings: PaperSettings) -> dict[int, World]:
     """The calibration world with n leaders held still, paper mode, for each n."""
-    from herdphys.loading import load_world
+    from herdphys.io.loading import load_world
 
     fixed = ["controller={method: hold}", collisions_override("paper")]
     return {n: load_world(worlds / CALIBRATION, [*fixed, f"robots.count={n}"],
@@ -207,7 +207,7 @@ class PaperPlan:
 def plan_paper(settings: PaperSettings, worlds: Path) -> PaperPlan:
     """Load every world and expand every sweep: a bad world file fails here, in one line."""
     from herdphys.experiments.study import plan_study, study_sweeps
-    from herdphys.loading import load_world
+    from herdphys.io.loading import load_world
 
     sweeps = study_sweeps(settings.fixed_gains, settings.alphas)
     return PaperPlan(
@@ -229,7 +229,7 @@ def run_paper(plan: PaperPlan, out: Path, executor: Executor, *, progress: bool 
     from herdphys.experiments.calibration import calibrate, curves_csv
     from herdphys.experiments.calibration_plots import write_figures
     from herdphys.experiments.study import run_study, table_rows
-    from herdphys.record import atomic_write_text, write_json
+    from herdphys.io.record import atomic_write_text, write_json
 
     settings = plan.settings
     say = log or (lambda text: None)
@@ -368,8 +368,8 @@ def draw_figures(tasks: list[FigureRun], study: Any, settings: PaperSettings, fi
 
 
 def _load_run(folder: Path, name: str) -> Any:
-    from herdphys.loading import load_world
-    from herdphys.record import load_trajectory
+    from herdphys.io.loading import load_world
+    from herdphys.io.record import load_trajectory
     from herdphys.render.plots import Run
 
     metrics = json.loads((folder / "metrics.json").read_text(encoding="utf-8"))
@@ -387,7 +387,7 @@ def _bar(total: int, desc: str, enabled: bool) -> Any:
 def write_report(out: Path, report: dict[str, Any], command: str) -> None:
     """``report.json``, then ``report.md`` (last: its presence marks a finished run)."""
     from herdphys.experiments.report import render
-    from herdphys.record import atomic_write_text, write_json
+    from herdphys.io.record import atomic_write_text, write_json
 
     report = {**report, "command": command}
     write_json(out / REPORT_JSON, report)

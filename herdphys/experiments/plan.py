@@ -32,11 +32,11 @@ from typing import Any
 import numpy as np
 import yaml
 
-from herdphys.errors import Problem, UsageError, WorldError
-from herdphys.loading import SET_SOURCE, parse_world, read_world_file
-from herdphys.plugins import Plugin, install
-from herdphys.plugins import loaded as loaded_plugins
-from herdphys.world import World
+from herdphys.io.loading import SET_SOURCE, parse_world, read_world_file
+from herdphys.io.plugins import Plugin, install
+from herdphys.io.plugins import loaded as loaded_plugins
+from herdphys.schema.errors import Problem, UsageError, WorldError
+from herdphys.schema.world import World
 
 GRID_SOURCE = "--grid"
 
@@ -72,7 +72,7 @@ class Combo:
 class RunSpec:
     """One run: a combination and a seed. Picklable, so it can travel to another process or
     machine: the plugins it needs travel with it and are imported there before its world is
-    read (see :mod:`herdphys.plugins`)."""
+    read (see :mod:`herdphys.io.plugins`)."""
 
     combo: int
     values: tuple[str, ...]
@@ -264,7 +264,7 @@ def _merge_in_order(merged: list[str], names: Sequence[str]) -> None:
 def _probe(world: World, source: str) -> list[str]:
     """Run one step: placing the herd can still reject a world (a crowded start), and the
     metrics a run reports (hence the columns of ``results.csv``) depend only on the world."""
-    from herdphys.experiments.results import metric_columns
+    from herdphys.experiments.columns import metric_columns
     from herdphys.run import run_world
 
     one_step = world.model_copy(update={

@@ -28,17 +28,13 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from herdphys.experiments.columns import OWN_METRICS, TAIL, flatten
 from herdphys.experiments.stats import Estimate, summarize, summarize_proportion
-from herdphys.record import atomic_write_text
+from herdphys.io.record import atomic_write_text
 
 if TYPE_CHECKING:
     from herdphys.experiments.plan import RunSpec, SweepPlan
 
-TIMING = ("timing.wall_time_s", "timing.steps_per_second")
-TAIL = ("error", *TIMING)
-OWN_METRICS = {"seed": None, "error": None, "wall_time_s": TIMING[0],
-               "steps_per_second": TIMING[1]}
-"""Metrics a run reports that the row has elsewhere: dropped, or renamed to a timing column."""
 TEXT_COLUMNS = {"status", "error", "world", "method", "mode", "end_reason", "herdphys_version"}
 SYNC_EVERY_S = 1.0
 """Rows are flushed at once and synced to disk at most this often (a sync costs ~1 ms)."""
@@ -46,23 +42,6 @@ STATS = ("n", "mean", "std", "ci95_low", "ci95_high")
 
 Row = dict[str, str]
 Key = tuple[tuple[str, ...], int]
-
-
-def flatten(metrics: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
-    """``{"danger": {"D1": {"entries": 2}}}`` -> ``{"danger.D1.entries": 2}``."""
-    out: dict[str, Any] = {}
-    for key, value in metrics.items():
-        name = f"{prefix}{key}"
-        if isinstance(value, Mapping):
-            out.update(flatten(value, name + "."))
-        else:
-            out[name] = value
-    return out
-
-
-def metric_columns(metrics: Mapping[str, Any]) -> list[str]:
-    """The metric columns a run's metrics fill, in the run's order."""
-    return [name for name in flatten(metrics) if name not in OWN_METRICS]
 
 
 def format_cell(value: Any) -> str:

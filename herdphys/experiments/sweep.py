@@ -30,12 +30,11 @@ from pathlib import Path
 from typing import Any
 
 from herdphys import __version__
-from herdphys.errors import UsageError
+from herdphys.experiments.columns import TIMING
 from herdphys.experiments.executors import Executor, check_executor_spec, make_executor
 from herdphys.experiments.plan import Axis, GridInput, RunSpec, SweepPlan, plan_sweep
 from herdphys.experiments.results import (
     TEXT_COLUMNS,
-    TIMING,
     ResultsFile,
     Row,
     make_row,
@@ -44,7 +43,8 @@ from herdphys.experiments.results import (
     summary_rows,
     write_summary,
 )
-from herdphys.record import write_json
+from herdphys.io.record import write_json
+from herdphys.schema.errors import UsageError
 
 SWEEP_FILE = "sweep.json"
 RESULTS_FILE = "results.csv"
@@ -81,7 +81,7 @@ def run_one(run: RunSpec) -> RunOutcome:
 
 
 def error_text(exc: BaseException) -> str:
-    from herdphys.errors import HerdphysError
+    from herdphys.schema.errors import HerdphysError
 
     text = " ".join(str(exc).split())
     if isinstance(exc, HerdphysError) and text:

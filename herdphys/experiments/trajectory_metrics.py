@@ -1,7 +1,7 @@
 """Numbers a study needs that ``metrics.json`` does not have, from a run's recorded rows.
 
 ``metrics.json`` is updated every step by the simulation; these are computed afterwards from the
-rows a :class:`~herdphys.record.Recorder` kept (every ``output.record_every`` steps), so they
+rows a :class:`~herdphys.io.record.Recorder` kept (every ``output.record_every`` steps), so they
 cost nothing during a run and can be recomputed from any saved ``trajectory.npz``:
 
 * ``mean_separation``: the mean straight distance leader - herd centre (m), every method;
@@ -31,8 +31,8 @@ from typing import Any
 
 import numpy as np
 
-from herdphys.geometry import Path
-from herdphys.world import World
+from herdphys.model.geometry import Path
+from herdphys.schema.world import World
 
 SHARP_TURN_DEG = 60.0
 BEFORE_TURN, AFTER_TURN = 10.0, 40.0

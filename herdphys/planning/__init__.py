@@ -3,7 +3,8 @@
 The path runs from the herd's start centre to the goal centre and keeps at least a clearance
 from every danger region and, in contact mode, from every fence (through a fence's gaps, its
 thickness counted). The default clearance is the bound plus the herd's clearance, 1.5 times its
-expected radius (:func:`herdphys.spread.herd_clearance`): a herd whose centre stays within ``d``
+expected radius (:func:`herdphys.model.spread.herd_clearance`): a herd whose centre stays within
+``d``
 of the path, and whose cows stray no farther than that from its centre, keeps every cow out of
 danger.
 
@@ -12,7 +13,7 @@ Steps: inflate the obstacles and take the free space (:mod:`.obstacles`), find a
 (:mod:`.smoothing`), round the waypoints to the millimetre and measure the clearance they
 keep. When no path exists, bisection finds the largest clearance that would have worked.
 
-The loader (:mod:`herdphys.loading`) calls :func:`plan_path` once, right after validation, and
+The loader (:mod:`herdphys.io.loading`) calls :func:`plan_path` once, right after validation, and
 writes the waypoints and a record of how they were made (``path.planned``) into the world, so a
 run folder's ``world.yaml`` shows the path and reruns without planning. No matplotlib here.
 """
@@ -26,12 +27,12 @@ from dataclasses import dataclass
 
 import shapely
 
+from herdphys.model.spread import expected_herd_radius, herd_clearance
 from herdphys.planning import obstacles as obs
 from herdphys.planning.sampling import PlannerMissing
 from herdphys.planning.smoothing import rounded, tightest_turn
 from herdphys.planning.visibility import shortest_path
-from herdphys.spread import expected_herd_radius, herd_clearance
-from herdphys.world import PathSpec, PlannedSpec, PlanSpec, World
+from herdphys.schema.world import PathSpec, PlannedSpec, PlanSpec, World
 
 RRT_ITERATIONS = 5000
 """Default RRT* iterations: on the shipped maps its paths are then within a few per cent of

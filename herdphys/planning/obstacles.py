@@ -26,7 +26,7 @@ import shapely
 from shapely.geometry import LineString, Point, Polygon, box
 from shapely.geometry.base import BaseGeometry
 
-from herdphys.world import World
+from herdphys.schema.world import World
 
 CIRCLE_SEGS = 9
 """Chords per quarter circle of an inflated circle: 36 equal steps of 10 degrees, so a path
@@ -102,10 +102,8 @@ class Obstacles:
             else:
                 assert d.polygon is not None
                 regions.append(Region(d.name, Polygon(d.polygon)))
-        from herdphys.modes import mode_class
-
         fences = []
-        if mode_class(world).enforces_fences:
+        if world.enforces_fences:
             fences = [Fence(LineString(f.points), f.thickness / 2.0) for f in world.fences]
         return cls(tuple(regions), tuple(fences), box(0.0, 0.0, world.map.width,
                                                       world.map.height))

@@ -26,8 +26,8 @@ from herdphys.render.options import RenderOptions
 from herdphys.render.scene import Scene
 from herdphys.render.timeline import Frame, History, frame_from_row
 from herdphys.render.view import frame_size, world_extent
-from herdphys.rows import Row
-from herdphys.world import World
+from herdphys.schema.rows import Row
+from herdphys.schema.world import World
 
 MAX_FPS = 60.0
 MIN_SPEED, MAX_SPEED = 1 / 64, 2.0**20

@@ -13,15 +13,15 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
-from herdphys.errors import HerdphysError, UsageError
 from herdphys.render import style
 from herdphys.render.options import RenderOptions
 from herdphys.render.scene import Scene
 from herdphys.render.timeline import Frame, Timeline
 from herdphys.render.video import FrameSink, PngFrames, open_video
 from herdphys.render.view import frame_size, world_extent
-from herdphys.rows import Row, rows_of
-from herdphys.world import World
+from herdphys.schema.errors import HerdphysError, UsageError
+from herdphys.schema.rows import Row, rows_of
+from herdphys.schema.world import World
 
 RESERVED_COLOURS = [style.COW_IN_DANGER, style.COW, style.LEADER, style.ROBOT,
                     style.HERD_CENTER, style.LEADER_TRAIL, style.DANGER, style.TEXT,
@@ -140,8 +140,8 @@ def render_run(run_dir: Path, video: Path | None, frames: Path | None,
     """Render a saved run folder (its ``world.yaml`` and ``trajectory.npz``) without
     simulating, optionally only sim times ``start`` to ``end``. ``progress`` gets (rows done,
     rows in all)."""
-    from herdphys.loading import load_world
-    from herdphys.record import load_trajectory
+    from herdphys.io.loading import load_world
+    from herdphys.io.record import load_trajectory
 
     run_dir = Path(run_dir)
     if not run_dir.is_dir():

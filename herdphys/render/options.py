@@ -11,12 +11,12 @@ import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
-from herdphys.errors import UsageError
+from herdphys.schema.errors import UsageError
 
 if TYPE_CHECKING:
-    from herdphys.world import World
+    pass
 
 DEFAULT_BOX = (1280, 864)
 """The default frame fits inside this box (the paper's 600 m x 400 m map fills it exactly)."""
@@ -121,24 +121,3 @@ def check_video_suffix(path: Path) -> None:
     if path.suffix.lower() not in VIDEO_SUFFIXES:
         shown = path.suffix or "no extension"
         raise UsageError(f"--video {path}: unsupported format ({shown}); use .mp4 or .gif")
-
-
-def render_observers(world: World, args: argparse.Namespace) -> list[Any]:
-    """The ``run`` command's observers: the live window unless ``--headless``, then the video
-    and frame writer if asked for. Output paths are checked here, before any simulating."""
-    options = options_from_args(args)
-    observers: list[Any] = []
-    if args.headless:
-        from herdphys.render import use_dummy_drivers
-
-        use_dummy_drivers()
-    else:
-        from herdphys.render.live import LiveWindow
-
-        observers.append(LiveWindow(world, options))
-    if args.video is not None or args.frames is not None:
-        from herdphys.render.movie import Movie
-
-        observers.append(Movie(world, args.video, args.frames, options, force=args.force,
-                               announce=not args.quiet))
-    return observers

@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 from herdphys.planning import obstacles as obs
 from herdphys.render import style
 from herdphys.render.plots import DPI, trajectory_figure
-from herdphys.world import World
+from herdphys.schema.world import World
 
 
 def plan_figure(world: World, clearance: float | None, fence_clearance: float | None,

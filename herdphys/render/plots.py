@@ -7,7 +7,7 @@
   and contacts in contact mode;
 * ``pair_force``: the herd model's pair force against separation (Fig. 1);
 * ``field``: the total potential field and its negative gradient (Fig. 12), for a world with a
-  goal, from :mod:`herdphys.fields` (the world's own constants for Method 3, the defaults
+  goal, from :mod:`herdphys.model.fields` (the world's own constants for Method 3, the defaults
   otherwise).
 
 Only the object-oriented API is used (``Figure``, never ``pyplot``), so nothing global changes.
@@ -29,15 +29,14 @@ from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from herdphys.herd import equilibrium_distance, pair_force_magnitude
-from herdphys.modes import mode_class
+from herdphys.model.herd import equilibrium_distance, pair_force_magnitude
 from herdphys.render import style
 from herdphys.render.view import world_extent
-from herdphys.rows import COW_IDS_KEY, telemetry_names
-from herdphys.world import DangerSpec, TerrainSpec, World
+from herdphys.schema.rows import COW_IDS_KEY, telemetry_names
+from herdphys.schema.world import DangerSpec, TerrainSpec, World
 
 if TYPE_CHECKING:
-    from herdphys.fields import Field
+    from herdphys.model.fields import Field
 
 FORMATS = ("png", "svg")
 DPI = 150
@@ -324,7 +323,7 @@ def timeseries_figure(world: World, traj: Mapping[str, np.ndarray]) -> Figure:
             ax.legend(loc="upper right", fontsize=7, ncols=min(4, len(names)))
 
         panels.append(("cows in danger", danger))
-    if mode_class(world).has_contacts:
+    if world.has_contacts:
         def contacts(ax: Axes) -> None:
             ax.plot(t, traj["contacts"], color="0.3", lw=0.8)
 
@@ -379,7 +378,7 @@ def pair_force_figure(world: World) -> Figure:
 
 def field_figure(world: World) -> Figure:
     """Fig. 12: the total potential (dark is low) and the direction of its negative gradient."""
-    from herdphys.fields import Field, grid
+    from herdphys.model.fields import Field, grid
 
     field = Field.from_world(world)
     x0, y0, x1, y1 = world_extent(world)

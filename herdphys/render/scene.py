@@ -28,15 +28,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from herdphys.geometry import CIRCLE, Regions
-from herdphys.modes import mode_class
+from herdphys.model.geometry import CIRCLE, Regions
+from herdphys.model.terrain import Terrain
 from herdphys.render import style
 from herdphys.render._pygame import pygame
 from herdphys.render.timeline import Frame, History
 from herdphys.render.view import View, world_extent
-from herdphys.rows import COLUMNS, PANEL_COLUMNS
-from herdphys.terrain import Terrain
-from herdphys.world import DangerSpec, TerrainSpec, World
+from herdphys.schema.rows import COLUMNS, PANEL_COLUMNS
+from herdphys.schema.world import DangerSpec, TerrainSpec, World
 
 SUPERSAMPLE = 2
 POINT_HERD = 1000
@@ -79,7 +78,7 @@ def field_direction_for(world: World) -> FieldDirection | None:
     """Method 3's field direction at a point, when the world's leader navigates by a field."""
     if world.controller.field_constants() is None or world.goal is None:
         return None
-    from herdphys.fields import Field
+    from herdphys.model.fields import Field
 
     field = Field.from_world(world)
 
@@ -279,7 +278,7 @@ class Scene:
         self.status: str | None = None
         """An extra line for the panel (the live window: paused, speed)."""
         self.field_direction = field_direction_for(world)
-        self.has_contacts = mode_class(world).has_contacts
+        self.has_contacts = world.has_contacts
         self.regions = Regions.of_danger(world.danger)
         self.terrain = Terrain.from_world(world).regions
         self.footprint = _Footprint.of(world)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from herdphys.rows import Row
+from herdphys.schema.rows import Row
 
 
 class History:

@@ -22,8 +22,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from herdphys.errors import UsageError
 from herdphys.render._pygame import pygame
+from herdphys.schema.errors import UsageError
 
 MP4_PRESET = "ultrafast"
 MP4_CRF = 20

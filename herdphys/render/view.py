@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from herdphys.render.options import DEFAULT_BOX, round16
-from herdphys.world import World
+from herdphys.schema.world import World
 
 
 def world_extent(world: World) -> tuple[float, float, float, float]:

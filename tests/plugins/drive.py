@@ -3,7 +3,7 @@
 from typing import Literal
 
 from herdphys.controllers import Controller, register
-from herdphys.world import ControllerSpec, Vec2
+from herdphys.schema.world import ControllerSpec, Vec2
 
 
 class DriveSpec(ControllerSpec):

@@ -4,7 +4,7 @@ import random
 from typing import Literal
 
 from herdphys.controllers import Controller, register
-from herdphys.world import ControllerSpec, NonNegative
+from herdphys.schema.world import ControllerSpec, NonNegative
 
 
 class ExplodeSpec(ControllerSpec):

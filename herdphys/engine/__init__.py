@@ -1,0 +1,6 @@
+"""The physics engine: pymunk spaces, the two regimes (paper and contact), robot dynamics,
+contact sensing, bulk reads, the per-step metrics and :class:`~herdphys.engine.sim.Simulation`.
+
+May import: :mod:`herdphys.schema`, :mod:`herdphys.model`, :mod:`herdphys.controllers`;
+pymunk. Never pygame, matplotlib or Dask.
+"""

@@ -1,0 +1,258 @@
+"""The simulation: one world, one seed, one random generator, a fixed step order.
+
+Building a :class:`Simulation` places the bodies (the generator's first use), builds the map's
+geometry once (:class:`~herdphys.model.mapgeometry.MapGeometry`), the mode's pymunk space
+(:mod:`herdphys.engine.modes`), the controller with its layers, and observes the start.
+
+Each :meth:`Simulation.step`, in this order:
+
+1. the controller (and its layers, in order) turns the state into robot velocity commands; the
+   state it reads is the end of the step before, with what that step sensed (contacts, blocked
+   robots, fences near each robot: :mod:`herdphys.model.state`);
+2. the herd force of every cow, ``F_i = (1/m) sum_j f_ij + w_i``, over all other cows and all
+   robots (robots are socially integrated: cows feel them as herd members), with the step's
+   noise; the same pass measures the closest pair of cows;
+3. the mode moves every body one ``dt``: forces (and, in paper mode, robot velocities; in
+   contact mode, the robots' bounded drive forces) are written to pymunk in bulk, and
+   ``Space.step(dt / substeps)`` runs ``substeps`` times, forces rewritten before each;
+4. the mode reads the new state back in bulk and senses: contacts, blocked robots, fences;
+5. the metrics observe the new state (herd centre, path, danger regions, goal, contact
+   events) in one compiled call, which also ends the run on a state that is not physical.
+
+Paper mode (``physics.collisions: false``) is the paper's point-mass model; see
+:mod:`herdphys.engine.physics` for why the pymunk step is its difference equation.
+"""
+
+from __future__ import annotations
+
+import traceback
+from typing import Any
+
+import numpy as np
+
+from herdphys import controllers
+from herdphys.controllers.base import Context, Controller
+from herdphys.engine.contacts import ContactSensor
+from herdphys.engine.metrics import (
+    FAR_AWAY,
+    FAR_OUTSIDE,
+    MAX_COW_SPEED,
+    N_PARAMS,
+    NOT_FINITE,
+    OK,
+    P_BOUND,
+    P_COW_R,
+    P_COW_V2,
+    P_DT,
+    P_GOAL_R,
+    P_GOAL_X,
+    P_GOAL_Y,
+    P_RIGID,
+    P_ROBOT_V2,
+    P_X_HI,
+    P_X_LO,
+    P_Y_HI,
+    P_Y_LO,
+    TOO_FAST,
+    Metrics,
+    observe,
+)
+from herdphys.engine.modes import Mode
+from herdphys.engine.physics import substep_force_scale
+from herdphys.engine.robot_modes import mode_class
+from herdphys.engine.substeps import substeps
+from herdphys.model import kernels
+from herdphys.model.farfield import herd_kernel
+from herdphys.model.herd import NoiseSource
+from herdphys.model.mapgeometry import MapGeometry
+from herdphys.model.placement import herd_start, robots_start
+from herdphys.model.robots import Formation
+from herdphys.model.split import HerdSplit
+from herdphys.model.state import SimState
+from herdphys.schema.errors import ControllerError, SimulationError
+from herdphys.schema.world import World
+
+CONTROLLER_STREAM = 1
+"""The controllers' generator is the world seed's child stream 1 (placement and the herd's
+noise use the seed's own stream), so a controller drawing numbers never changes the herd."""
+
+
+class Simulation:
+    """A world brought to life. ``Simulation(world)`` is ready to :meth:`step`.
+
+    ``jit``: compile the kernels with numba (True), run them as plain Python (False), or
+    decide from the work the world's duration asks for (None, see :mod:`herdphys.model.kernels`).
+    """
+
+    def __init__(self, world: World, source: str = "<world>", jit: bool | None = None
+                 ) -> None:
+        self.world = world
+        self.rng = np.random.default_rng(world.seed)
+        cows0 = herd_start(world.herd, self.rng, source)
+        robots0 = robots_start(world.robots)
+        m, n = len(cows0), len(robots0)
+        self.m, self.n = m, n
+        if jit is None:
+            kernels.compile_if_worth_it(world.max_steps, m + n, substeps(world))
+        elif jit:
+            kernels.compile_kernels()
+        self.dt = world.time.dt
+        self.geometry = MapGeometry.from_world(world)
+        self.mode: Mode = mode_class(world)(world, cows0, robots0, self.geometry)
+        self.space = self.mode.space
+        self.state = SimState(m, n, self.geometry)
+        self.mode.attach(self.state)
+
+        model = world.herd.model
+        self.theta1, self.theta2 = model.theta1, model.theta2
+        self.noise = NoiseSource(self.rng, m, model.noise_var)
+        self.herd_forces = herd_kernel(world.herd)
+        self.cow_force_per_dv = world.herd.mass * substep_force_scale(
+            model.damping, self.mode.substeps) / self.dt
+        self.commands = np.zeros((n, 2))
+        self.forces = np.zeros((m + n, 2))
+        self._cow_forces = self.forces[:m]
+
+        self.formation = Formation(world.robots.formation, robots0, self.theta1, self.theta2,
+                                   self.dt)
+        self.context = Context(world, self.geometry, self.formation, self.mode.has_contacts,
+                               np.random.default_rng(np.random.SeedSequence(
+                                   world.seed, spawn_key=(CONTROLLER_STREAM,))))
+        self.controller: Controller = controllers.build(world, self.context)
+        self.metrics = Metrics(self.geometry.regions.names, m, n, self.geometry.path is not None,
+                               self.controller.telemetry_names, self.dt,
+                               self.mode.has_contacts, self.formation.rigid,
+                               HerdSplit.from_world(world), world.output.record_every)
+        self.state.herd_center = self.metrics.center
+        self._observe_args = self._observe_arguments()
+
+        self.mode.read(self.state)
+        status = observe(*self._observe_args)
+        if status < OK:
+            self._raise_fault(status)
+        # The start is observed (herd centre, who is inside which region) but not counted.
+        self.metrics.clear_counts()
+        self.goal_reached = False
+        if status != OK:
+            self._reach_goal()
+        self._call_controller("reset", self.controller.reset, self.state)
+
+    @property
+    def step_count(self) -> int:
+        return self.state.step
+
+    @property
+    def t(self) -> float:
+        return self.state.t
+
+    def step(self) -> None:
+        """Advance one ``dt`` (see the module's docs for the order). Raises SimulationError
+        (a :class:`~herdphys.schema.errors.ControllerError` if the controller raised) when the run
+        cannot go on."""
+        state = self.state
+        try:
+            self.controller.command(state, self.commands)
+        except Exception as exc:
+            raise self._controller_error("command", exc) from exc
+        forces = self.forces
+        metrics = self.metrics
+        closest = self.herd_forces(state.cows, state.robots, self.theta1, self.theta2,
+                                   self.noise.draw(), self.noise.sigma, self.cow_force_per_dv,
+                                   self._cow_forces)
+        if closest < metrics.min_cow_distance:   # Metrics.see_closest_cows, inlined: hot
+            metrics.min_cow_distance = closest
+        self.mode.advance(state, self.commands, forces)
+        state.step += 1
+        state.t = state.step * self.dt
+        status = observe(*self._observe_args)
+        if status != OK:
+            if status < OK:
+                self._raise_fault(status)
+            self._reach_goal()
+        metrics.see_herd(state.step, state.cows)
+
+    def finish(self) -> None:
+        """Include the last state in ``min_cow_distance`` (forces only saw the earlier ones)."""
+        scratch = np.zeros((self.m, 2))
+        self.metrics.see_closest_cows(self.herd_forces(
+            self.state.cows, self.state.robots, self.theta1, self.theta2, scratch, 0.0, 1.0,
+            scratch))
+
+    @property
+    def sensor(self) -> ContactSensor | None:
+        """The contact sensor (contact mode), whose events the metrics sum."""
+        return getattr(self.mode, "sensor", None)
+
+    def _reach_goal(self) -> None:
+        if not self.goal_reached:
+            self.goal_reached = True
+            self.metrics.reach_goal(self.state.t)
+
+    def _observe_arguments(self) -> tuple[Any, ...]:
+        world, geometry, metrics = self.world, self.geometry, self.metrics
+        params = np.zeros(N_PARAMS)
+        path = geometry.path
+        params[P_BOUND] = path.bound if path is not None else np.inf
+        if geometry.goal is not None:
+            params[P_GOAL_X], params[P_GOAL_Y] = geometry.goal.center
+            params[P_GOAL_R] = geometry.goal.radius
+        else:
+            params[P_GOAL_R] = -1.0
+        params[P_COW_R] = world.herd.radius if self.mode.has_contacts else -1.0
+        params[P_COW_V2] = MAX_COW_SPEED ** 2
+        diagonal = float(np.hypot(geometry.width, geometry.height))
+        params[P_ROBOT_V2] = max(10.0 * world.robots.drive.max_speed, diagonal / self.dt) ** 2
+        far = FAR_OUTSIDE * max(geometry.width, geometry.height)
+        params[P_X_LO], params[P_X_HI] = -far, geometry.width + far
+        params[P_Y_LO], params[P_Y_HI] = -far, geometry.height + far
+        params[P_DT] = self.dt
+        params[P_RIGID] = 1.0 if self.formation.rigid else 0.0
+        regions = geometry.regions
+        sensor = self.sensor
+        events = sensor.events if sensor is not None else metrics.no_events
+        return (
+            self.state.positions, self.state.velocities, self.m,
+            path.points if path is not None else np.zeros((0, 2)),
+            path.cum if path is not None else np.zeros(0),
+            regions.kinds, regions.circles, regions.verts, regions.offsets,
+            params, metrics.marks, metrics.ints, metrics.floats, self.controller.telemetry,
+            self.formation.offsets, self.state.robot_flags, self.state.commands, events,
+        )
+
+    def _raise_fault(self, status: int) -> None:
+        state = self.state
+        pos, vel = state.positions, state.velocities
+        speed = np.hypot(vel[:, 0], vel[:, 1])
+        if status == NOT_FINITE:
+            bad = ~(np.isfinite(pos).all(axis=1) & np.isfinite(vel).all(axis=1))
+            what = "has a non-finite state"
+        elif status == TOO_FAST:
+            limits = np.full(len(speed), np.sqrt(self._observe_args[9][P_ROBOT_V2]))
+            limits[: self.m] = MAX_COW_SPEED
+            bad = speed > limits
+            what = "moves faster than any body can"
+        else:
+            assert status == FAR_AWAY
+            params = self._observe_args[9]
+            bad = ((pos[:, 0] < params[P_X_LO]) | (pos[:, 0] > params[P_X_HI])
+                   | (pos[:, 1] < params[P_Y_LO]) | (pos[:, 1] > params[P_Y_HI]))
+            what = f"is more than {FAR_OUTSIDE:g} map sizes outside the map"
+        i = int(np.flatnonzero(bad)[0])
+        who = f"cow {i}" if i < self.m else f"robot {i - self.m}"
+        p, v = pos[i], vel[i]
+        raise SimulationError(
+            state.step,
+            f"{who} {what} (position ({p[0]:.6g}, {p[1]:.6g}) m, velocity ({v[0]:.6g}, "
+            f"{v[1]:.6g}) m/s, speed {speed[i]:.6g} m/s)",
+        )
+
+    def _controller_error(self, what: str, exc: Exception) -> ControllerError:
+        name = self.world.controller.stack_name
+        text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+        return ControllerError(self.state.step, name, what, exc, text)
+
+    def _call_controller(self, what: str, fn: object, *args: object) -> None:
+        try:
+            fn(*args)  # type: ignore[operator]
+        except Exception as exc:
+            raise self._controller_error(what, exc) from exc

@@ -1,0 +1,186 @@
+"""The run folder: ``world.yaml`` (resolved), ``trajectory.npz`` and ``metrics.json``.
+
+Every file is written to a temporary name and renamed into place, so a reader never sees half a
+file. ``world.yaml`` is written first and ``metrics.json`` last: a folder whose ``metrics.json``
+says ``"complete": true`` holds a finished run; a failed or interrupted run still writes what it
+recorded, with ``"complete": false``.
+
+``trajectory.npz`` holds, per recorded step (every ``output.record_every`` steps, the first and
+the last), one array per column of :class:`herdphys.schema.rows.Row` (``step``, ``t``, ``cows``
+(T, m, 2), ``robots`` (T, n, 2), ``robot_headings`` (T, n), ``herd_center`` (T, 2),
+``path_deviation``, ``danger_counts``
+(T, k), ``contacts``, ``last_strike`` (T, m), ...), one (T,) array per controller telemetry
+value (``gain``, ...), ``danger_names`` (k,) and ``telemetry_names``. With ``output.record_cows``
+set to a subset, the per-cow arrays hold only those cows, ``m`` is their number, and
+``cow_ids`` (m,) says which they are; the herd centre and the counts are still the whole herd's.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from herdphys.schema.errors import UsageError
+from herdphys.schema.rows import COLUMNS, COW_IDS_KEY, NAMES_KEY, TELEMETRY_KEY, Row, empty_column
+
+if TYPE_CHECKING:
+    from herdphys.engine.sim import Simulation
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+_FILE_MODE = 0o666 & ~_umask()
+"""What ``open()`` would give a new file; mkstemp alone makes it owner-only (0600)."""
+
+
+def _temporary_beside(path: Path) -> tuple[int, str]:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.fchmod(fd, _FILE_MODE)
+    return fd, tmp
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    fd, tmp = _temporary_beside(path)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def write_json(path: Path, data: Any) -> None:
+    atomic_write_text(path, json.dumps(data, indent=2, allow_nan=False) + "\n")
+
+
+def atomic_savez(path: Path, arrays: dict[str, np.ndarray]) -> None:
+    fd, tmp = _temporary_beside(path)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, **arrays)  # type: ignore[arg-type]
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def prepare_run_folder(path: Path, force: bool) -> None:
+    """Create the folder, refusing a non-empty one unless ``force``."""
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"--out {path}: exists and is not a folder")
+    if path.is_dir() and any(path.iterdir()) and not force:
+        raise UsageError(f"--out {path}: folder is not empty (use --force to overwrite)")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"--out {path}: cannot create folder: {exc.strerror}") from None
+    if force:
+        for name in ("metrics.json", "trajectory.npz", "world.yaml"):
+            (path / name).unlink(missing_ok=True)
+
+
+class Recorder:
+    """Keeps a :class:`~herdphys.schema.rows.Row` of the state every ``record_every`` steps (and on
+    request), and writes them as ``trajectory.npz``, one array per column."""
+
+    def __init__(self, sim: Simulation) -> None:
+        self.sim = sim
+        self.every = sim.world.output.record_every
+        self.telemetry_names = sim.controller.telemetry_names
+        self.rows: list[Row] = []
+        self.last_step = -1
+        self.last_row: Row | None = None
+        ids = sim.world.output.recorded_cows(sim.m)
+        self.cow_ids: np.ndarray | None = (
+            None if sim.world.output.record_cows == "all" else np.array(ids, dtype=np.int64))
+        """The recorded cows' ids; None: every cow."""
+        self._cows = slice(ids.start, ids.stop, ids.step)
+        """The recorded cows as a slice of the herd's arrays (a range of ids is one)."""
+        self._no_strikes = np.full(len(ids), np.nan)
+
+    def due(self) -> bool:
+        return self.sim.state.step % self.every == 0
+
+    def record(self) -> Row:
+        """Copy the current state in; returns the row (what a live renderer draws)."""
+        sim = self.sim
+        state = sim.state
+        if state.step == self.last_step and self.last_row is not None:
+            return self.last_row
+        metrics = sim.metrics
+        sensor = sim.sensor
+        has_path = sim.geometry.path is not None
+        cows = self._cows
+        row = Row(
+            step=state.step,
+            t=state.t,
+            cows=state.cows[cows].copy(),
+            cow_velocities=state.cow_velocities[cows].copy(),
+            robots=state.robots.copy(),
+            robot_velocities=state.robot_velocities.copy(),
+            robot_commands=state.commands.copy(),
+            robot_headings=state.robot_headings.copy(),
+            herd_center=state.herd_center.copy(),
+            path_deviation=metrics.deviation_now if has_path else np.nan,
+            lead_distance=metrics.lead_now if has_path and sim.n else np.nan,
+            formation_error=(metrics.formation_error_now
+                             if sim.formation.rigid and sim.n > 1 else np.nan),
+            danger_counts=metrics.counts.copy(),
+            contacts=len(state.contacts),
+            robot_cow_strikes=metrics.strikes_so_far,
+            leader_blocked_seconds=metrics.leader_blocked_so_far,
+            last_strike=(sensor.last_strike[cows].copy() if sensor is not None
+                         else self._no_strikes),
+            telemetry={name: float(sim.controller.telemetry[k])
+                       for k, name in enumerate(self.telemetry_names)},
+        )
+        self.rows.append(row)
+        self.last_step = state.step
+        self.last_row = row
+        return row
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The rows as ``trajectory.npz`` holds them: one array per column and telemetry value,
+        with ``danger_names`` and ``telemetry_names``."""
+        sim, rows = self.sim, self.rows
+        out: dict[str, np.ndarray] = {}
+        for column in COLUMNS:
+            if rows:
+                out[column.name] = np.array([getattr(r, column.name) for r in rows],
+                                            dtype=column.dtype)
+            else:
+                out[column.name] = empty_column(column, 0, len(self._no_strikes), sim.n,
+                                                len(sim.geometry.regions))
+        for name in self.telemetry_names:
+            out[name] = np.array([r.telemetry[name] for r in rows], dtype=np.float64)
+        out[NAMES_KEY] = np.array(sim.geometry.regions.names, dtype=str)
+        out[TELEMETRY_KEY] = np.array(self.telemetry_names, dtype=str)
+        if self.cow_ids is not None:
+            out[COW_IDS_KEY] = self.cow_ids.copy()
+        return out
+
+    def save(self, path: Path) -> None:
+        atomic_savez(path, self.arrays())
+
+
+def load_trajectory(path: Path) -> dict[str, np.ndarray]:
+    """Read ``trajectory.npz`` (a run folder or the file itself) into plain arrays."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / "trajectory.npz"
+    with np.load(path, allow_pickle=False) as data:
+        return {key: data[key] for key in data.files}

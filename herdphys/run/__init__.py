@@ -1,0 +1,135 @@
+"""Running a world to its end: the loop, the run folder, and how a run ends.
+
+A run ends when the herd centre enters the goal (``end_reason: goal``), at ``time.duration``
+(``duration``), on Ctrl-C (``interrupted``), when an observer such as the live window asks to
+stop (``stopped``), or on a simulation fault (``fault``). In every case the run folder gets what
+was recorded; ``complete`` is true only for the first two.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from herdphys import __version__
+from herdphys.engine.sim import Simulation
+from herdphys.io.loading import dump_world
+from herdphys.io.record import Recorder, atomic_write_text, prepare_run_folder, write_json
+from herdphys.schema.errors import SimulationError
+from herdphys.schema.rows import Row
+from herdphys.schema.world import World
+
+Observer = Callable[[Row, Simulation], bool | None]
+"""Called with each recorded row; returning False stops the run (``end_reason: stopped``)."""
+
+
+@dataclass
+class RunResult:
+    metrics: dict[str, Any]
+    out: Path | None
+    error: SimulationError | None = None
+    interrupted: bool = False
+    recorder: Recorder | None = field(default=None, repr=False)
+
+    @property
+    def exit_code(self) -> int:
+        if self.error is not None:
+            return 1
+        return 130 if self.interrupted else 0
+
+
+def run_world(
+    world: World,
+    source: str = "<world>",
+    out: Path | None = None,
+    force: bool = False,
+    record: bool = True,
+    observers: Sequence[Observer] = (),
+    progress: Callable[[int], None] | None = None,
+    simulation: Simulation | None = None,
+) -> RunResult:
+    """Run ``world`` to its end; write the run folder if ``out`` is given.
+
+    ``record=False`` skips the trajectory (metrics only, for sweeps). ``progress`` is called
+    with the number of steps done, every few hundred steps. ``simulation`` is the world's
+    simulation, if it is built already (to wrap its controller, say).
+    """
+    # Building may still reject the world (say, a crowded start).
+    sim = simulation if simulation is not None else Simulation(world, source)
+    if out is not None:
+        prepare_run_folder(out, force)
+        atomic_write_text(out / "world.yaml", dump_world(world))
+    recorder = Recorder(sim) if (record or observers) else None
+    max_steps = world.max_steps
+    every = world.output.record_every
+    end_reason = "goal" if sim.goal_reached else "duration"
+    error: SimulationError | None = None
+    interrupted = False
+
+    def notify() -> bool:
+        assert recorder is not None
+        row = recorder.record()
+        return all(obs(row, sim) is not False for obs in observers)
+
+    start = time.perf_counter()
+    warm: tuple[float, int] | None = None
+    """When the first step ended, and at which step: the first one pays for loading the
+    compiled kernels, which steps_per_second leaves out."""
+    try:
+        keep_going = notify() if recorder is not None else True
+        if not keep_going:
+            end_reason = "stopped"
+        step = sim.step
+        while keep_going and not sim.goal_reached and sim.state.step < max_steps:
+            step()
+            n = sim.state.step
+            if warm is None:
+                warm = (time.perf_counter(), n)
+            if recorder is not None and n % every == 0 and not notify():
+                end_reason = "stopped"
+                break
+            if progress is not None and n % 256 == 0:
+                progress(n)
+        else:
+            if sim.goal_reached:
+                end_reason = "goal"
+    except KeyboardInterrupt:
+        interrupted = True
+        end_reason = "interrupted"
+    except SimulationError as exc:
+        error = exc
+        end_reason = "fault"
+    end = time.perf_counter()
+    wall = end - start
+    timed = (end - warm[0], sim.state.step - warm[1]) if warm is not None else (wall, 0)
+    if progress is not None:
+        progress(sim.state.step)
+
+    if error is None:
+        sim.finish()
+    if recorder is not None and error is None and recorder.last_step != sim.state.step:
+        row = recorder.record()
+        for obs in observers:
+            obs(row, sim)
+    complete = end_reason in ("goal", "duration")
+    metrics = sim.metrics.summary(sim.state.step, sim.state.t, wall, complete, timed)
+    metrics = {
+        "world": world.name,
+        "method": world.controller.method,
+        "mode": world.mode,
+        "seed": world.seed,
+        "cows": sim.m,
+        "robots": sim.n,
+        **metrics,
+        "end_reason": end_reason,
+        "error": str(error) if error else None,
+        "herdphys_version": __version__,
+    }
+    if out is not None:
+        if recorder is not None:
+            recorder.save(out / "trajectory.npz")
+        write_json(out / "metrics.json", metrics)
+    return RunResult(metrics, out, error, interrupted, recorder)

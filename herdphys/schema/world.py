@@ -1,0 +1,666 @@
+"""The schema of a world file: every section, key, default and allowed range.
+
+A world is immutable once validated (frozen pydantic models). Unknown keys are errors
+(``extra="forbid"``) and numbers are strict (``"1.0"`` in quotes is rejected), so a typo in a
+world file never silently runs the wrong experiment. Loading, ``--set`` overrides and the
+one-line error messages live in :mod:`herdphys.io.loading`.
+
+Units are SI throughout: metres, seconds, and a unit mass (the herd model's forces are
+accelerations, so mass only matters for collisions).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
+
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    SerializeAsAny,
+    SerializerFunctionWrapHandler,
+    Strict,
+    model_serializer,
+    model_validator,
+)
+
+if TYPE_CHECKING:
+    from herdphys.schema.fields import FieldConstants
+
+
+def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
+              ) -> AfterValidator:
+    """A check that a number lies in an interval, with the interval in the error message."""
+    return AfterValidator(Interval(lo, hi, lo_open, hi_open))
+
+
+class Interval:
+    """The check behind :func:`_interval`; ``rule`` (``">= 1"``, ``"in (0, 1]"``) says what it
+    allows, so a message about a value that may be one of several kinds can say so."""
+
+    def __init__(self, lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
+                 ) -> None:
+        self.lo, self.hi, self.lo_open, self.hi_open = lo, hi, lo_open, hi_open
+        left = "(" if lo_open else "["
+        right = ")" if hi_open else "]"
+        if lo is not None and hi is not None:
+            self.rule = f"in {left}{_num(lo)}, {_num(hi)}{right}"
+        elif lo is not None:
+            self.rule = f"{'>' if lo_open else '>='} {_num(lo)}"
+        else:
+            assert hi is not None
+            self.rule = f"{'<' if hi_open else '<='} {_num(hi)}"
+
+    def __call__(self, value: float) -> float:
+        lo, hi = self.lo, self.hi
+        below = lo is not None and (value <= lo if self.lo_open else value < lo)
+        above = hi is not None and (value >= hi if self.hi_open else value > hi)
+        if below or above:
+            raise ValueError(f"must be {self.rule}")
+        return value
+
+
+def _num(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() else str(x)
+
+
+Number = Annotated[float, Strict()]
+Positive = Annotated[float, Strict(), _interval(0, None, True, False)]
+NonNegative = Annotated[float, Strict(), _interval(0, None, False, False)]
+Fraction = Annotated[float, Strict(), _interval(0, 1, False, False)]
+Damping = Annotated[float, Strict(), _interval(0, 1, True, False)]
+Count = Annotated[int, Strict(), _interval(1, None, False, False)]
+CountOrZero = Annotated[int, Strict(), _interval(0, None, False, False)]
+MAX_COORDINATE = 1e7
+"""Largest |x| or |y| of a point (m): 10 000 km, beyond any pasture, and small enough that
+products of coordinates (areas, squared distances) stay finite."""
+Coordinate = Annotated[float, Strict(), _interval(-MAX_COORDINATE, MAX_COORDINATE, False, False)]
+Vec2 = tuple[Coordinate, Coordinate]
+Extent = Annotated[float, Strict(), _interval(0, MAX_COORDINATE, True, False)]
+"""A map's width or height (m): no larger than the coordinates in it may be."""
+MIN_DT = 1e-6
+Name = Annotated[str, Strict(), Field(min_length=1)]
+
+
+class Section(BaseModel):
+    """Base of every world section: frozen, unknown keys rejected, no NaN or infinity."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False,
+                              defer_build=True)
+    """``defer_build``: a section's validator is built when first used, so the specs of
+    controllers and layers a world does not use cost nothing at start-up."""
+
+
+class MapSpec(Section):
+    """The rectangle [0, width] x [0, height] the scenario lives in (drawn, not a wall)."""
+
+    width: Extent = 600.0
+    height: Extent = 400.0
+
+
+class TimeSpec(Section):
+    """Time stepping. ``dt`` is the paper's step (its herd data was logged at 1 s)."""
+
+    dt: Annotated[float, Strict(), _interval(MIN_DT, None, False, False)] = 1.0
+    """Seconds per step, at least a microsecond (shorter steps only lose precision)."""
+    duration: Positive = 30000.0
+    substeps: Count | Literal["auto"] = "auto"
+    """pymunk steps per ``dt``; ``auto`` is 1 in paper mode (exact) and, in contact mode, enough
+    that no body can pass through a fence or another body (:func:`safe_substeps`, 8 or more)."""
+
+
+class PhysicsSpec(Section):
+    """Paper mode (``collisions: false``) or contact mode, and the contact parameters."""
+
+    collisions: Annotated[bool, Strict()] = True
+    friction: NonNegative = 0.3
+    elasticity: Fraction = 0.0
+    collision_slop: NonNegative = 0.01
+    """Allowed overlap in metres before contacts push back (pymunk's default 0.1 suits pixels)."""
+    iterations: Count = 10
+    broadphase: Literal["tree", "hash"] = "tree"
+    """How pymunk finds the pairs that may touch: its bounding-box tree, or a spatial hash of
+    equal cells, faster for packed herds of about 10 000 bodies (docs/scale.md)."""
+    hash_cell: Positive | None = None
+    """Cell size of the spatial hash (m); default 1.5 diameters of the largest body."""
+
+
+class DiscSpec(Section):
+    """A disc to place bodies in."""
+
+    center: Vec2
+    radius: NonNegative
+
+
+class HerdModelSpec(Section):
+    """The Schwager herd model's parameters (section II.A of the paper)."""
+
+    damping: Damping = 0.9294
+    theta1: NonNegative = 0.0225
+    theta2: NonNegative = 0.0732
+    noise_var: NonNegative = 0.0122
+
+
+class ApproximationSpec(Section):
+    """Accuracy of ``herd.interaction: approximate`` (see :mod:`herdphys.model.farfield`)."""
+
+    theta: Annotated[float, Strict(), _interval(0, 1, True, True)] = 0.6
+    """Largest ratio of a cow group's radius to its distance for the group to count as far;
+    smaller is more accurate and slower (the force error falls about as theta cubed)."""
+
+
+class HerdSpec(Section):
+    """The cows: how many and where they start, their body size, and their model."""
+
+    count: Count | None = None
+    positions: list[Vec2] | None = None
+    start: DiscSpec | None = None
+    spacing: NonNegative | None = None
+    """Smallest centre distance when placing cows at random; default twice the radius."""
+    radius: Positive = 0.75
+    mass: Positive = 1.0
+    model: HerdModelSpec = HerdModelSpec()
+    interaction: Literal["exact", "approximate"] = "exact"
+    """``exact``: every pair, as the paper writes it (bit-exact in paper mode); ``approximate``:
+    far cows in groups, with an error set by ``approximation.theta``, for large herds."""
+    approximation: ApproximationSpec = ApproximationSpec()
+
+    @model_validator(mode="after")
+    def _placement(self) -> HerdSpec:
+        _check_placement(self.count, self.positions, self.start, minimum=1)
+        return self
+
+    @property
+    def size(self) -> int:
+        return len(self.positions) if self.positions is not None else int(self.count or 0)
+
+
+class DriveSpec(Section):
+    """Limits of a robot's drive in contact mode (paper mode robots are ideal integrators)."""
+
+    max_speed: Positive = 2.0
+    max_accel: Positive = 0.5
+
+
+class UnicycleSpec(Section):
+    """A robot with a heading, a top speed, a turn rate and acceleration limits
+    (``robots.dynamics: unicycle``; see :mod:`herdphys.model.unicycle` and docs/robots.md).
+
+    Angles are radians, counter-clockwise from the x axis (east)."""
+
+    max_speed: Positive = 2.0
+    """Top forward speed (m/s); terrain scales it down (``terrain[].speed_factor``)."""
+    max_reverse_speed: NonNegative = 0.0
+    """Top reverse speed (m/s). 0 (the default): the robot drives forward only and turns on
+    the spot toward a command behind it; above 0 it backs toward a command more than 135
+    degrees behind its heading, for as long as the command stays there."""
+    max_turn_rate: Positive = 0.5
+    """Largest turn rate (rad/s)."""
+    max_accel: Positive = 0.5
+    """Largest change of forward speed (m/s^2)."""
+    max_turn_accel: Positive = 0.5
+    """Largest change of turn rate (rad/s^2)."""
+    tolerance: NonNegative = 0.01
+    """A command that would move the robot less than this (m) in a step is not followed: the
+    robot holds (a real one does not resolve millimetres; without it a unicycle beside its
+    goal would turn on the spot for ever)."""
+    grip: Positive = 5.0
+    """Contact mode: the largest sideways acceleration (m/s^2) the wheels hold before the
+    robot slides (a cow or a fence pushing it sideways)."""
+    shape: Literal["circle", "box"] = "circle"
+    """The footprint in contact mode: a circle of ``robots.radius`` or a box of ``length``
+    (along the heading) by ``width``."""
+    length: Positive | None = None
+    width: Positive | None = None
+    heading: Number | list[Number] = 0.0
+    """Starting heading (rad): one for every robot, or a list with one per robot."""
+
+    @model_validator(mode="after")
+    def _footprint(self) -> UnicycleSpec:
+        if self.shape == "box" and (self.length is None or self.width is None):
+            missing = "length" if self.length is None else "width"
+            raise ValueError(f"{missing}: a box needs a length and a width (m)")
+        if self.shape == "circle" and (self.length is not None or self.width is not None):
+            given = "length" if self.length is not None else "width"
+            raise ValueError(f"{given}: only a box has a length and width (a circle robot "
+                             "has robots.radius)")
+        return self
+
+    def headings(self, count: int) -> list[float]:
+        """Every robot's starting heading (rad)."""
+        if isinstance(self.heading, list):
+            return [float(h) for h in self.heading]
+        return [float(self.heading)] * count
+
+
+class RobotsSpec(Section):
+    """The robots: the first is the overall leader, the others follow it in a formation."""
+
+    count: CountOrZero | None = None
+    positions: list[Vec2] | None = None
+    start: DiscSpec | None = None
+    """Leader at the centre, followers evenly on the circle of this radius around it."""
+    radius: Positive = 0.5
+    mass: Positive = 1.0
+    formation: Literal["paper", "rigid"] = "rigid"
+    drive: DriveSpec = DriveSpec()
+    dynamics: Literal["holonomic", "unicycle"] = "holonomic"
+    """``holonomic``: the paper's robots (paper mode: velocity is the command; contact mode:
+    ``drive``); ``unicycle``: a heading and ``unicycle``'s limits, commands tracked."""
+    unicycle: UnicycleSpec = UnicycleSpec()
+
+    @model_validator(mode="after")
+    def _placement(self) -> RobotsSpec:
+        _check_placement(self.count, self.positions, self.start, minimum=0)
+        _check_robots_apart(self)
+        return self
+
+    @property
+    def size(self) -> int:
+        return len(self.positions) if self.positions is not None else int(self.count or 0)
+
+    @property
+    def top_speed(self) -> float:
+        """The fastest a robot moves in contact mode (m/s)."""
+        if self.dynamics == "unicycle":
+            return float(max(self.unicycle.max_speed, self.unicycle.max_reverse_speed))
+        return float(self.drive.max_speed)
+
+    @property
+    def half_width(self) -> float:
+        """Half a robot's narrowest extent (m): its radius, or half a box's shorter side."""
+        spec = self.unicycle
+        if self.dynamics == "unicycle" and spec.shape == "box":
+            assert spec.length is not None and spec.width is not None
+            return 0.5 * float(min(spec.length, spec.width))
+        return float(self.radius)
+
+
+def _check_robots_apart(spec: RobotsSpec) -> None:
+    """Robots start no closer than their size, as cows do: two robots at one point feel the
+    herd model's pair force ``theta2 / r`` without bound."""
+    size = 2.0 * spec.radius
+    if spec.positions is not None:
+        points = spec.positions
+        for i in range(len(points)):
+            for j in range(i):
+                gap = math.dist(points[i], points[j])
+                if gap < size:
+                    raise ValueError(f"positions: entries {j} and {i} are {gap:g} m apart; "
+                                     f"robots of radius {spec.radius:g} m need {size:g} m")
+        return
+    count = int(spec.count or 0)
+    if count < 2 or spec.start is None:
+        return
+    followers = count - 1
+    needed = size if followers == 1 else max(size, spec.radius / math.sin(math.pi / followers))
+    if spec.start.radius < needed * (1.0 - 1e-9):
+        raise ValueError(f"start.radius: {spec.start.radius:g} m puts {count} robots of radius "
+                         f"{spec.radius:g} m closer than their size; it needs at least "
+                         f"{needed:.4g} m")
+
+
+def _check_placement(
+    count: int | None, positions: list[Any] | None, start: DiscSpec | None, minimum: int
+) -> None:
+    if positions is not None:
+        if len(positions) < minimum:
+            raise ValueError(f"positions: needs at least {minimum} entry")
+        if count is not None and count != len(positions):
+            raise ValueError(f"count: is {count} but positions has {len(positions)} entries")
+        return
+    if count is None:
+        raise ValueError("give count (with start) or positions")
+    if start is None and count > 0:
+        raise ValueError("start: required with count (a disc {center, radius})")
+
+
+MIN_SEGMENT = 1e-6
+"""Shortest stretch of path (m): closer waypoints are one point (and a zero-length segment has
+no direction to follow)."""
+
+
+PlanMethod = Literal["visibility", "rrt_star"]
+SAMPLING: dict[str, bool] = {"visibility": False, "rrt_star": True}
+"""Whether each plan method samples (and so takes ``iterations``)."""
+
+
+class PlanSpec(Section):
+    """How to plan the path from the herd's start centre to the goal centre (see
+    :mod:`herdphys.planning` and docs/planning.md for the defaults' reasoning)."""
+
+    method: PlanMethod = "visibility"
+    """``visibility``: the shortest path around the inflated obstacles; ``rrt_star``: OMPL's
+    sampling-based RRT* (the ``planning`` extra: OMPL 2)."""
+    clearance: NonNegative | None = None
+    """Least distance (m) from the path to any danger region; default the bound plus the herd's
+    expected radius."""
+    fence_clearance: NonNegative | None = None
+    """Least distance (m) from the path to a fence's side, in contact mode; default
+    ``clearance``."""
+    turn_radius: NonNegative | None = None
+    """Corners are rounded to arcs of at least this radius (m) where clearance allows; default
+    the bound."""
+    iterations: Count | None = None
+    """``rrt_star`` only: planner iterations (default 5000); a count, not a time, so a seed
+    gives the same path on any machine."""
+
+    @model_validator(mode="after")
+    def _iterations_for_sampling(self) -> PlanSpec:
+        if self.iterations is not None and not self.samples:
+            raise ValueError("iterations: only method rrt_star takes iterations")
+        return self
+
+    @property
+    def samples(self) -> bool:
+        """Whether the planner samples (RRT*): it then takes ``iterations``."""
+        return SAMPLING[self.method]
+
+
+class PlannedSpec(Section):
+    """How planned waypoints were made: written by the planner so that a rerun needs no planning
+    and a reader sees where the path came from. Not read by the simulation."""
+
+    plan: PlanSpec
+    """The plan with every default resolved."""
+    herd_radius: NonNegative
+    """The herd's expected radius (m) the default clearance used."""
+    clearance: NonNegative | None = None
+    """Measured least distance (m) from the path to a danger region (none without regions)."""
+    fence_clearance: NonNegative | None = None
+    """Measured least distance (m) from the path to a fence's side (contact mode with fences)."""
+    length: NonNegative
+    tightest_turn: NonNegative | None = None
+    """Smallest turn radius (m) along the path; none for a straight path."""
+
+
+class PathSpec(Section):
+    """The path the herd should follow and the bound ``d`` either side of it: ``waypoints``
+    drawn by hand, or a ``plan`` that the loader turns into waypoints."""
+
+    waypoints: list[Vec2] = []
+    """At least two points; empty (or left out) when a ``plan`` makes them."""
+    plan: PlanSpec | None = None
+    planned: PlannedSpec | None = None
+    bound: Positive
+
+    @model_validator(mode="after")
+    def _distinct(self) -> PathSpec:
+        if bool(self.waypoints) == (self.plan is not None):
+            raise ValueError("give exactly one of waypoints or plan")
+        if len(self.waypoints) == 1:
+            raise ValueError("waypoints: needs at least 2 entries, got 1")
+        if self.planned is not None and self.plan is not None:
+            raise ValueError("planned: records a finished plan and goes with waypoints, "
+                             "not with plan")
+        for i in range(1, len(self.waypoints)):
+            if math.dist(self.waypoints[i], self.waypoints[i - 1]) < MIN_SEGMENT:
+                raise ValueError(f"waypoints: entries {i - 1} and {i} are the same point "
+                                 f"(less than {MIN_SEGMENT:g} m apart)")
+        return self
+
+
+class CircleSpec(Section):
+    center: Vec2
+    radius: Positive
+
+
+class DangerSpec(Section):
+    """A region the herd should avoid: a circle or a polygon."""
+
+    name: Name
+    circle: CircleSpec | None = None
+    polygon: Annotated[list[Vec2], Field(min_length=3)] | None = None
+    influence: Positive | None = None
+    """Method 3's influence radius r_i, measured from the region's centre; default its size."""
+    k_obst: Positive | None = None
+    """Method 3's repulsion constant for this region; default the controller's ``k_obst``."""
+
+    @model_validator(mode="after")
+    def _one_shape(self) -> DangerSpec:
+        if (self.circle is None) == (self.polygon is None):
+            raise ValueError("give exactly one of circle or polygon")
+        if self.polygon is not None:
+            points = self.polygon
+            for i in range(len(points)):
+                j = (i + 1) % len(points)
+                if math.dist(points[i], points[j]) < MIN_SEGMENT:
+                    raise ValueError(f"polygon: vertices {min(i, j)} and {max(i, j)} are the "
+                                     f"same point (less than {MIN_SEGMENT:g} m apart)")
+            crossing = _first_crossing(self.polygon)
+            if crossing is not None:
+                raise ValueError(f"polygon: edges {crossing[0]} and {crossing[1]} cross; "
+                                 "a region's outline must not cross itself")
+            if abs(_signed_area(points)) < MIN_SEGMENT**2:
+                raise ValueError("polygon: its vertices lie on one line; a region needs an area")
+        return self
+
+
+def _signed_area(points: list[tuple[float, float]]) -> float:
+    n = len(points)
+    return 0.5 * sum(points[i][0] * points[(i + 1) % n][1] - points[(i + 1) % n][0] * points[i][1]
+                     for i in range(n))
+
+
+def _first_crossing(points: list[tuple[float, float]]) -> tuple[int, int] | None:
+    """The first pair of non-adjacent edges of a closed polygon that intersect, if any."""
+
+    def orient(a: tuple[float, float], b: tuple[float, float], c: tuple[float, float]) -> float:
+        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+    n = len(points)
+    edges = [(points[i], points[(i + 1) % n]) for i in range(n)]
+    for i in range(n):
+        for j in range(i + 2, n):
+            if i == 0 and j == n - 1:
+                continue                         # the two edges that meet at vertex 0
+            (a, b), (c, d) = edges[i], edges[j]
+            if (orient(a, b, c) * orient(a, b, d) < 0) and (orient(c, d, a) * orient(c, d, b) < 0):
+                return i, j
+    return None
+
+
+class TerrainSpec(Section):
+    """Ground that slows what crosses it (mud, a slope): a circle or a polygon.
+
+    Where regions overlap, the slowest applies. See docs/robots.md for the model."""
+
+    name: Name
+    circle: CircleSpec | None = None
+    polygon: Annotated[list[Vec2], Field(min_length=3)] | None = None
+    speed_factor: Annotated[float, Strict(), _interval(0, 1, True, False)]
+    """Inside, a robot's top speed is this share of its own (``robots.unicycle.max_speed``,
+    or ``robots.drive.max_speed`` for holonomic robots, which have no cap elsewhere in paper
+    mode)."""
+    cow_speed_factor: Annotated[float, Strict(), _interval(0, 1, True, False)] = 1.0
+    """Inside, the herd drifts at this share of its speed outside: a cow's velocity damping
+    ``a`` becomes ``1 - (1 - a) / cow_speed_factor`` (1: cows do not feel the terrain)."""
+
+    @model_validator(mode="after")
+    def _one_shape(self) -> TerrainSpec:
+        if (self.circle is None) == (self.polygon is None):
+            raise ValueError("give exactly one of circle or polygon")
+        if self.polygon is not None:
+            crossing = _first_crossing(self.polygon)
+            if crossing is not None:
+                raise ValueError(f"polygon: edges {crossing[0]} and {crossing[1]} cross; "
+                                 "a region's outline must not cross itself")
+        return self
+
+
+class FenceSpec(Section):
+    """A fence: an open polyline or a closed polygon; solid in contact mode."""
+
+    polyline: Annotated[list[Vec2], Field(min_length=2)] | None = None
+    polygon: Annotated[list[Vec2], Field(min_length=3)] | None = None
+    thickness: Positive = 0.2
+
+    @model_validator(mode="after")
+    def _one_shape(self) -> FenceSpec:
+        if (self.polyline is None) == (self.polygon is None):
+            raise ValueError("give exactly one of polyline or polygon")
+        return self
+
+    @property
+    def points(self) -> list[tuple[float, float]]:
+        """The fence as a polyline (a polygon is closed back to its first point)."""
+        if self.polygon is not None:
+            return [*self.polygon, self.polygon[0]]
+        assert self.polyline is not None
+        return list(self.polyline)
+
+
+class GoalSpec(Section):
+    """Point B: the run ends when the herd centre is inside this circle."""
+
+    center: Vec2
+    radius: Positive
+
+
+class CowSubset(Section):
+    """Some of the cows, for a recording that must fit in memory: every ``every``-th cow
+    (cows 0, k, 2k, ...) or the ``first`` N (cows 0 to N - 1). Exactly one of the two."""
+
+    every: Count | None = None
+    first: Count | None = None
+    described: ClassVar[str] = "{every: k} or {first: N}"
+    """What an error message says this kind of value is."""
+
+    @model_validator(mode="after")
+    def _one(self) -> CowSubset:
+        if (self.every is None) == (self.first is None):
+            raise ValueError("give one of every (every k-th cow) or first (the first N cows)"
+                             + (", not both" if self.every is not None else ""))
+        return self
+
+    @model_serializer(mode="wrap")
+    def _given(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """The one key given (a resolved world file reads ``{every: 10}``)."""
+        return {k: v for k, v in handler(self).items() if v is not None}
+
+    def ids(self, m: int) -> range:
+        """The recorded cows of a herd of ``m``, in order."""
+        if self.every is not None:
+            return range(0, m, self.every)
+        assert self.first is not None
+        return range(min(self.first, m))
+
+
+class OutputSpec(Section):
+    record_every: Count = 10
+    record_cows: Literal["all"] | CowSubset = "all"
+    """Which cows each recorded row holds: ``all``, ``{every: k}`` or ``{first: N}``. Only the
+    recording is thinned: the simulation, its metrics and the herd centre use every cow."""
+
+    @model_serializer(mode="wrap")
+    def _without_all(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """``record_cows`` only when it is a subset: a world recording every cow resolves to
+        the same file as before the key existed."""
+        out: dict[str, Any] = handler(self)
+        if self.record_cows == "all":
+            out.pop("record_cows", None)
+        return out
+
+    def recorded_cows(self, m: int) -> range:
+        """The ids of the cows a run of ``m`` cows records, in order."""
+        return range(m) if self.record_cows == "all" else self.record_cows.ids(m)
+
+
+class MetricsSpec(Section):
+    """Thresholds of the contact metrics (see :mod:`herdphys.engine.metrics`)."""
+
+    strike_speed: NonNegative = 0.3
+    """A robot-cow contact that begins with the robot moving toward the cow faster than this
+    (m/s, along the line of their centres) is a strike."""
+    blocked_ratio: Fraction = 0.5
+    """A robot achieving less than this share of its drive's free velocity is blocked."""
+    blocked_min_speed: NonNegative = 0.05
+    """Below this free speed (m/s) a robot is not asking to move, so it is never blocked."""
+
+
+class LayerSpec(Section):
+    """Base of every collision-aware layer's parameters; ``name`` names the layer."""
+
+    name: str
+
+
+class ControllerSpec(Section):
+    """Base of every controller's parameters; ``method`` names the controller.
+
+    ``collision_aware`` lists layers (by name, or ``{name: ..., parameters}``) applied in order
+    to the method's robot commands; see :mod:`herdphys.controllers.layers`.
+    """
+
+    method: str
+    collision_aware: list[SerializeAsAny[LayerSpec]] = []
+    needs_path: ClassVar[bool] = False
+    needs_robots: ClassVar[bool] = False
+    needs_goal: ClassVar[bool] = False
+    label: ClassVar[str] = ""
+    """How figures and frames name the method (default: its ``method`` name)."""
+
+    def world_warnings(self, world: World) -> list[str]:
+        """Things about this world that run but are probably not what the user meant."""
+        return []
+
+    def field_constants(self) -> FieldConstants | None:
+        """The potential field's constants when the method navigates by one (Method 3 and its
+        subclasses), so drawings show the field the leader follows; None otherwise."""
+        return None
+
+    @property
+    def title(self) -> str:
+        """The method's label with its layers, e.g. ``Method 1 · fixed gain + gentle``."""
+        base = self.label or self.method
+        return " + ".join([base, *(layer.name for layer in self.collision_aware)])
+
+    @property
+    def stack_name(self) -> str:
+        """The method's name with its layers, e.g. ``fixed_gain + gentle``."""
+        return " + ".join([self.method, *(layer.name for layer in self.collision_aware)])
+
+
+class World(Section):
+    """A whole world file, validated. Build a simulation from it with ``Simulation(world)``."""
+
+    name: Name
+    seed: CountOrZero = 0
+    map: MapSpec = MapSpec()
+    time: TimeSpec = TimeSpec()
+    physics: PhysicsSpec = PhysicsSpec()
+    herd: HerdSpec
+    robots: RobotsSpec = RobotsSpec(count=0)
+    path: PathSpec | None = None
+    danger: list[DangerSpec] = []
+    terrain: list[TerrainSpec] = []
+    fences: list[FenceSpec] = []
+    goal: GoalSpec | None = None
+    controller: SerializeAsAny[ControllerSpec]
+    metrics: MetricsSpec = MetricsSpec()
+    output: OutputSpec = OutputSpec()
+    plugins: list[Name] = []
+    """Python files (relative to the world file) or modules that register controllers or
+    layers; imported, and named on screen, before the controller is read."""
+
+    @property
+    def has_contacts(self) -> bool:
+        """Whether bodies touch: contact mode (``physics.collisions: true``), where contacts,
+        blocked robots and the contact metrics exist. Paper mode's point masses never touch."""
+        return self.physics.collisions
+
+    @property
+    def enforces_fences(self) -> bool:
+        """Whether fences stop bodies (contact mode); in paper mode they are drawn only."""
+        return self.physics.collisions
+
+    @property
+    def mode(self) -> str:
+        """The regime's name, for people and file names: ``contact`` or ``paper``. Code asks
+        :attr:`has_contacts` or :attr:`enforces_fences` instead."""
+        return "contact" if self.has_contacts else "paper"
+
+    @property
+    def max_steps(self) -> int:
+        return max(1, round(self.time.duration / self.time.dt))
