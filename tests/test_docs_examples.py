@@ -29,7 +29,7 @@ def run(code: str, cwd: Path) -> subprocess.CompletedProcess[str]:
 
 
 def test_the_readmes_own_controller_is_a_plugin_that_runs_and_conforms(tmp_path):
-    (block,) = python_blocks(ROOT / "README.md", "## Your own controller")
+    (block,) = python_blocks(ROOT / "README.md", "### Write a variant, check it, compare it")
     (tmp_path / "wander.py").write_text(block)
     for args in (
         [str(ROOT / "worlds" / "crossing.yaml"), "--headless", "--quiet", "--plugin",
@@ -51,9 +51,9 @@ def test_the_docs_code_blocks_run_in_order(doc):
     assert done.returncode == 0, done.stderr
 
 
-def test_the_readme_explains_every_metric_a_run_reports():
+def test_the_run_folder_page_explains_every_metric_a_run_reports():
     from herdphys.engine.metrics import REPORTERS
 
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "run-folder.md").read_text()
     missing = [r.key for r in REPORTERS if f"`{r.key}`" not in text]
-    assert not missing, f"README lacks {missing}"
+    assert not missing, f"docs/run-folder.md lacks {missing}"
