@@ -132,7 +132,7 @@ def test_an_installed_package_registers_through_the_entry_point_group(tmp_path, 
     loaded = load_world(world)
     assert loaded.controller.method == "drive_installed"
     assert "drive_installed" in CONTROLLERS
-    monkeypatch.delitem(CONTROLLERS, "drive_installed")
+    CONTROLLERS.remove("drive_installed")
     monkeypatch.delitem(sys.modules, "herd_extras")
 
 

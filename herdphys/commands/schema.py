@@ -10,7 +10,7 @@ from herdphys.schema.world import World
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--controller", choices=sorted(CONTROLLERS),
+    parser.add_argument("--controller", choices=CONTROLLERS.names(),
                         help="print the parameters of one controller instead")
 
 

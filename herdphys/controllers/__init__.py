@@ -1,13 +1,20 @@
 """Leader controllers and collision-aware layers, registered by name.
 
 ``hold`` keeps the robots still; ``fixed_gain`` is the paper's Method 1, ``adaptive_gain`` its
-Method 2 and ``potential_field`` its Method 3. The interface is in
-:mod:`herdphys.controllers.base`.
+Method 2 and ``potential_field`` its Method 3; ``gentle``, ``unblock`` and ``slide`` are the
+shipped layers (:mod:`herdphys.controllers.layers`). The interface and the registries are in
+:mod:`herdphys.controllers.base`. Each method's and layer's module is imported when a world
+first names it (or when it is asked for as ``herdphys.controllers.fixed_gain``, say).
 """
 
-from herdphys.controllers import adaptive_gain, fixed_gain, hold, potential_field
+from __future__ import annotations
+
+import importlib
+from types import ModuleType
+
 from herdphys.controllers.base import (
     CONTROLLERS,
+    DEFAULT_METHOD,
     LAYERS,
     Context,
     Controller,
@@ -20,10 +27,15 @@ from herdphys.controllers.base import (
 
 build = build_controller
 
-# The shipped layers register themselves as any plugin would; imported last, they see the
-# interface complete.
-from herdphys.controllers import layers  # noqa: E402
+_SUBMODULES = ("adaptive_gain", "fixed_gain", "hold", "layers", "potential_field", "tracking")
 
-__all__ = ["CONTROLLERS", "LAYERS", "Context", "Controller", "Layer", "RegistrationError",
-           "adaptive_gain", "build", "fixed_gain", "hold", "layers", "potential_field",
-           "register", "register_layer"]
+
+def __getattr__(name: str) -> ModuleType:
+    """The shipped controllers' modules, imported on first use."""
+    if name in _SUBMODULES:
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+__all__ = ["CONTROLLERS", "DEFAULT_METHOD", "LAYERS", "Context", "Controller", "Layer",
+           "RegistrationError", "build", "build_controller", "register", "register_layer"]

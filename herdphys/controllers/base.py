@@ -31,23 +31,18 @@ for plugins (files, modules and installed packages).
 
 from __future__ import annotations
 
-import inspect
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, get_args
 
 import numpy as np
 
-from herdphys.schema.errors import HerdphysError
+from herdphys.schema.registry import RegistrationError, Registry
 from herdphys.schema.world import ControllerSpec, LayerSpec, World
 
 if TYPE_CHECKING:
     from herdphys.model.mapgeometry import MapGeometry
     from herdphys.model.robots import Formation
     from herdphys.model.state import SimState
-
-
-class RegistrationError(HerdphysError):
-    """A controller or layer that cannot be registered (its name is taken, say)."""
 
 
 @dataclass(frozen=True)
@@ -150,50 +145,50 @@ class Layered(Controller):
             self.telemetry[where] = values
 
 
-@dataclass(frozen=True)
-class Registration:
-    spec: type[Any]
-    build: type[Any]
-    origin: str
-    """Where it was registered from (a module or file), for messages."""
+CONTROLLERS: Registry[type[ControllerSpec], type[Controller]] = Registry("controller")
+"""Every controller method by name. herdphys's own are registered by ``module:Class`` strings
+and imported when a world first names them, so a world pays only for the methods it uses."""
+LAYERS: Registry[type[LayerSpec], type[Layer]] = Registry("layer")
+"""Every collision-aware layer by name, registered like :data:`CONTROLLERS`."""
+
+DEFAULT_METHOD = "hold"
+"""The method of a world without a controller section (or without ``controller.method``)."""
+
+# herdphys's own, imported on first use (each module also registers itself when imported).
+CONTROLLERS.add_lazy("hold", "herdphys.controllers.hold:HoldSpec",
+                     "herdphys.controllers.hold:Hold")
+CONTROLLERS.add_lazy("fixed_gain", "herdphys.controllers.fixed_gain:FixedGainSpec",
+                     "herdphys.controllers.fixed_gain:FixedGain")
+CONTROLLERS.add_lazy("adaptive_gain", "herdphys.controllers.adaptive_gain:AdaptiveGainSpec",
+                     "herdphys.controllers.adaptive_gain:AdaptiveGain")
+CONTROLLERS.add_lazy("potential_field", "herdphys.controllers.potential_field:PotentialFieldSpec",
+                     "herdphys.controllers.potential_field:PotentialField")
+LAYERS.add_lazy("gentle", "herdphys.controllers.layers.gentle:GentleSpec",
+                "herdphys.controllers.layers.gentle:Gentle")
+LAYERS.add_lazy("unblock", "herdphys.controllers.layers.unblock:UnblockSpec",
+                "herdphys.controllers.layers.unblock:Unblock")
+LAYERS.add_lazy("slide", "herdphys.controllers.layers.slide:SlideSpec",
+                "herdphys.controllers.layers.slide:Slide")
 
 
-CONTROLLERS: dict[str, Registration] = {}
-LAYERS: dict[str, Registration] = {}
-
-
-def _origin(cls: type) -> str:
-    try:
-        return inspect.getsourcefile(cls) or cls.__module__
-    except (TypeError, OSError):   # defined where there is no file (python -c, a notebook)
-        return cls.__module__
-
-
-def _register(table: dict[str, Registration], what: str, field: str,
-              spec: type[ControllerSpec] | type[LayerSpec], build: type) -> None:
+def _register(table: Registry[Any, Any], field: str, spec: type[ControllerSpec] | type[LayerSpec],
+              build: type) -> None:
     annotation = spec.model_fields[field].annotation
     names = get_args(annotation)
     if len(names) != 1 or not isinstance(names[0], str):
         raise RegistrationError(f"{spec.__name__}.{field} must be Literal['<name>'] to register "
-                                f"it as a {what}")
-    (name,) = names
-    if name in table:
-        taken = table[name]
-        if taken.spec is spec and taken.build is build:
-            return
-        raise RegistrationError(f"{what} '{name}' is already registered (by {taken.origin}); "
-                                f"{_origin(build)} registers it again")
-    table[name] = Registration(spec, build, _origin(build))
+                                f"it as a {table.kind}")
+    table.add(names[0], spec, build)
 
 
 def register(spec: type[ControllerSpec], controller: type[Controller]) -> None:
     """Make ``spec``'s method name usable as ``controller.method`` in world files."""
-    _register(CONTROLLERS, "controller", "method", spec, controller)
+    _register(CONTROLLERS, "method", spec, controller)
 
 
 def register_layer(spec: type[LayerSpec], layer: type[Layer]) -> None:
     """Make ``spec``'s name usable in ``controller.collision_aware`` in world files."""
-    _register(LAYERS, "layer", "name", spec, layer)
+    _register(LAYERS, "name", spec, layer)
 
 
 def build_controller(world: World, context: Context) -> Controller:

@@ -6,7 +6,8 @@ Three ways in:
   file), imported before its controller is read;
 * ``--plugin FILE_OR_MODULE`` on every command (files relative to the current folder);
 * installed packages, through the entry-point group ``herdphys.controllers`` (each entry point
-  names a module to import), loaded when a method or layer name is not otherwise known.
+  names a module to import), loaded when a method or layer name is not otherwise known (this
+  module makes :func:`load_entry_points` the controller and layer registries' ``on_missing``).
 
 A world file is data that people share, so nothing in it runs unseen: every plugin is named on
 stderr (``plugin: importing /path/my_controllers.py``) before it is imported, and YAML's
@@ -28,7 +29,9 @@ import types
 from dataclasses import dataclass
 from pathlib import Path
 
+from herdphys.controllers.base import CONTROLLERS, LAYERS
 from herdphys.schema.errors import HerdphysError
+from herdphys.schema.registry import RegistrationError
 
 ENTRY_POINT_GROUP = "herdphys.controllers"
 _MODULE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
@@ -115,8 +118,6 @@ def loaded() -> tuple[Plugin, ...]:
 
 
 def _import(plugin: Plugin, where: str) -> None:
-    from herdphys.controllers.base import RegistrationError
-
     if plugin.module in sys.modules:
         return
     try:
@@ -174,3 +175,7 @@ def load_entry_points() -> None:
         except Exception as exc:
             raise PluginError(f"entry point '{entry.name}' ({package}) failed to import: "
                               f"{_last_line(exc)}") from None
+
+
+# A method or layer name no registry knows is looked for in installed packages.
+CONTROLLERS.on_missing = LAYERS.on_missing = load_entry_points

@@ -245,7 +245,7 @@ def check_controller(name: str, world: str | None = None, steps: int = 200,
     else:
         raw, source = check_world(steps), "the check world"
     if name not in CONTROLLERS and name not in LAYERS:
-        known = ", ".join(sorted([*CONTROLLERS, *LAYERS]))
+        known = ", ".join(sorted([*CONTROLLERS.names(), *LAYERS.names()]))
         raise UsageError(f"check-controller {name}: no controller or layer of that name "
                          f"(known: {known}; a plugin adds more: --plugin FILE)")
     outcomes = []

@@ -78,15 +78,17 @@ class Registry(Generic[S, B]):
 
     def add(self, name: str, spec: S, build: B) -> None:
         """Register ``name``; an error if it is taken by another pair."""
+        if name in self._lazy and self._lazy_matches(name, spec, build):
+            # A lazy entry's module registering itself. Checking imports that module, which
+            # may already have registered this very pair (then the lines below see it).
+            self._lazy.pop(name, None)
         taken = self._entries.get(name)
         if taken is not None:
             if taken.spec is spec and taken.build is build:
                 return
             raise RegistrationError(f"{self.kind} '{name}' is already registered (by "
                                     f"{taken.origin}); {origin_of(build)} registers it again")
-        if name in self._lazy and self._lazy_matches(name, spec, build):
-            del self._lazy[name]
-        elif name in self._lazy:
+        if name in self._lazy:
             raise RegistrationError(f"{self.kind} '{name}' is already registered (by "
                                     f"{self._lazy[name][1]}); {origin_of(build)} registers "
                                     "it again")
@@ -126,6 +128,11 @@ class Registry(Generic[S, B]):
 
     def __len__(self) -> int:
         return len(self.names())
+
+    def remove(self, name: str) -> None:
+        """Forget ``name`` (a test cleaning up after itself); no error if it is unknown."""
+        self._entries.pop(name, None)
+        self._lazy.pop(name, None)
 
     def names(self) -> list[str]:
         """Every known name, sorted, without importing any lazy one."""

@@ -2,8 +2,10 @@
 
 A world is immutable once validated (frozen pydantic models). Unknown keys are errors
 (``extra="forbid"``) and numbers are strict (``"1.0"`` in quotes is rejected), so a typo in a
-world file never silently runs the wrong experiment. Loading, ``--set`` overrides and the
-one-line error messages live in :mod:`herdphys.io.loading`.
+world file never silently runs the wrong experiment. The checks across sections (a point
+outside the map, a method without the path it needs) are the world's own validators; the
+one-line error messages are made in :mod:`herdphys.schema.messages`, and loading and ``--set``
+are :mod:`herdphys.io.loading`'s.
 
 Units are SI throughout: metres, seconds, and a unit mass (the herd model's forces are
 accelerations, so mass only matters for collisions).
@@ -12,6 +14,7 @@ accelerations, so mass only matters for collisions).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
 
 from pydantic import (
@@ -22,9 +25,14 @@ from pydantic import (
     SerializeAsAny,
     SerializerFunctionWrapHandler,
     Strict,
+    ValidationError,
+    ValidationInfo,
     model_serializer,
     model_validator,
 )
+from pydantic_core import InitErrorDetails, PydanticCustomError
+
+from herdphys.schema.wording import Loc, show
 
 if TYPE_CHECKING:
     from herdphys.schema.fields import FieldConstants
@@ -644,6 +652,22 @@ class World(Section):
     """Python files (relative to the world file) or modules that register controllers or
     layers; imported, and named on screen, before the controller is read."""
 
+    @model_validator(mode="after")
+    def _sections_agree(self, info: ValidationInfo) -> World:
+        """The checks across sections, once each section is valid on its own; every problem
+        found is reported at its own key (skipped with the context key :data:`SECTIONS_ONLY`)."""
+        if info.context and info.context.get(SECTIONS_ONLY):
+            return self
+        found = [*_controller_needs(self), *_points_outside_map(self), *_danger_names(self),
+                 *_recorded_cows(self), *_robots_and_terrain(self)]
+        if found:
+            raise ValidationError.from_exception_data(type(self).__name__, [
+                InitErrorDetails(type=PydanticCustomError("across_sections", "{message}",
+                                                          {"message": message}),
+                                 loc=loc, input=None)
+                for loc, message in found])
+        return self
+
     @property
     def has_contacts(self) -> bool:
         """Whether bodies touch: contact mode (``physics.collisions: true``), where contacts,
@@ -664,3 +688,75 @@ class World(Section):
     @property
     def max_steps(self) -> int:
         return max(1, round(self.time.duration / self.time.dt))
+
+
+SECTIONS_ONLY = "herdphys.sections_only"
+"""Validation context key: when true, :class:`World` checks each section alone and not the
+sections against each other (the loader's stand-in for a controller that is wrong)."""
+
+
+def _controller_needs(world: World) -> Iterator[tuple[Loc, str]]:
+    spec = world.controller
+    method = spec.method
+    if spec.needs_path and world.path is None:
+        yield ("controller", "method"), f"{method} needs a path (add a path section)"
+    if spec.needs_goal and world.goal is None:
+        yield ("controller", "method"), f"{method} needs a goal (add a goal section)"
+    if spec.needs_robots and world.robots.size == 0:
+        yield ("robots", "count"), f"controller {method} needs at least one robot"
+
+
+def _points_outside_map(world: World) -> Iterator[tuple[Loc, str]]:
+    width, height = world.map.width, world.map.height
+    points: list[tuple[Loc, tuple[float, float]]] = []
+    if world.herd.start is not None:
+        points.append((("herd", "start", "center"), world.herd.start.center))
+    points += [(("herd", "positions", i), p) for i, p in enumerate(world.herd.positions or [])]
+    if world.robots.start is not None and world.robots.size:
+        points.append((("robots", "start", "center"), world.robots.start.center))
+    points += [(("robots", "positions", i), p)
+               for i, p in enumerate(world.robots.positions or [])]
+    if world.path is not None:
+        points += [(("path", "waypoints", i), p) for i, p in enumerate(world.path.waypoints)]
+    if world.goal is not None:
+        points.append((("goal", "center"), world.goal.center))
+    for loc, (x, y) in points:
+        if not (0.0 <= x <= width and 0.0 <= y <= height):
+            yield loc, f"({x:g}, {y:g}) is outside the {width:g} x {height:g} map"
+
+
+def _danger_names(world: World) -> Iterator[tuple[Loc, str]]:
+    seen: dict[str, int] = {}
+    for i, region in enumerate(world.danger):
+        if region.name in seen:
+            yield (("danger", i, "name"),
+                   f"{show(region.name)} is already the name of danger[{seen[region.name]}]")
+        seen[region.name] = i
+
+
+def _recorded_cows(world: World) -> Iterator[tuple[Loc, str]]:
+    subset = world.output.record_cows
+    if subset != "all" and subset.first is not None and subset.first > world.herd.size:
+        yield (("output", "record_cows", "first"),
+               f"{subset.first} is more than the herd's {world.herd.size} cows")
+
+
+def _robots_and_terrain(world: World) -> Iterator[tuple[Loc, str]]:
+    """A unicycle's per-robot headings match the robots; terrain names are unique and its
+    slowing of cows leaves a damping in [0, 1)."""
+    heading = world.robots.unicycle.heading
+    if isinstance(heading, list) and len(heading) != world.robots.size:
+        yield (("robots", "unicycle", "heading"),
+               f"has {len(heading)} entries for {world.robots.size} robots (give one number "
+               "for all, or one per robot)")
+    damping = world.herd.model.damping
+    seen: dict[str, int] = {}
+    for i, region in enumerate(world.terrain):
+        if region.name in seen:
+            yield (("terrain", i, "name"),
+                   f"{show(region.name)} is already the name of terrain[{seen[region.name]}]")
+        seen[region.name] = i
+        if region.cow_speed_factor < 1.0 and region.cow_speed_factor <= 1.0 - damping:
+            yield (("terrain", i, "cow_speed_factor"),
+                   f"must be > 1 - herd.model.damping = {1.0 - damping:.4g} (slower would need "
+                   "a negative damping)")
