@@ -133,7 +133,7 @@ def validate_world(raw: dict[str, Any], source: str, set_paths: Sequence[Loc] = 
     controller_problems = len(found)
     # Without a valid controller the other sections are still checked, each on its own,
     # against a stand-in.
-    raw["controller"] = spec if spec is not None else CONTROLLERS[DEFAULT_METHOD].spec()
+    raw["controller"] = spec if spec is not None else _stand_in()
     world: World | None = None
     try:
         world = World.model_validate(raw, context={SECTIONS_ONLY: spec is None})
@@ -153,6 +153,12 @@ def validate_world(raw: dict[str, Any], source: str, set_paths: Sequence[Loc] = 
         raise WorldError.of(found)
     assert world is not None
     return planned(world, source, set_paths) if plan else world
+
+
+def _stand_in() -> BaseModel:
+    """The default method's spec, which the sections of a world whose controller is wrong are
+    checked against."""
+    return CONTROLLERS[DEFAULT_METHOD].spec(method=DEFAULT_METHOD)
 
 
 def _validate_controller(raw: Any, add: Add, folder_of: Callable[[str], FilePath]
