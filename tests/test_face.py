@@ -62,3 +62,19 @@ def test_all_dir_and_the_names_for_type_checkers_say_the_same():
 def test_an_unknown_name_is_an_attribute_error():
     with pytest.raises(AttributeError, match="has no attribute 'Wander'"):
         herdphys.Wander  # noqa: B018
+
+
+def test_the_paths_plugins_were_written_against_keep_working():
+    code = """
+from herdphys.controllers import Controller, Layer, register, register_layer
+from herdphys.world import ControllerSpec, LayerSpec, Positive
+from herdphys.loading import load_world
+from herdphys.sim import Simulation
+from herdphys.state import COW, ROBOT
+from herdphys.io.loading import SET_SOURCE, apply_override, dump_world, parse_world, read_yaml
+from herdphys.io.loading import plan_for, read_world_file
+import herdphys
+assert herdphys.Controller is Controller and herdphys.ControllerSpec is ControllerSpec
+assert herdphys.load_world is load_world and herdphys.Simulation is Simulation
+"""
+    loaded_by(code)

@@ -3,8 +3,8 @@
 import random
 from typing import Literal
 
-from herdphys.controllers import Controller, register
-from herdphys.schema.world import ControllerSpec, NonNegative
+from herdphys import Controller, ControllerSpec, register
+from herdphys.schema.world import NonNegative
 
 
 class ExplodeSpec(ControllerSpec):
