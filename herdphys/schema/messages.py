@@ -10,7 +10,6 @@ so the messages are built from the schema.
 
 from __future__ import annotations
 
-import difflib
 import math
 import types
 import typing
@@ -246,7 +245,10 @@ def did_you_mean(word: str, known: Iterable[str]) -> str:
 
 
 def closest(word: str, known: Iterable[str]) -> str | None:
-    close = difflib.get_close_matches(word, list(known), n=1, cutoff=0.6)
+    """The known word nearest ``word``, if one is near enough to be what was meant."""
+    from difflib import get_close_matches  # only for a message: not at every start
+
+    close = get_close_matches(word, list(known), n=1, cutoff=0.6)
     return close[0] if close else None
 
 

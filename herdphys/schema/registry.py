@@ -18,7 +18,6 @@ registers itself may be imported twice.
 
 from __future__ import annotations
 
-import difflib
 import importlib
 import inspect
 from collections.abc import Callable, Iterator
@@ -140,8 +139,10 @@ class Registry(Generic[S, B]):
 
     def unknown(self, name: object) -> str:
         """``unknown herd model 'x'; did you mean 'y'? known: ...`` for messages."""
+        from difflib import get_close_matches  # only for a message: not at every start
+
         known = self.names()
-        close = difflib.get_close_matches(str(name), known, n=1)
+        close = get_close_matches(str(name), known, n=1)
         hint = f"; did you mean '{close[0]}'?" if close else ""
         return f"unknown {self.kind} {name!r}{hint} (known: {', '.join(known) or 'none'})"
 
