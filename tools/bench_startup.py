@@ -1,10 +1,12 @@
 """How fast herdphys starts: commands against a bare import of its heaviest dependencies.
 
-    python tools/bench_startup.py [--repeats 7]
+    python tools/bench_startup.py [--repeats 7] [--only check run]
 
 Each command runs in a fresh interpreter, best of ``--repeats``, interleaved with the bare
 ``python -c "import numpy, pymunk, yaml"`` so that a neighbour's load falls on both alike. The
-targets: ``check`` within 2x the bare import, a short run within 3x.
+targets: ``check`` within 2x the bare import, a short run within 3x, and ``import herdphys``
+(its public names, each imported when first used) next to nothing. ``--only`` times the cases
+whose names contain one of the words given (and the bare import), for a quicker look.
 """
 
 from __future__ import annotations
@@ -31,11 +33,14 @@ def timed(args: list[str]) -> float:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--only", nargs="+", default=None, metavar="WORD",
+                        help="only the cases whose names contain one of these words")
     args = parser.parse_args()
     py = sys.executable
     out = Path(tempfile.mkdtemp()) / "run"
     cases = {
         "bare import numpy, pymunk, yaml": [py, "-c", "import numpy, pymunk, yaml"],
+        "import herdphys": [py, "-c", "import herdphys"],
         "herdphys --version": [py, "-m", "herdphys", "--version"],
         "herdphys --help (every command)": [py, "-m", "herdphys", "--help"],
         "check paper world": [py, "-m", "herdphys", "check", "worlds/paper-fixed-gain.yaml"],
@@ -45,11 +50,15 @@ def main() -> int:
         "run paper world to B": [py, "-m", "herdphys", "worlds/paper-fixed-gain.yaml",
                                  "--headless", "--quiet", "--force", "--out", str(out)],
     }
+    bare_name = next(iter(cases))
+    if args.only:
+        cases = {name: command for name, command in cases.items()
+                 if name == bare_name or any(word in name for word in args.only)}
     best = {name: float("inf") for name in cases}
     for _ in range(args.repeats):
         for name, command in cases.items():
             best[name] = min(best[name], timed(command))
-    bare = best["bare import numpy, pymunk, yaml"]
+    bare = best[bare_name]
     print(f"{'command':<34} {'best (s)':>9} {'x bare':>7}")
     for name, seconds in best.items():
         print(f"{name:<34} {seconds:>9.3f} {seconds / bare:>7.2f}")

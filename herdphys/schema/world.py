@@ -630,6 +630,11 @@ class ControllerSpec(Section):
         return " + ".join([self.method, *(layer.name for layer in self.collision_aware)])
 
 
+SECTIONS_ONLY = "herdphys.sections_only"
+"""Validation context key: when true, :class:`World` checks each section alone and not the
+sections against each other (the loader's stand-in for a controller that is wrong)."""
+
+
 class World(Section):
     """A whole world file, validated. Build a simulation from it with ``Simulation(world)``."""
 
@@ -688,11 +693,6 @@ class World(Section):
     @property
     def max_steps(self) -> int:
         return max(1, round(self.time.duration / self.time.dt))
-
-
-SECTIONS_ONLY = "herdphys.sections_only"
-"""Validation context key: when true, :class:`World` checks each section alone and not the
-sections against each other (the loader's stand-in for a controller that is wrong)."""
 
 
 def _controller_needs(world: World) -> Iterator[tuple[Loc, str]]:
