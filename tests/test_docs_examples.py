@@ -52,8 +52,9 @@ def test_the_docs_code_blocks_run_in_order(doc):
 
 
 def test_the_readme_explains_every_metric_a_run_reports():
-    from herdphys.engine.metrics import REPORTERS
+    from herdphys.engine.metrics import SHIPPED
 
     text = (ROOT / "README.md").read_text()
-    missing = [r.key for r in REPORTERS if f"`{r.key}`" not in text]
+    missing = [r.name for r in SHIPPED if f"`{r.name}`" not in text
+               and f"`{r.name}.<name>." not in text]
     assert not missing, f"README lacks {missing}"

@@ -11,7 +11,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from herdphys.engine.metrics import REPORTERS
+from herdphys.engine.metrics import SHIPPED
 from herdphys.envs.options import parse_options
 from herdphys.envs.policies import MlpPolicy
 from herdphys.io.loading import load_world, parse_world, read_world_file
@@ -32,8 +32,8 @@ def finished_episode(env, policy, seed):
 
 
 def assert_same_run(metrics, result):
-    for reporter in REPORTERS:
-        assert metrics[reporter.key] == result.metrics[reporter.key], reporter.key
+    for reporter in SHIPPED:
+        assert metrics[reporter.name] == result.metrics[reporter.name], reporter.name
     assert metrics["danger"] == result.metrics["danger"]
     assert metrics["steps"] == result.metrics["steps"]
     assert metrics["end_reason"] == result.metrics["end_reason"]

@@ -103,43 +103,23 @@ class progress_bar:
 
 
 def summary_table(metrics: dict[str, Any], out: Path) -> str:
-    """The run's headline numbers, one per line, for a person reading the terminal: the
-    reporters of :mod:`herdphys.engine.metrics` marked for it (the contact ones in contact mode)."""
-    from herdphys.engine.metrics import CONTACT_REPORTERS, REPORTERS
+    """The run's headline numbers, one per line, for a person reading the terminal: each
+    metric's own lines (:meth:`herdphys.engine.reporter.Reporter.terminal_rows`), the contact
+    ones in contact mode only."""
+    from herdphys.engine.reporter import format_value as fmt
+    from herdphys.engine.run_metrics import reporter_classes
 
-    def fmt(value: Any, unit: str = "") -> str:
-        if value is None:
-            return "-"
-        if isinstance(value, bool):
-            return "yes" if value else "no"
-        if isinstance(value, float):
-            return f"{value:.3f}{unit}" if abs(value) < 1000 else f"{value:.0f}{unit}"
-        return f"{value}{unit}"
-
-    shown = {r.key: r for r in REPORTERS if r.terminal and (
-        metrics["mode"] == "contact" or r.key not in CONTACT_REPORTERS)}
+    contact = metrics["mode"] == "contact"
     rows = [
         ("world", f"{metrics['world']} ({metrics['method']}, {metrics['mode']} mode, "
                   f"seed {metrics['seed']})"),
     ]
-    for key in ("reached_goal", "time_to_goal"):
-        rows.append((shown[key].label, fmt(metrics[key], shown[key].unit)))
-    rows.append(("steps / sim time", f"{metrics['steps']} / {fmt(metrics['sim_time'], ' s')}"))
-    for key in ("max_path_deviation", "fraction_outside_bounds", "mean_lead_distance"):
-        rows.append((shown[key].label, fmt(metrics[key], shown[key].unit)))
-    for name, d in metrics["danger"].items():
-        text = f"{d['entries']} entries, {d['cow_seconds']:.0f} cow s"
-        if "touches" in d:
-            text += f", {d['touches']} touches"
-        rows.append((f"danger {name}", text))
-    done = {"reached_goal", "time_to_goal", "max_path_deviation", "fraction_outside_bounds",
-            "mean_lead_distance"}
-    for key, reporter in shown.items():
-        if key not in done and metrics.get(key) is not None:
-            rows.append((reporter.label, fmt(metrics[key], reporter.unit)))
+    for reporter in reporter_classes():
+        if reporter.name in metrics and (contact or not reporter.contact_only):
+            rows += reporter.terminal_rows(metrics)
     rows += [
         ("speed", f"{fmt(metrics['steps_per_second'])} steps/s "
-                  f"({fmt(metrics['wall_time_s'], ' s')} wall)"),
+                  f"({fmt(metrics['wall_time_s'], 's')} wall)"),
         ("complete", f"{fmt(metrics['complete'])} ({metrics['end_reason']})"),
         ("run folder", str(out)),
     ]

@@ -1,11 +1,19 @@
-"""What a run measured: one :class:`Metrics` per run, updated once per step, nowhere else.
+"""What a run measured: the shipped metrics, each declared once as a :class:`Reporter`, and the
+compiled per-step observe that feeds the cheap ones.
 
-The simulation hands :meth:`Metrics.update` each step's facts (the state after the bodies moved,
-the closest pair of cows from the herd-force pass, the contact sensor's events, which robots were
-blocked) and the compiled :func:`observe` turns them into the accumulators below. What
-``metrics.json`` reports is declared once, as named :data:`REPORTERS` (key, label, unit,
-meaning and how to read it off the accumulators): the summary, the terminal table and the docs'
-table come from that list.
+The interface (:class:`Reporter`, :func:`register_metric`, :class:`MetricState`) is
+:mod:`herdphys.engine.reporter`'s, re-exported here; a plugin's metrics are written the same way
+(docs/controllers.md, "Metrics").
+
+Why one compiled call for most of them: the simulation hands :func:`observe` each step's facts
+(the state after the bodies moved, the contact sensor's events, which robots were blocked) and
+it updates a float tally and a per-region table in one call, 1 to 2 us at 30 cows, where a
+Python call per metric and step would cost more than the rest of the step. A shipped reporter
+with ``tallied = True`` owns the tally's slot of its own name, ``SLOT.<name>`` (its running
+sum, count or maximum: the layout is built from these declarations, below), and its
+``result()`` reads that slot by name; so a new shipped metric is its class here and its lines
+in :func:`observe`. ``min_cow_distance`` comes from the herd-force pass, the split numbers
+from :class:`~herdphys.model.split.HerdSplit`, every ``output.record_every`` steps.
 
 Definitions (per simulation step, after the bodies moved):
 
@@ -19,15 +27,14 @@ Definitions (per simulation step, after the bodies moved):
   mode): times a cow's body began to overlap the region (its centre closer than its radius).
 * ``min_cow_distance``: the smallest centre distance between two cows in any step's state.
 * ``reached_goal`` / ``time_to_goal``: whether and when the herd centre entered the goal.
-* Contact mode (0 in paper mode, where nothing touches; see :mod:`herdphys.engine.contacts` for when
-  a contact begins and how closing speed is measured): ``robot_cow_contacts`` robot-cow
+* Contact mode (0 in paper mode, where nothing touches; see :mod:`herdphys.engine.contacts` for
+  when a contact begins and how closing speed is measured): ``robot_cow_contacts`` robot-cow
   contacts begun; ``robot_cow_strikes`` those begun with the robot moving toward the cow
   faster than ``metrics.strike_speed``; ``robot_cow_impulse_max`` the impact impulse of the
   hardest of them and ``robot_cow_impulse_total`` the robots' push on cows summed over the
-  run (N s);
-  ``robot_fence_contacts`` robot-fence contacts
-  begun; ``cow_fence_seconds`` cow-seconds in contact with a fence; ``leader_blocked_seconds``
-  (and ``robot_blocked_seconds``, summed over robots) the time a robot achieved less than
+  run (N s); ``robot_fence_contacts`` robot-fence contacts begun; ``cow_fence_seconds``
+  cow-seconds in contact with a fence; ``leader_blocked_seconds`` (and
+  ``robot_blocked_seconds``, summed over robots) the time a robot achieved less than
   ``metrics.blocked_ratio`` of the velocity its drive would have reached without contacts.
 * ``formation_error_mean``: the followers' mean distance from their formation slots (the
   leader's position plus their starting offset; ``rigid`` formation only, else null).
@@ -51,9 +58,10 @@ than ``FAR_OUTSIDE`` map sizes.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections import namedtuple
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
@@ -62,16 +70,32 @@ from herdphys.engine.contacts import (
     BEGUN_ROBOT_FENCE,
     COWS_ON_FENCES,
     IMPACT_MAX,
-    N_EVENTS,
     PUSH,
     STRIKES,
 )
+from herdphys.engine.reporter import (
+    METRICS,
+    MetricState,
+    Reporter,
+    format_value,
+    metric_class,
+    register_metric,
+)
 from herdphys.model.geometry import CIRCLE, project, region_contains, region_distance
 from herdphys.model.kernels import njit
-from herdphys.model.split import HerdSplit
 from herdphys.model.state import BLOCKED
 from herdphys.model.state import SPEED_LIMITED as SPEED_LIMITED_FLAG
 from herdphys.model.state import TURN_LIMITED as TURN_LIMITED_FLAG
+from herdphys.schema.errors import SimulationError
+
+if TYPE_CHECKING:
+    from herdphys.engine.run_metrics import Metrics
+    from herdphys.model.mapgeometry import MapGeometry
+    from herdphys.model.state import SimState
+    from herdphys.schema.world import World
+
+__all__ = ["FAR_OUTSIDE", "MAX_COW_SPEED", "METRICS", "SHIPPED", "MetricState", "Reporter",
+           "metric_class", "observe", "register_metric"]
 
 OK = 0
 GOAL = 1
@@ -84,39 +108,344 @@ MAX_COW_SPEED = 50.0
 FAR_OUTSIDE = 10.0
 """Map sizes (the larger side) a body may stray outside the map before the state is a fault."""
 
-# Slots of the float accumulator (names for the views in Metrics).
-CENTER = slice(0, 2)
-NOW_DEVIATION = 2
-NOW_LEAD = 3
-NOW_FORMATION = 4
-LEADER_BEFORE = 5            # and 6: the leader's position at the observation before
-MAX_DEVIATION = 7
-STEPS_OUTSIDE = 8
-LEAD_SUM = 9
-STEPS = 10
-FORMATION_SUM = 11
-LEADER_BLOCKED = 12
-ROBOTS_BLOCKED = 13
-IMPULSE_TOTAL = 14
-IMPULSE_MAX = 15
-COW_FENCE_SECONDS = 16
-ROBOT_COW_CONTACTS = 17      # counts, kept as floats (exact to 2**53)
-ROBOT_COW_STRIKES = 18
-ROBOT_FENCE_CONTACTS = 19
-TRACKING_SUM = 20
-TRACKING_MAX = 21
-SPEED_LIMITED = 22
-TURN_LIMITED = 23
-TELEMETRY = 24
-FIRST_SUM = MAX_DEVIATION   # floats[FIRST_SUM:TELEMETRY + t] accumulate over steps
-# Rows of the integer accumulator, one column per danger region.
-COUNTS, ENTRIES, INSIDE_STEPS, TOUCHES = 0, 1, 2, 3
-# Planes of the per-cow marks: whether each cow is inside / touching each region.
-INSIDE, TOUCHING = 0, 1
-# Slots of observe's params.
-P_BOUND, P_GOAL_X, P_GOAL_Y, P_GOAL_R, P_COW_R, P_COW_V2, P_ROBOT_V2 = 0, 1, 2, 3, 4, 5, 6
-P_X_LO, P_X_HI, P_Y_LO, P_Y_HI, P_DT, P_RIGID = 7, 8, 9, 10, 11, 12
-N_PARAMS = 13
+
+def slots(*names: str) -> Any:
+    """Slot numbers by name: ``slots("a", "b").b == 1`` (a namedtuple: numba folds a global
+    one's fields to constants, so a compiled ``floats[SLOT.x]`` costs what ``floats[3]``
+    does)."""
+    return namedtuple("Slots", names)(*range(len(names)))
+
+
+# --- The shipped reporters, in metrics.json's order ------------------------------------------
+
+
+class Shipped(Reporter):
+    """A shipped metric: read off the run's :class:`Metrics` when the run ends."""
+
+    tallied: ClassVar[bool] = False
+    """Whether :func:`observe` keeps ``SLOT.<name>``, this metric's running value."""
+
+    def reset(self, state: MetricState) -> None:
+        self.metrics: Metrics = state.metrics
+        self.state = state
+
+    def tally(self) -> float:
+        """This metric's slot of the float tally."""
+        return float(self.metrics.floats[getattr(SLOT, self.name)])
+
+    def per_step(self) -> float:
+        """The slot's sum per observed step."""
+        return self.tally() / self.metrics.observed_steps
+
+
+class ReachedGoal(Shipped):
+    name = "reached_goal"
+    headline = True
+    meaning = "the herd centre entered the goal circle"
+
+    def result(self) -> bool:
+        return self.metrics.time_to_goal is not None
+
+
+class TimeToGoal(Shipped):
+    name = "time_to_goal"
+    unit = "s"
+    headline = True
+    meaning = "when it did (s), or null"
+
+    def result(self) -> float | None:
+        return self.metrics.time_to_goal
+
+
+class Steps(Shipped):
+    name = "steps"
+    meaning = "the steps the run went"
+
+    def result(self) -> int:
+        return self.state.step
+
+    @classmethod
+    def terminal_rows(cls, metrics: Mapping[str, Any]) -> list[tuple[str, str]]:
+        return [("steps / sim time",
+                 f"{metrics['steps']} / {format_value(metrics['sim_time'], SimTime.unit)}")]
+
+
+class SimTime(Shipped):
+    name = "sim_time"
+    unit = "s"
+    terminal = False       # on the steps' line
+    meaning = "the simulated time the run went (s)"
+
+    def result(self) -> float:
+        return self.state.t
+
+
+class MaxPathDeviation(Shipped):
+    name = "max_path_deviation"
+    unit = "m"
+    headline = True
+    tallied = True
+    meaning = "largest distance of the herd centre from the path (m)"
+
+    def result(self) -> float | None:
+        return self.tally() if self.metrics.has_path else None
+
+
+class FractionOutsideBounds(Shipped):
+    name = "fraction_outside_bounds"
+    headline = True
+    tallied = True         # steps outside
+    meaning = "share of steps with that distance above the bound d"
+
+    def result(self) -> float | None:
+        return self.per_step() if self.metrics.has_path else None
+
+
+class MeanLeadDistance(Shipped):
+    name = "mean_lead_distance"
+    unit = "m"
+    headline = True
+    tallied = True         # the sum
+    meaning = "mean of s(leader) - s(herd centre), arc lengths of their nearest path points (m)"
+
+    def result(self) -> float | None:
+        return self.per_step() if self.metrics.has_path and self.metrics.has_leader else None
+
+
+class Danger(Shipped):
+    name = "danger"
+    meaning = "per danger region: entries, cow_seconds, closest_approach (and touches)"
+
+    def result(self) -> dict[str, dict[str, Any]]:
+        mx = self.metrics
+        danger: dict[str, dict[str, Any]] = {}
+        for k, region in enumerate(mx.danger_names):
+            danger[region] = {
+                "entries": int(mx.entries[k]),
+                "cow_seconds": float(mx.inside_steps[k] * mx.dt),
+                "closest_approach": float(mx.closest_approach[k]),
+            }
+            if mx.contact:
+                danger[region]["touches"] = int(mx.touches[k])
+        return danger
+
+    @classmethod
+    def terminal_rows(cls, metrics: Mapping[str, Any]) -> list[tuple[str, str]]:
+        rows = []
+        for region, d in metrics[cls.name].items():
+            text = f"{d['entries']} entries, {d['cow_seconds']:.0f} cow s"
+            if "touches" in d:
+                text += f", {d['touches']} touches"
+            rows.append((f"danger {region}", text))
+        return rows
+
+
+class DangerEntries(Shipped):
+    name = "danger_entries"
+    terminal = False
+    meaning = "times a cow's centre went from outside to inside a region, over all regions"
+
+    def result(self) -> int:
+        return int(self.metrics.entries.sum())
+
+
+class DangerCowSeconds(Shipped):
+    name = "danger_cow_seconds"
+    unit = "cow s"
+    terminal = False
+    meaning = "time cows' centres spent inside regions, summed over cows and regions"
+
+    def result(self) -> float:
+        return float(self.metrics.inside_steps.sum() * self.metrics.dt)
+
+
+class MinCowDistance(Shipped):
+    name = "min_cow_distance"
+    unit = "m"
+    meaning = "closest pair of cow centres seen (m)"
+
+    def result(self) -> float | None:
+        d = self.metrics.min_cow_distance
+        return float(d) if math.isfinite(d) else None
+
+
+class SplitNumber(Shipped):
+    """One of :class:`~herdphys.model.split.HerdSplit`'s numbers, under its own name."""
+
+    def result(self) -> Any:
+        split = self.metrics.split
+        return split.summary()[self.name] if split is not None else None
+
+
+class CowsLeftBehind(SplitNumber):
+    name = "cows_left_behind"
+    meaning = ("most cows apart from the main group at once for as long as the herd takes to "
+               "walk its radius (herdphys/model/split.py; 0: the herd held together)")
+
+
+class LongestApart(SplitNumber):
+    name = "longest_apart"
+    unit = "s"
+    meaning = "the longest time one cow was apart from the main group (s)"
+
+
+class CowsApartAtEnd(SplitNumber):
+    name = "cows_apart_at_end"
+    terminal = False
+    meaning = "cows apart from the main group in the last observed state"
+
+
+class FormationErrorMean(Shipped):
+    name = "formation_error_mean"
+    label = "formation error"
+    unit = "m"
+    tallied = True
+    meaning = "followers' mean distance from their formation slots (rigid formation, m)"
+
+    def result(self) -> float | None:
+        return self.per_step() if self.metrics.rigid and self.metrics.followers else None
+
+
+class ContactTally(Shipped):
+    """A contact-mode tally reported as it stands (0 in paper mode)."""
+
+    tallied = True
+    contact_only = True
+
+    def result(self) -> float:
+        return self.tally()
+
+
+class ContactCount(ContactTally):
+    """A count of contact events (kept as a float in the tally: exact to 2**53)."""
+
+    def result(self) -> int:
+        return int(self.tally())
+
+
+class RobotCowContacts(ContactCount):
+    name = "robot_cow_contacts"
+    label = "robot-cow contacts"
+    meaning = "robot-cow contacts begun (contact mode)"
+
+
+class RobotCowStrikes(ContactCount):
+    name = "robot_cow_strikes"
+    label = "robot-cow strikes"
+    meaning = "of those, begun with the robot moving at the cow faster than metrics.strike_speed"
+
+
+class RobotCowImpulseMax(ContactTally):
+    name = "robot_cow_impulse_max"
+    label = "robot-cow impulse max"
+    unit = "N s"
+    meaning = "impact impulse of the hardest robot-cow contact begun (N s)"
+
+
+class RobotCowImpulseTotal(ContactTally):
+    name = "robot_cow_impulse_total"
+    label = "robot-cow impulse total"
+    unit = "N s"
+    meaning = "the robots' push on cows, summed over the run (N s)"
+
+
+class RobotFenceContacts(ContactCount):
+    name = "robot_fence_contacts"
+    label = "robot-fence contacts"
+    meaning = "robot-fence contacts begun"
+
+
+class CowFenceSeconds(ContactTally):
+    name = "cow_fence_seconds"
+    label = "cow-fence contact"
+    unit = "cow s"
+    meaning = "cow-seconds in contact with a fence"
+
+
+class LeaderBlockedSeconds(ContactTally):
+    name = "leader_blocked_seconds"
+    label = "leader blocked"
+    unit = "s"
+    meaning = "time the leader got less than metrics.blocked_ratio of its free velocity (s)"
+
+
+class RobotBlockedSeconds(ContactTally):
+    name = "robot_blocked_seconds"
+    label = "robots blocked"
+    unit = "robot s"
+    terminal = False
+    meaning = "the same summed over every robot (robot s)"
+
+
+class TrackingErrorMean(Shipped):
+    name = "tracking_error_mean"
+    label = "tracking error"
+    unit = "m"
+    tallied = True         # the sum
+    meaning = ("the leader's mean distance from where its command would have taken it in a "
+               "step, |p' - (p + u dt)| (m)")
+
+    def result(self) -> float | None:
+        return self.per_step() if self.metrics.has_leader else None
+
+
+class TrackingErrorMax(Shipped):
+    name = "tracking_error_max"
+    unit = "m"
+    terminal = False
+    tallied = True
+    meaning = "the largest such distance (m)"
+
+    def result(self) -> float | None:
+        return self.tally() if self.metrics.has_leader else None
+
+
+class LeaderSpeedLimitedSeconds(Shipped):
+    name = "leader_speed_limited_seconds"
+    label = "leader at speed limit"
+    unit = "s"
+    tallied = True
+    meaning = "time the leader's command asked for more than its top speed (s)"
+
+    def result(self) -> float:
+        return self.tally()
+
+
+class LeaderTurnLimitedSeconds(LeaderSpeedLimitedSeconds):
+    name = "leader_turn_limited_seconds"
+    label = "leader at turn limit"
+    meaning = "time the leader's command asked for more than its turn rate (unicycles, s)"
+
+
+SHIPPED: tuple[type[Shipped], ...] = (
+    ReachedGoal, TimeToGoal, Steps, SimTime, MaxPathDeviation, FractionOutsideBounds,
+    MeanLeadDistance, Danger, DangerEntries, DangerCowSeconds, MinCowDistance, CowsLeftBehind,
+    LongestApart, CowsApartAtEnd, FormationErrorMean, RobotCowContacts, RobotCowStrikes,
+    RobotCowImpulseMax, RobotCowImpulseTotal, RobotFenceContacts, CowFenceSeconds,
+    LeaderBlockedSeconds, RobotBlockedSeconds, TrackingErrorMean, TrackingErrorMax,
+    LeaderSpeedLimitedSeconds, LeaderTurnLimitedSeconds,
+)
+"""The metrics herdphys ships, in ``metrics.json``'s order."""
+for _reporter in SHIPPED:
+    register_metric(_reporter)
+
+# --- The compiled observe's buffers, by name --------------------------------------------------
+
+LAST_STATE = ("center_x", "center_y", "deviation_now", "lead_now", "formation_error_now",
+              "leader_x_before", "leader_y_before")
+"""What :func:`observe` keeps of the state it last saw (never cleared)."""
+SLOT = slots(*LAST_STATE, "observed_steps", *(r.name for r in SHIPPED if r.tallied))
+"""The float tally: the last state's numbers, then what accumulates over the steps (from
+``observed_steps``); the telemetry sums and each region's closest approach follow."""
+FIRST_SUM = SLOT.observed_steps
+TELEMETRY = len(SLOT)
+ROW = slots("counts", "entries", "inside_steps", "touches")
+"""Rows of the integer table, one column per danger region (``counts``: cows inside now)."""
+MARK = slots("inside", "touching")
+"""Planes of the per-cow marks: whether each cow is inside / touching each region."""
+PARAM = slots("bound", "goal_x", "goal_y", "goal_r", "cow_r", "cow_v2", "robot_v2", "x_lo",
+              "x_hi", "y_lo", "y_hi", "dt", "rigid")
+"""Slots of :func:`observe`'s constants (:meth:`Limits.params`)."""
 
 
 @njit(cache=True)
@@ -128,20 +457,20 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
             commands: np.ndarray, events: np.ndarray) -> int:
     """One step's observation and metric update, in one compiled call.
 
-    ``params`` is laid out by the ``P_*`` slots (a goal radius < 0: no goal; a cow radius < 0:
-    no touches, as in paper mode). ``marks`` (2, m, k) says which cows were inside and
-    touching which region. ``floats`` and ``ints`` are the accumulators laid out by the slot
-    constants; ``floats`` ends with the telemetry sums and then each region's closest approach
-    of the herd centre. ``slots`` are the followers' offsets from the leader (rigid
-    formation), ``flags`` which robots were blocked, speed-limited and turn-limited
-    (:attr:`herdphys.model.state.SimState.robot_flags`), ``commands`` the robots' commands of the
-    step, ``events`` the contact sensor's tally of the step (:mod:`herdphys.engine.contacts`). The
-    arguments are packed because passing an array to a compiled function costs about 0.1 us,
-    a lot at 30 cows.
+    ``params`` is laid out by ``PARAM`` (a goal radius < 0: no goal; a cow radius < 0: no
+    touches, as in paper mode). ``marks`` (2, m, k) says which cows were inside and touching
+    which region (``MARK``). ``floats`` is the tally laid out by ``SLOT``, ending with the
+    telemetry sums and then each region's closest approach of the herd centre; ``ints`` the
+    per-region table laid out by ``ROW``. ``slots`` are the followers' offsets from the leader
+    (rigid formation), ``flags`` which robots were blocked, speed-limited and turn-limited
+    (:attr:`herdphys.model.state.SimState.robot_flags`), ``commands`` the robots' commands of
+    the step, ``events`` the contact sensor's tally of the step (:mod:`herdphys.engine.contacts`).
+    The arguments are packed because passing an array to a compiled function costs about 0.1
+    us, a lot at 30 cows.
     Returns OK, GOAL or a fault (NOT_FINITE, TOO_FAST, FAR_AWAY).
     """
-    cow_v2 = params[P_COW_V2]
-    robot_v2 = params[P_ROBOT_V2]
+    cow_v2 = params[PARAM.cow_v2]
+    robot_v2 = params[PARAM.robot_v2]
     for i in range(positions.shape[0]):
         x = positions[i, 0]
         y = positions[i, 1]
@@ -152,9 +481,10 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
             return NOT_FINITE
         if vx * vx + vy * vy > (cow_v2 if i < m else robot_v2):
             return TOO_FAST
-        if x < params[P_X_LO] or x > params[P_X_HI] or y < params[P_Y_LO] or y > params[P_Y_HI]:
+        if (x < params[PARAM.x_lo] or x > params[PARAM.x_hi] or y < params[PARAM.y_lo]
+                or y > params[PARAM.y_hi]):
             return FAR_AWAY
-    dt = params[P_DT]
+    dt = params[PARAM.dt]
     sx = 0.0
     sy = 0.0
     for i in range(m):
@@ -162,66 +492,66 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
         sy += positions[i, 1]
     cx = sx / m
     cy = sy / m
-    floats[0] = cx
-    floats[1] = cy
-    floats[STEPS] += 1.0
+    floats[SLOT.center_x] = cx
+    floats[SLOT.center_y] = cy
+    floats[SLOT.observed_steps] += 1.0
     for k in range(telemetry.shape[0]):
         floats[TELEMETRY + k] += telemetry[k]
 
     if path_points.shape[0] >= 2:
         dev, s_herd = project(path_points, path_cum, cx, cy)
-        floats[NOW_DEVIATION] = dev
-        if dev > floats[MAX_DEVIATION]:
-            floats[MAX_DEVIATION] = dev
-        if dev > params[P_BOUND]:
-            floats[STEPS_OUTSIDE] += 1.0
+        floats[SLOT.deviation_now] = dev
+        if dev > floats[SLOT.max_path_deviation]:
+            floats[SLOT.max_path_deviation] = dev
+        if dev > params[PARAM.bound]:
+            floats[SLOT.fraction_outside_bounds] += 1.0
         if positions.shape[0] > m:
             _, s_leader = project(path_points, path_cum, positions[m, 0], positions[m, 1])
-            floats[NOW_LEAD] = s_leader - s_herd
-            floats[LEAD_SUM] += s_leader - s_herd
+            floats[SLOT.lead_now] = s_leader - s_herd
+            floats[SLOT.mean_lead_distance] += s_leader - s_herd
 
     n = positions.shape[0] - m
-    if params[P_RIGID] > 0.0 and n > 1:
+    if params[PARAM.rigid] > 0.0 and n > 1:
         err = 0.0
         for i in range(1, n):
             dx = positions[m + i, 0] - positions[m, 0] - slots[i, 0]
             dy = positions[m + i, 1] - positions[m, 1] - slots[i, 1]
             err += math.sqrt(dx * dx + dy * dy)
-        floats[NOW_FORMATION] = err / (n - 1)
-        floats[FORMATION_SUM] += err / (n - 1)
+        floats[SLOT.formation_error_now] = err / (n - 1)
+        floats[SLOT.formation_error_mean] += err / (n - 1)
     if n > 0:
         if flags[BLOCKED, 0]:
-            floats[LEADER_BLOCKED] += dt
+            floats[SLOT.leader_blocked_seconds] += dt
         for i in range(n):
             if flags[BLOCKED, i]:
-                floats[ROBOTS_BLOCKED] += dt
+                floats[SLOT.robot_blocked_seconds] += dt
         # Where the leader's command would have taken it from where it was.
         lx = positions[m, 0]
         ly = positions[m, 1]
-        ex = lx - (floats[LEADER_BEFORE] + commands[0, 0] * dt)
-        ey = ly - (floats[LEADER_BEFORE + 1] + commands[0, 1] * dt)
+        ex = lx - (floats[SLOT.leader_x_before] + commands[0, 0] * dt)
+        ey = ly - (floats[SLOT.leader_y_before] + commands[0, 1] * dt)
         miss = math.sqrt(ex * ex + ey * ey)
-        floats[TRACKING_SUM] += miss
-        if miss > floats[TRACKING_MAX]:
-            floats[TRACKING_MAX] = miss
-        floats[LEADER_BEFORE] = lx
-        floats[LEADER_BEFORE + 1] = ly
+        floats[SLOT.tracking_error_mean] += miss
+        if miss > floats[SLOT.tracking_error_max]:
+            floats[SLOT.tracking_error_max] = miss
+        floats[SLOT.leader_x_before] = lx
+        floats[SLOT.leader_y_before] = ly
         if flags[SPEED_LIMITED_FLAG, 0]:
-            floats[SPEED_LIMITED] += dt
+            floats[SLOT.leader_speed_limited_seconds] += dt
         if flags[TURN_LIMITED_FLAG, 0]:
-            floats[TURN_LIMITED] += dt
-    floats[ROBOT_COW_CONTACTS] += events[BEGUN_ROBOT_COW]
-    floats[ROBOT_COW_STRIKES] += events[STRIKES]
-    floats[ROBOT_FENCE_CONTACTS] += events[BEGUN_ROBOT_FENCE]
-    floats[COW_FENCE_SECONDS] += events[COWS_ON_FENCES] * dt
-    floats[IMPULSE_TOTAL] += events[PUSH]
-    if events[IMPACT_MAX] > floats[IMPULSE_MAX]:
-        floats[IMPULSE_MAX] = events[IMPACT_MAX]
+            floats[SLOT.leader_turn_limited_seconds] += dt
+    floats[SLOT.robot_cow_contacts] += events[BEGUN_ROBOT_COW]
+    floats[SLOT.robot_cow_strikes] += events[STRIKES]
+    floats[SLOT.robot_fence_contacts] += events[BEGUN_ROBOT_FENCE]
+    floats[SLOT.cow_fence_seconds] += events[COWS_ON_FENCES] * dt
+    floats[SLOT.robot_cow_impulse_total] += events[PUSH]
+    if events[IMPACT_MAX] > floats[SLOT.robot_cow_impulse_max]:
+        floats[SLOT.robot_cow_impulse_max] = events[IMPACT_MAX]
 
     n_regions = kinds.shape[0]
-    cow_r = params[P_COW_R]
+    cow_r = params[PARAM.cow_r]
     for k in range(n_regions):
-        ints[COUNTS, k] = 0
+        ints[ROW.counts, k] = 0
     for i in range(m):
         x = positions[i, 0]
         y = positions[i, 1]
@@ -239,259 +569,73 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
                 now_touching = cow_r >= 0.0 and (
                     now_in or region_distance(kinds, circles, verts, offsets, k, x, y) < cow_r)
             if now_in:
-                ints[COUNTS, k] += 1
-                if marks[INSIDE, i, k] == 0:
-                    ints[ENTRIES, k] += 1
-                marks[INSIDE, i, k] = 1
+                ints[ROW.counts, k] += 1
+                if marks[MARK.inside, i, k] == 0:
+                    ints[ROW.entries, k] += 1
+                marks[MARK.inside, i, k] = 1
             else:
-                marks[INSIDE, i, k] = 0
+                marks[MARK.inside, i, k] = 0
             if now_touching:
-                if marks[TOUCHING, i, k] == 0:
-                    ints[TOUCHES, k] += 1
-                marks[TOUCHING, i, k] = 1
+                if marks[MARK.touching, i, k] == 0:
+                    ints[ROW.touches, k] += 1
+                marks[MARK.touching, i, k] = 1
             else:
-                marks[TOUCHING, i, k] = 0
+                marks[MARK.touching, i, k] = 0
     closest = TELEMETRY + telemetry.shape[0]
     for k in range(n_regions):
-        ints[INSIDE_STEPS, k] += ints[COUNTS, k]
+        ints[ROW.inside_steps, k] += ints[ROW.counts, k]
         gap = region_distance(kinds, circles, verts, offsets, k, cx, cy)
         if gap < floats[closest + k]:
             floats[closest + k] = gap
 
-    if params[P_GOAL_R] >= 0.0:
-        dx = cx - params[P_GOAL_X]
-        dy = cy - params[P_GOAL_Y]
-        if dx * dx + dy * dy < params[P_GOAL_R] * params[P_GOAL_R]:
+    if params[PARAM.goal_r] >= 0.0:
+        dx = cx - params[PARAM.goal_x]
+        dy = cy - params[PARAM.goal_y]
+        if dx * dx + dy * dy < params[PARAM.goal_r] * params[PARAM.goal_r]:
             return GOAL
     return OK
 
 
-class Metrics:
-    """Per-step accumulators and the summary written to ``metrics.json``.
-
-    The accumulators are packed arrays the compiled :func:`observe` updates; the named
-    attributes (``center``, ``entries``, ...) are views into them.
-    """
-
-    def __init__(self, danger_names: tuple[str, ...], cows: int, robots: int, has_path: bool,
-                 telemetry_names: tuple[str, ...], dt: float, contact: bool, rigid: bool,
-                 split: HerdSplit | None = None, split_every: int = 1) -> None:
-        self.danger_names = danger_names
-        self.has_path = has_path
-        self.has_leader = robots > 0
-        self.followers = max(robots - 1, 0)
-        self.rigid = rigid
-        self.telemetry_names = telemetry_names
-        self.dt = dt
-        self.contact = contact
-        k = len(danger_names)
-        self.marks = np.zeros((2, cows, k), dtype=np.uint8)
-        self.ints = np.zeros((4, k), dtype=np.int64)
-        self.no_events = np.zeros(N_EVENTS)
-        """The contact events of a mode where nothing touches."""
-        t = len(telemetry_names)
-        self.floats = np.zeros(TELEMETRY + t + k)
-        self.floats[TELEMETRY + t:] = np.inf
-        self.center = self.floats[CENTER]
-        self.counts = self.ints[COUNTS]
-        self.entries = self.ints[ENTRIES]
-        self.inside_steps = self.ints[INSIDE_STEPS]
-        self.touches = self.ints[TOUCHES]
-        self.telemetry_sums = self.floats[TELEMETRY:TELEMETRY + t]
-        self.closest_approach = self.floats[TELEMETRY + t:]
-        self.min_cow_distance = math.inf
-        self.time_to_goal: float | None = None
-        self.split = split
-        """Whether the herd holds together (:mod:`herdphys.model.split`), observed every
-        ``split_every`` steps: grouping the cows costs about a herd-force pass."""
-        self.split_every = split_every
-
-    @property
-    def deviation_now(self) -> float:
-        return float(self.floats[NOW_DEVIATION])
-
-    @property
-    def lead_now(self) -> float:
-        return float(self.floats[NOW_LEAD])
-
-    @property
-    def formation_error_now(self) -> float:
-        return float(self.floats[NOW_FORMATION])
-
-    @property
-    def strikes_so_far(self) -> int:
-        return int(self.floats[ROBOT_COW_STRIKES])
-
-    @property
-    def leader_blocked_so_far(self) -> float:
-        return float(self.floats[LEADER_BLOCKED])
-
-    @property
-    def observed_steps(self) -> float:
-        return max(float(self.floats[STEPS]), 1.0)
-
-    def clear_counts(self) -> None:
-        """Zero what accumulates over steps (the start state is observed, not counted)."""
-        self.ints[ENTRIES:] = 0
-        self.floats[FIRST_SUM:TELEMETRY + len(self.telemetry_names)] = 0.0
-
-    def see_herd(self, step: int, cows: np.ndarray) -> None:
-        """The herd's grouping, every ``split_every`` steps (the simulation calls it)."""
-        if self.split is not None and step % self.split_every == 0:
-            self.split.observe(cows, self.split_every * self.dt)
-
-    def see_closest_cows(self, distance: float) -> None:
-        """The closest pair of cows of a state (the herd-force pass measures it)."""
-        if distance < self.min_cow_distance:
-            self.min_cow_distance = distance
-
-    def reach_goal(self, t: float) -> None:
-        if self.time_to_goal is None:
-            self.time_to_goal = t
-
-    def summary(self, steps: int, sim_time: float, wall_time: float, complete: bool,
-                timed: tuple[float, int] | None = None) -> dict[str, Any]:
-        """``metrics.json``: ``timed`` is (seconds, steps) of the loop after its first step,
-        which ``steps_per_second`` is measured on (the first step loads the kernels)."""
-        danger: dict[str, dict[str, Any]] = {}
-        for k, name in enumerate(self.danger_names):
-            danger[name] = {
-                "entries": int(self.entries[k]),
-                "cow_seconds": float(self.inside_steps[k] * self.dt),
-                "closest_approach": float(self.closest_approach[k]),
-            }
-            if self.contact:
-                danger[name]["touches"] = int(self.touches[k])
-        reported = {r.key: r.value(self) for r in REPORTERS}
-        out: dict[str, Any] = {
-            "reached_goal": reported.pop("reached_goal"),
-            "time_to_goal": reported.pop("time_to_goal"),
-            "steps": steps,
-            "sim_time": sim_time,
-        }
-        for key in ("max_path_deviation", "fraction_outside_bounds", "mean_lead_distance"):
-            out[key] = reported.pop(key)
-        out["danger"] = danger
-        out.update(reported)
-        for k, name in enumerate(self.telemetry_names):
-            out[f"mean_{name}"] = float(self.telemetry_sums[k] / self.observed_steps)
-        out["wall_time_s"] = wall_time
-        seconds, timed_steps = timed if timed is not None and timed[1] > 0 else (wall_time, steps)
-        out["steps_per_second"] = timed_steps / seconds if seconds > 0 else None
-        out["complete"] = complete
-        return out
-
-
 @dataclass(frozen=True)
-class Reporter:
-    """One number of ``metrics.json``: its key, how it reads in the terminal, and its value."""
+class Limits:
+    """Where a state stops being physical (see the module's docs), computed once per run."""
 
-    key: str
-    label: str
-    unit: str
-    meaning: str
-    value: Callable[[Metrics], Any]
-    terminal: bool = True
-    """Whether the run's summary in the terminal shows it."""
+    robot_speed: float
+    """m/s: ten times the drive's top speed, or the map's diagonal per step if that is more."""
+    x_lo: float
+    x_hi: float
+    y_lo: float
+    y_hi: float
 
+    @classmethod
+    def of(cls, world: World, geometry: MapGeometry) -> Limits:
+        diagonal = float(np.hypot(geometry.width, geometry.height))
+        far = FAR_OUTSIDE * max(geometry.width, geometry.height)
+        return cls(max(10.0 * world.robots.drive.max_speed, diagonal / world.time.dt),
+                   -far, geometry.width + far, -far, geometry.height + far)
 
-def _per_step(slot: int, needs: str = "") -> Callable[[Metrics], float | None]:
-    def value(mx: Metrics) -> float | None:
-        if (needs == "path" and not mx.has_path) or (needs == "lead" and not (
-                mx.has_path and mx.has_leader)):
-            return None
-        return float(mx.floats[slot] / mx.observed_steps)
-    return value
-
-
-def _float(slot: int) -> Callable[[Metrics], float]:
-    return lambda mx: float(mx.floats[slot])
-
-
-def _split(mx: Metrics, key: str) -> Any:
-    return mx.split.summary()[key] if mx.split is not None else None
-
-
-def _count(slot: int) -> Callable[[Metrics], int]:
-    return lambda mx: int(mx.floats[slot])
-
-
-REPORTERS: tuple[Reporter, ...] = (
-    Reporter("reached_goal", "reached goal", "", "the herd centre entered the goal circle",
-             lambda mx: mx.time_to_goal is not None),
-    Reporter("time_to_goal", "time to goal", " s", "when it did (s), or null",
-             lambda mx: mx.time_to_goal),
-    Reporter("max_path_deviation", "max path deviation", " m",
-             "largest distance of the herd centre from the path (m)",
-             lambda mx: float(mx.floats[MAX_DEVIATION]) if mx.has_path else None),
-    Reporter("fraction_outside_bounds", "fraction outside bounds", "",
-             "share of steps with that distance above the bound d",
-             _per_step(STEPS_OUTSIDE, "path")),
-    Reporter("mean_lead_distance", "mean lead distance", " m",
-             "mean of s(leader) - s(herd centre), arc lengths of their nearest path points (m)",
-             _per_step(LEAD_SUM, "lead")),
-    Reporter("danger_entries", "danger entries", "",
-             "times a cow's centre went from outside to inside a region, over all regions",
-             lambda mx: int(mx.entries.sum()), terminal=False),
-    Reporter("danger_cow_seconds", "danger cow seconds", " cow s",
-             "time cows' centres spent inside regions, summed over cows and regions",
-             lambda mx: float(mx.inside_steps.sum() * mx.dt), terminal=False),
-    Reporter("min_cow_distance", "min cow distance", " m",
-             "closest pair of cow centres seen (m)",
-             lambda mx: (float(mx.min_cow_distance) if math.isfinite(mx.min_cow_distance)
-                         else None)),
-    Reporter("cows_left_behind", "cows left behind", "",
-             "most cows apart from the main group at once for as long as the herd takes to "
-             "walk its radius (herdphys/model/split.py; 0: the herd held together)",
-             lambda mx: _split(mx, "cows_left_behind")),
-    Reporter("longest_apart", "longest apart", " s",
-             "the longest time one cow was apart from the main group (s)",
-             lambda mx: _split(mx, "longest_apart")),
-    Reporter("cows_apart_at_end", "cows apart at end", "",
-             "cows apart from the main group in the last observed state",
-             lambda mx: _split(mx, "cows_apart_at_end"), terminal=False),
-    Reporter("formation_error_mean", "formation error", " m",
-             "followers' mean distance from their formation slots (rigid formation, m)",
-             lambda mx: (float(mx.floats[FORMATION_SUM] / mx.observed_steps)
-                         if mx.rigid and mx.followers else None)),
-    Reporter("robot_cow_contacts", "robot-cow contacts", "",
-             "robot-cow contacts begun (contact mode)", _count(ROBOT_COW_CONTACTS)),
-    Reporter("robot_cow_strikes", "robot-cow strikes", "",
-             "of those, begun with the robot moving at the cow faster than "
-             "metrics.strike_speed",
-             _count(ROBOT_COW_STRIKES)),
-    Reporter("robot_cow_impulse_max", "robot-cow impulse max", " N s",
-             "impact impulse of the hardest robot-cow contact begun (N s)",
-             _float(IMPULSE_MAX)),
-    Reporter("robot_cow_impulse_total", "robot-cow impulse total", " N s",
-             "the robots' push on cows, summed over the run (N s)", _float(IMPULSE_TOTAL)),
-    Reporter("robot_fence_contacts", "robot-fence contacts", "",
-             "robot-fence contacts begun", _count(ROBOT_FENCE_CONTACTS)),
-    Reporter("cow_fence_seconds", "cow-fence contact", " cow s",
-             "cow-seconds in contact with a fence", _float(COW_FENCE_SECONDS)),
-    Reporter("leader_blocked_seconds", "leader blocked", " s",
-             "time the leader got less than metrics.blocked_ratio of its free velocity (s)",
-             _float(LEADER_BLOCKED)),
-    Reporter("robot_blocked_seconds", "robots blocked", " robot s",
-             "the same summed over every robot (robot s)", _float(ROBOTS_BLOCKED),
-             terminal=False),
-    Reporter("tracking_error_mean", "tracking error", " m",
-             "the leader's mean distance from where its command would have taken it in a "
-             "step, |p' - (p + u dt)| (m)",
-             lambda mx: (float(mx.floats[TRACKING_SUM] / mx.observed_steps)
-                         if mx.has_leader else None)),
-    Reporter("tracking_error_max", "tracking error max", " m",
-             "the largest such distance (m)",
-             lambda mx: float(mx.floats[TRACKING_MAX]) if mx.has_leader else None,
-             terminal=False),
-    Reporter("leader_speed_limited_seconds", "leader at speed limit", " s",
-             "time the leader's command asked for more than its top speed (s)",
-             _float(SPEED_LIMITED)),
-    Reporter("leader_turn_limited_seconds", "leader at turn limit", " s",
-             "time the leader's command asked for more than its turn rate (unicycles, s)",
-             _float(TURN_LIMITED)),
-)
-CONTACT_REPORTERS = frozenset(r.key for r in REPORTERS if r.key.startswith(
-    ("robot_cow", "robot_fence", "cow_fence", "leader_blocked", "robot_blocked")))
-"""The reporters that only contact mode can make non-zero (the terminal hides them in paper
-mode)."""
+    def fault(self, status: int, state: SimState) -> SimulationError:
+        """The error naming the first body that made :func:`observe` return ``status``."""
+        pos, vel = state.positions, state.velocities
+        speed = np.hypot(vel[:, 0], vel[:, 1])
+        if status == NOT_FINITE:
+            bad = ~(np.isfinite(pos).all(axis=1) & np.isfinite(vel).all(axis=1))
+            what = "has a non-finite state"
+        elif status == TOO_FAST:
+            limits = np.full(len(speed), self.robot_speed)
+            limits[: state.m] = MAX_COW_SPEED
+            bad = speed > limits
+            what = "moves faster than any body can"
+        else:
+            assert status == FAR_AWAY
+            bad = ((pos[:, 0] < self.x_lo) | (pos[:, 0] > self.x_hi)
+                   | (pos[:, 1] < self.y_lo) | (pos[:, 1] > self.y_hi))
+            what = f"is more than {FAR_OUTSIDE:g} map sizes outside the map"
+        i = int(np.flatnonzero(bad)[0])
+        who = f"cow {i}" if i < state.m else f"robot {i - state.m}"
+        p, v = pos[i], vel[i]
+        return SimulationError(
+            state.step,
+            f"{who} {what} (position ({p[0]:.6g}, {p[1]:.6g}) m, velocity ({v[0]:.6g}, "
+            f"{v[1]:.6g}) m/s, speed {speed[i]:.6g} m/s)",
+        )

@@ -17,7 +17,9 @@ Each :meth:`Simulation.step`, in this order:
    ``Space.step(dt / substeps)`` runs ``substeps`` times, forces rewritten before each;
 4. the mode reads the new state back in bulk and senses: contacts, blocked robots, fences;
 5. the metrics observe the new state (herd centre, path, danger regions, goal, contact
-   events) in one compiled call, which also ends the run on a state that is not physical.
+   events) in one compiled call, which also ends the run on a state that is not physical;
+   then every registered reporter that observes steps (a plugin's) sees it
+   (:mod:`herdphys.engine.run_metrics`).
 
 Paper mode (``physics.collisions: false``) is the paper's point-mass model; see
 :mod:`herdphys.engine.physics` for why the pymunk step is its difference equation.
@@ -26,40 +28,17 @@ Paper mode (``physics.collisions: false``) is the paper's point-mass model; see
 from __future__ import annotations
 
 import traceback
-from typing import Any
 
 import numpy as np
 
 from herdphys import controllers
 from herdphys.controllers.base import Context, Controller
 from herdphys.engine.contacts import ContactSensor
-from herdphys.engine.metrics import (
-    FAR_AWAY,
-    FAR_OUTSIDE,
-    MAX_COW_SPEED,
-    N_PARAMS,
-    NOT_FINITE,
-    OK,
-    P_BOUND,
-    P_COW_R,
-    P_COW_V2,
-    P_DT,
-    P_GOAL_R,
-    P_GOAL_X,
-    P_GOAL_Y,
-    P_RIGID,
-    P_ROBOT_V2,
-    P_X_HI,
-    P_X_LO,
-    P_Y_HI,
-    P_Y_LO,
-    TOO_FAST,
-    Metrics,
-    observe,
-)
+from herdphys.engine.metrics import OK, observe
 from herdphys.engine.modes import Mode
 from herdphys.engine.physics import substep_force_scale
 from herdphys.engine.robot_modes import mode_class
+from herdphys.engine.run_metrics import Metrics
 from herdphys.engine.substeps import substeps
 from herdphys.model import kernels
 from herdphys.model.farfield import herd_kernel
@@ -67,9 +46,8 @@ from herdphys.model.herd import NoiseSource
 from herdphys.model.mapgeometry import MapGeometry
 from herdphys.model.placement import herd_start, robots_start
 from herdphys.model.robots import Formation
-from herdphys.model.split import HerdSplit
 from herdphys.model.state import SimState
-from herdphys.schema.errors import ControllerError, SimulationError
+from herdphys.schema.errors import ControllerError
 from herdphys.schema.world import World
 
 CONTROLLER_STREAM = 1
@@ -119,22 +97,22 @@ class Simulation:
                                np.random.default_rng(np.random.SeedSequence(
                                    world.seed, spawn_key=(CONTROLLER_STREAM,))))
         self.controller: Controller = controllers.build(world, self.context)
-        self.metrics = Metrics(self.geometry.regions.names, m, n, self.geometry.path is not None,
-                               self.controller.telemetry_names, self.dt,
-                               self.mode.has_contacts, self.formation.rigid,
-                               HerdSplit.from_world(world), world.output.record_every)
+        sensor = self.sensor
+        self.metrics = Metrics(world, self.state, self.controller.telemetry,
+                               self.controller.telemetry_names, self.formation,
+                               sensor.events if sensor is not None else None,
+                               self.mode.has_contacts)
         self.state.herd_center = self.metrics.center
-        self._observe_args = self._observe_arguments()
 
         self.mode.read(self.state)
-        status = observe(*self._observe_args)
+        status = observe(*self.metrics.kernel_args)
         if status < OK:
-            self._raise_fault(status)
-        # The start is observed (herd centre, who is inside which region) but not counted.
-        self.metrics.clear_counts()
+            raise self.metrics.fault(status)
         self.goal_reached = False
         if status != OK:
             self._reach_goal()
+        # The start is observed (herd centre, who is inside which region) but not counted.
+        self.metrics.start()
         self._call_controller("reset", self.controller.reset, self.state)
 
     @property
@@ -164,12 +142,14 @@ class Simulation:
         self.mode.advance(state, self.commands, forces)
         state.step += 1
         state.t = state.step * self.dt
-        status = observe(*self._observe_args)
+        status = observe(*metrics.kernel_args)
         if status != OK:
             if status < OK:
-                self._raise_fault(status)
+                raise metrics.fault(status)
             self._reach_goal()
         metrics.see_herd(state.step, state.cows)
+        if metrics.watchers:
+            metrics.watch()
 
     def finish(self) -> None:
         """Include the last state in ``min_cow_distance`` (forces only saw the earlier ones)."""
@@ -187,64 +167,6 @@ class Simulation:
         if not self.goal_reached:
             self.goal_reached = True
             self.metrics.reach_goal(self.state.t)
-
-    def _observe_arguments(self) -> tuple[Any, ...]:
-        world, geometry, metrics = self.world, self.geometry, self.metrics
-        params = np.zeros(N_PARAMS)
-        path = geometry.path
-        params[P_BOUND] = path.bound if path is not None else np.inf
-        if geometry.goal is not None:
-            params[P_GOAL_X], params[P_GOAL_Y] = geometry.goal.center
-            params[P_GOAL_R] = geometry.goal.radius
-        else:
-            params[P_GOAL_R] = -1.0
-        params[P_COW_R] = world.herd.radius if self.mode.has_contacts else -1.0
-        params[P_COW_V2] = MAX_COW_SPEED ** 2
-        diagonal = float(np.hypot(geometry.width, geometry.height))
-        params[P_ROBOT_V2] = max(10.0 * world.robots.drive.max_speed, diagonal / self.dt) ** 2
-        far = FAR_OUTSIDE * max(geometry.width, geometry.height)
-        params[P_X_LO], params[P_X_HI] = -far, geometry.width + far
-        params[P_Y_LO], params[P_Y_HI] = -far, geometry.height + far
-        params[P_DT] = self.dt
-        params[P_RIGID] = 1.0 if self.formation.rigid else 0.0
-        regions = geometry.regions
-        sensor = self.sensor
-        events = sensor.events if sensor is not None else metrics.no_events
-        return (
-            self.state.positions, self.state.velocities, self.m,
-            path.points if path is not None else np.zeros((0, 2)),
-            path.cum if path is not None else np.zeros(0),
-            regions.kinds, regions.circles, regions.verts, regions.offsets,
-            params, metrics.marks, metrics.ints, metrics.floats, self.controller.telemetry,
-            self.formation.offsets, self.state.robot_flags, self.state.commands, events,
-        )
-
-    def _raise_fault(self, status: int) -> None:
-        state = self.state
-        pos, vel = state.positions, state.velocities
-        speed = np.hypot(vel[:, 0], vel[:, 1])
-        if status == NOT_FINITE:
-            bad = ~(np.isfinite(pos).all(axis=1) & np.isfinite(vel).all(axis=1))
-            what = "has a non-finite state"
-        elif status == TOO_FAST:
-            limits = np.full(len(speed), np.sqrt(self._observe_args[9][P_ROBOT_V2]))
-            limits[: self.m] = MAX_COW_SPEED
-            bad = speed > limits
-            what = "moves faster than any body can"
-        else:
-            assert status == FAR_AWAY
-            params = self._observe_args[9]
-            bad = ((pos[:, 0] < params[P_X_LO]) | (pos[:, 0] > params[P_X_HI])
-                   | (pos[:, 1] < params[P_Y_LO]) | (pos[:, 1] > params[P_Y_HI]))
-            what = f"is more than {FAR_OUTSIDE:g} map sizes outside the map"
-        i = int(np.flatnonzero(bad)[0])
-        who = f"cow {i}" if i < self.m else f"robot {i - self.m}"
-        p, v = pos[i], vel[i]
-        raise SimulationError(
-            state.step,
-            f"{who} {what} (position ({p[0]:.6g}, {p[1]:.6g}) m, velocity ({v[0]:.6g}, "
-            f"{v[1]:.6g}) m/s, speed {speed[i]:.6g} m/s)",
-        )
 
     def _controller_error(self, what: str, exc: Exception) -> ControllerError:
         name = self.world.controller.stack_name

@@ -20,14 +20,14 @@ from typing import Any
 
 import numpy as np
 
-from herdphys import __version__
-from herdphys.engine.metrics import INSIDE_STEPS, ROBOT_COW_STRIKES, STEPS_OUTSIDE
+from herdphys.engine.metrics import ROW, SLOT
 from herdphys.engine.sim import Simulation
 from herdphys.envs.agent import ActionNotFinite, AgentController, AgentSpec
 from herdphys.envs.observation import N_Q, ObservationBuilder, build_observations
 from herdphys.envs.options import TERM_NAMES, TERM_SIGNS, EnvOptions
 from herdphys.io.loading import load_world
 from herdphys.model.kernels import njit
+from herdphys.run.contract import end_reason, run_metrics
 from herdphys.schema.errors import ControllerError, SimulationError, UsageError
 from herdphys.schema.world import World
 
@@ -37,10 +37,12 @@ PROGRESS, OUTSIDE, DANGER, STRIKE, TIME, GOAL, FAULT = range(7)
 N_TERMS = 7
 
 
-# Slots of settle's pack: sizes, then the accumulators' last values and the reward's terms,
-# then the constants (see pack).
+# Slots of settle's pack: sizes, where the metrics it reads are in the run's buffers (their
+# slots, looked up by name: a compiled kernel of another module would keep stale constants),
+# then the accumulators' last values and the reward's terms, then the constants (see pack).
 K_M, K_DT, K_POINTS, K_REGIONS, K_VERTS, K_OBSERVERS = 0, 1, 2, 3, 4, 5
-K_LAST = 6                      # progress, outside, danger, strikes
+K_OUTSIDE, K_STRIKES, K_INSIDE = 6, 7, 8
+K_LAST = 9                      # progress, outside, danger, strikes
 K_TERMS = K_LAST + 4
 K_CONSTANTS = K_TERMS + N_TERMS
 GOAL_FLAG, FAULT_FLAG = 1, 2
@@ -56,6 +58,9 @@ def pack(builder: ObservationBuilder, weights: np.ndarray, observers: np.ndarray
     head[K_POINTS], head[K_REGIONS], head[K_VERTS] = len(builder._path_cum), len(kinds), \
         len(verts)
     head[K_OBSERVERS] = len(observers)
+    head[K_OUTSIDE] = SLOT.fraction_outside_bounds     # steps outside the bound, so far
+    head[K_STRIKES] = SLOT.robot_cow_strikes
+    head[K_INSIDE] = ROW.inside_steps
     return np.concatenate([head, builder.params, weights, builder._path_points.reshape(-1),
                            builder._path_cum, circles.reshape(-1), verts.reshape(-1), kinds,
                            offsets, observers]).astype(np.float64)
@@ -96,11 +101,12 @@ def settle(out: np.ndarray, t: float, seconds: float, flags: int, kinematics: np
     progress = build_observations(kinematics[0], kinematics[1], m, observers, t, points, cum,
                                   kinds, circles, verts, offsets, fence_points, fence_gaps,
                                   params, out)
-    outside = floats[STEPS_OUTSIDE]
-    strikes = floats[ROBOT_COW_STRIKES]
+    outside = floats[int(packed[K_OUTSIDE])]
+    strikes = floats[int(packed[K_STRIKES])]
+    inside = int(packed[K_INSIDE])
     danger = 0.0
     for j in range(ints.shape[1]):
-        danger += ints[INSIDE_STEPS, j]
+        danger += ints[inside, j]
     terms = packed[K_TERMS:K_TERMS + N_TERMS]
     last = packed[K_LAST:K_TERMS]
     terms[PROGRESS] = 0.0 if fault else progress - last[0]
@@ -264,20 +270,4 @@ class Episode:
         assert sim is not None
         if self.error is None:
             sim.finish()
-        if sim.goal_reached:
-            end_reason = "goal"
-        elif self.error is not None:
-            end_reason = "fault"
-        elif sim.state.step >= self.max_steps:
-            end_reason = "duration"
-        else:
-            end_reason = "running"
-        complete = end_reason in ("goal", "duration")
-        summary = sim.metrics.summary(sim.state.step, sim.state.t, 0.0, complete)
-        for key in ("wall_time_s", "steps_per_second"):
-            summary.pop(key, None)
-        world = self.world
-        return {"world": world.name, "method": "agent", "mode": world.mode, "seed": world.seed,
-                "cows": sim.m, "robots": sim.n, **summary, "end_reason": end_reason,
-                "error": str(self.error) if self.error else None,
-                "herdphys_version": __version__}
+        return run_metrics(sim, end_reason(sim, self.error), self.error)

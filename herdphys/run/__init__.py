@@ -1,9 +1,10 @@
-"""Running a world to its end: the loop, the run folder, and how a run ends.
+"""Running a world to its end: the loop and the run folder.
 
 A run ends when the herd centre enters the goal (``end_reason: goal``), at ``time.duration``
 (``duration``), on Ctrl-C (``interrupted``), when an observer such as the live window asks to
 stop (``stopped``), or on a simulation fault (``fault``). In every case the run folder gets what
-was recorded; ``complete`` is true only for the first two.
+was recorded; ``complete`` is true only for the first two. :mod:`herdphys.run.contract` decides
+which and writes the metrics' header, for this loop and the learning environments alike.
 """
 
 from __future__ import annotations
@@ -14,10 +15,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from herdphys import __version__
 from herdphys.engine.sim import Simulation
 from herdphys.io.loading import dump_world
 from herdphys.io.record import Recorder, atomic_write_text, prepare_run_folder, write_json
+from herdphys.run.contract import Timing, end_reason, run_metrics
 from herdphys.schema.errors import SimulationError
 from herdphys.schema.rows import Row
 from herdphys.schema.world import World
@@ -65,9 +66,8 @@ def run_world(
     recorder = Recorder(sim) if (record or observers) else None
     max_steps = world.max_steps
     every = world.output.record_every
-    end_reason = "goal" if sim.goal_reached else "duration"
     error: SimulationError | None = None
-    interrupted = False
+    interrupted = stopped = False
 
     def notify() -> bool:
         assert recorder is not None
@@ -79,32 +79,24 @@ def run_world(
     """When the first step ended, and at which step: the first one pays for loading the
     compiled kernels, which steps_per_second leaves out."""
     try:
-        keep_going = notify() if recorder is not None else True
-        if not keep_going:
-            end_reason = "stopped"
+        stopped = recorder is not None and not notify()
         step = sim.step
-        while keep_going and not sim.goal_reached and sim.state.step < max_steps:
+        while not stopped and not sim.goal_reached and sim.state.step < max_steps:
             step()
             n = sim.state.step
             if warm is None:
                 warm = (time.perf_counter(), n)
             if recorder is not None and n % every == 0 and not notify():
-                end_reason = "stopped"
-                break
+                stopped = True
             if progress is not None and n % 256 == 0:
                 progress(n)
-        else:
-            if sim.goal_reached:
-                end_reason = "goal"
     except KeyboardInterrupt:
         interrupted = True
-        end_reason = "interrupted"
     except SimulationError as exc:
         error = exc
-        end_reason = "fault"
     end = time.perf_counter()
-    wall = end - start
-    timed = (end - warm[0], sim.state.step - warm[1]) if warm is not None else (wall, 0)
+    timing = (Timing(end - start, end - warm[0], sim.state.step - warm[1])
+              if warm is not None else Timing(end - start))
     if progress is not None:
         progress(sim.state.step)
 
@@ -114,20 +106,7 @@ def run_world(
         row = recorder.record()
         for obs in observers:
             obs(row, sim)
-    complete = end_reason in ("goal", "duration")
-    metrics = sim.metrics.summary(sim.state.step, sim.state.t, wall, complete, timed)
-    metrics = {
-        "world": world.name,
-        "method": world.controller.method,
-        "mode": world.mode,
-        "seed": world.seed,
-        "cows": sim.m,
-        "robots": sim.n,
-        **metrics,
-        "end_reason": end_reason,
-        "error": str(error) if error else None,
-        "herdphys_version": __version__,
-    }
+    metrics = run_metrics(sim, end_reason(sim, error, interrupted, stopped), error, timing)
     if out is not None:
         if recorder is not None:
             recorder.save(out / "trajectory.npz")

@@ -1,0 +1,213 @@
+"""The metric interface: a :class:`Reporter` measures one key of ``metrics.json`` over a run.
+
+Mesa declares a model's reporters by name; herdphys does the same with classes. Subclass
+:class:`Reporter`, give it a ``name`` (and a ``unit`` and a ``meaning``), and register it::
+
+    @register_metric
+    class MaxCowSpeed(Reporter):
+        name = "max_cow_speed"
+        unit = "m/s"
+        ...
+
+Every run then builds one instance (with no arguments) and calls, in this order:
+
+* ``reset(state)`` once, after the start state is observed and before the first step;
+* ``observe(state)`` after every step, once the bodies moved and the shipped metrics observed
+  the new state (a reporter that does not override it is never called per step: the shipped
+  ones read what the compiled observe accumulated, :mod:`herdphys.engine.metrics`);
+* ``result()`` when ``metrics.json`` is written (possibly more than once: an environment asks
+  for its metrics so far). It returns a JSON value: a bool, int, float, str, None, or a dict or
+  list of them; numpy numbers become Python numbers and a float that is not finite ``null``.
+
+A registered metric is in every later run of the process, in ``metrics.json`` after the
+shipped ones (by name), and so in each sweep's rows. A plugin file registers it, as it
+registers controllers (``plugins:`` in a world, ``--plugin`` on a command: see
+docs/controllers.md, "Metrics"). A name taken already is an error naming the file that took it;
+so is a key the run's header writes (:data:`RESERVED`).
+
+What ``state`` (a :class:`MetricState`) gives a reporter: ``sim``, the
+:class:`~herdphys.model.state.SimState` after the step (positions, velocities, commands, robot
+flags, contacts, ...; views: read them, copy what you keep, never write them), the shortcuts
+``cows``, ``cow_velocities``, ``robots``, ``robot_velocities`` and ``herd_center`` into it,
+``t`` (s) and ``step``, ``dt`` (s), ``world`` (the validated world), ``geometry`` (the map's
+built geometry) and ``metrics``, the shipped metrics' running values by name
+(:class:`herdphys.engine.run_metrics.Metrics`: ``deviation_now``, ``lead_now``, ``counts``, ...).
+"""
+
+from __future__ import annotations
+
+import math
+import traceback
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, ClassVar, TypeVar
+
+import numpy as np
+
+from herdphys.schema.errors import HerdphysError, SimulationError
+from herdphys.schema.registry import RegistrationError, Registry
+
+if TYPE_CHECKING:
+    from herdphys.engine.run_metrics import Metrics
+    from herdphys.model.mapgeometry import MapGeometry
+    from herdphys.model.state import SimState
+    from herdphys.schema.world import World
+
+R = TypeVar("R", bound="type[Reporter]")
+
+RESERVED = frozenset({"world", "method", "mode", "seed", "cows", "robots", "wall_time_s",
+                      "steps_per_second", "complete", "end_reason", "error",
+                      "herdphys_version"})
+"""Keys of ``metrics.json`` the run itself writes (:mod:`herdphys.run.contract`): no metric
+may take them."""
+
+
+class MetricState:
+    """What a reporter reads each step (see the module's docs)."""
+
+    def __init__(self, sim: SimState, world: World, metrics: Metrics) -> None:
+        self.sim = sim
+        self.world = world
+        self.dt: float = world.time.dt
+        self.geometry: MapGeometry = sim.geometry
+        self.metrics = metrics
+
+    @property
+    def t(self) -> float:
+        return self.sim.t
+
+    @property
+    def step(self) -> int:
+        return self.sim.step
+
+    @property
+    def cows(self) -> np.ndarray:
+        return self.sim.cows
+
+    @property
+    def cow_velocities(self) -> np.ndarray:
+        return self.sim.cow_velocities
+
+    @property
+    def robots(self) -> np.ndarray:
+        return self.sim.robots
+
+    @property
+    def robot_velocities(self) -> np.ndarray:
+        return self.sim.robot_velocities
+
+    @property
+    def herd_center(self) -> np.ndarray:
+        return self.sim.herd_center
+
+
+class Reporter:
+    """One key of ``metrics.json``, measured over a run (see the module's docs)."""
+
+    name: ClassVar[str]
+    """The key in ``metrics.json`` (letters, digits and underscores)."""
+    unit: ClassVar[str] = ""
+    """Its unit, for people (``m``, ``s``, ``cow s``; empty for counts and shares)."""
+    meaning: ClassVar[str] = ""
+    """One line saying what it measures."""
+    label: ClassVar[str | None] = None
+    """Its name in the terminal's summary (None: the name with spaces)."""
+    terminal: ClassVar[bool] = True
+    """Whether the terminal's summary shows it (when it has a value)."""
+    headline: ClassVar[bool] = False
+    """Shown in the terminal's summary even without a value (as ``-``)."""
+    contact_only: ClassVar[bool] = False
+    """Only contact mode can make it non-zero (the terminal hides it in paper mode)."""
+
+    def reset(self, state: MetricState) -> None:
+        """Start measuring: ``state`` is the run's start state."""
+
+    def observe(self, state: MetricState) -> None:
+        """Take in one step's state."""
+
+    def result(self) -> Any:
+        """The value ``metrics.json`` reports (may be asked for more than once)."""
+        raise NotImplementedError(f"{type(self).__name__} must define result()")
+
+    @classmethod
+    def observes_steps(cls) -> bool:
+        """Whether the run must call :meth:`observe` every step (it is overridden)."""
+        return cls.observe is not Reporter.observe
+
+    @classmethod
+    def terminal_rows(cls, metrics: Mapping[str, Any]) -> list[tuple[str, str]]:
+        """The lines (label, text) the terminal's summary shows for this metric."""
+        value = metrics.get(cls.name)
+        if not cls.terminal or (value is None and not cls.headline):
+            return []
+        return [(cls.label or cls.name.replace("_", " "), format_value(value, cls.unit))]
+
+
+METRICS: Registry[type[Reporter], type[Reporter]] = Registry("metric")
+"""Every registered metric, shipped or from a plugin."""
+
+
+def register_metric(reporter: R) -> R:
+    """Report ``reporter`` in every run's ``metrics.json`` from now on (usable as a class
+    decorator). Raises :class:`~herdphys.schema.registry.RegistrationError` for a name taken
+    by another class or by the run's header."""
+    if not (isinstance(reporter, type) and issubclass(reporter, Reporter)):
+        raise RegistrationError(f"register_metric takes a Reporter subclass, got {reporter!r}")
+    name = getattr(reporter, "name", None)
+    if not isinstance(name, str) or not name.isidentifier():
+        raise RegistrationError(f"{reporter.__name__}.name must be a key of letters, digits "
+                                f"and underscores, got {name!r}")
+    if name in RESERVED:
+        raise RegistrationError(f"metric '{name}' ({reporter.__name__}): metrics.json's run "
+                                "header writes that key")
+    METRICS.add(name, reporter, reporter)
+    return reporter
+
+
+class UnknownMetric(HerdphysError):
+    """A metric name nobody registered."""
+
+
+def metric_class(name: str) -> type[Reporter]:
+    """The reporter registered as ``name``; an error with "did you mean" if there is none."""
+    found = METRICS.get(name)
+    if found is None:
+        raise UnknownMetric(METRICS.unknown(name))
+    return found.build
+
+
+class MetricError(SimulationError):
+    """A reporter raised during a run: a fault, naming the metric and where it raised."""
+
+    def __init__(self, step: int, name: str, during: str, error: Exception) -> None:
+        frames = traceback.extract_tb(error.__traceback__)
+        where = f" ({frames[-1].filename}:{frames[-1].lineno})" if frames else ""
+        super().__init__(step, f"metric '{name}' raised in {during}(): "
+                               f"{type(error).__name__}: {error}{where}")
+
+
+def plain(value: Any) -> Any:
+    """A reporter's result as JSON holds it: numpy numbers and arrays become Python ones, a
+    float that is not finite ``None``."""
+    if isinstance(value, np.ndarray):
+        return plain(value.tolist())
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, Mapping):
+        return {str(k): plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [plain(v) for v in value]
+    return value
+
+
+def format_value(value: Any, unit: str = "") -> str:
+    """A value for a person reading the terminal: ``-`` for none, yes/no, 3 decimals."""
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    suffix = f" {unit}" if unit else ""
+    if isinstance(value, float):
+        return f"{value:.3f}{suffix}" if abs(value) < 1000 else f"{value:.0f}{suffix}"
+    return f"{value}{suffix}"
