@@ -1,5 +1,7 @@
 """The physics engine: pymunk spaces, the two regimes (paper and contact), robot dynamics,
-contact sensing, bulk reads, the per-step metrics and :class:`~herdphys.engine.sim.Simulation`.
+contact sensing, bulk reads, the metrics (declared reporters: :mod:`.reporter` the interface,
+:mod:`.metrics` the shipped ones, :mod:`.run_metrics` a run's) and
+:class:`~herdphys.engine.sim.Simulation`.
 
 May import: :mod:`herdphys.schema`, :mod:`herdphys.model`, :mod:`herdphys.controllers`;
 pymunk. Never pygame, matplotlib or Dask.

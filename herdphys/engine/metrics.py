@@ -60,7 +60,6 @@ from __future__ import annotations
 import math
 from collections import namedtuple
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
@@ -83,19 +82,17 @@ from herdphys.engine.reporter import (
 )
 from herdphys.model.geometry import CIRCLE, project, region_contains, region_distance
 from herdphys.model.kernels import njit
+from herdphys.model.split import HerdSplit
 from herdphys.model.state import BLOCKED
 from herdphys.model.state import SPEED_LIMITED as SPEED_LIMITED_FLAG
 from herdphys.model.state import TURN_LIMITED as TURN_LIMITED_FLAG
-from herdphys.schema.errors import SimulationError
 
 if TYPE_CHECKING:
-    from herdphys.engine.run_metrics import Metrics
-    from herdphys.model.mapgeometry import MapGeometry
     from herdphys.model.state import SimState
     from herdphys.schema.world import World
 
 __all__ = ["FAR_OUTSIDE", "MAX_COW_SPEED", "METRICS", "SHIPPED", "MetricState", "Reporter",
-           "metric_class", "observe", "register_metric"]
+           "Tally", "metric_class", "observe", "register_metric"]
 
 OK = 0
 GOAL = 1
@@ -109,8 +106,8 @@ FAR_OUTSIDE = 10.0
 """Map sizes (the larger side) a body may stray outside the map before the state is a fault."""
 
 
-def slots(*names: str) -> Any:
-    """Slot numbers by name: ``slots("a", "b").b == 1`` (a namedtuple: numba folds a global
+def layout(*names: str) -> Any:
+    """Slot numbers by name: ``layout("a", "b").b == 1`` (a namedtuple: numba folds a global
     one's fields to constants, so a compiled ``floats[SLOT.x]`` costs what ``floats[3]``
     does)."""
     return namedtuple("Slots", names)(*range(len(names)))
@@ -120,13 +117,14 @@ def slots(*names: str) -> Any:
 
 
 class Shipped(Reporter):
-    """A shipped metric: read off the run's :class:`Metrics` when the run ends."""
+    """A shipped metric: read off the run's :class:`Tally` when the run ends."""
 
     tallied: ClassVar[bool] = False
     """Whether :func:`observe` keeps ``SLOT.<name>``, this metric's running value."""
 
     def reset(self, state: MetricState) -> None:
-        self.metrics: Metrics = state.metrics
+        assert isinstance(state.metrics, Tally)
+        self.metrics = state.metrics
         self.state = state
 
     def tally(self) -> float:
@@ -434,18 +432,19 @@ for _reporter in SHIPPED:
 LAST_STATE = ("center_x", "center_y", "deviation_now", "lead_now", "formation_error_now",
               "leader_x_before", "leader_y_before")
 """What :func:`observe` keeps of the state it last saw (never cleared)."""
-SLOT = slots(*LAST_STATE, "observed_steps", *(r.name for r in SHIPPED if r.tallied))
+SLOT = layout(*LAST_STATE, "observed_steps", *(r.name for r in SHIPPED if r.tallied))
 """The float tally: the last state's numbers, then what accumulates over the steps (from
 ``observed_steps``); the telemetry sums and each region's closest approach follow."""
 FIRST_SUM = SLOT.observed_steps
 TELEMETRY = len(SLOT)
-ROW = slots("counts", "entries", "inside_steps", "touches")
+ROW = layout("counts", "entries", "inside_steps", "touches")
 """Rows of the integer table, one column per danger region (``counts``: cows inside now)."""
-MARK = slots("inside", "touching")
+MARK = layout("inside", "touching")
 """Planes of the per-cow marks: whether each cow is inside / touching each region."""
-PARAM = slots("bound", "goal_x", "goal_y", "goal_r", "cow_r", "cow_v2", "robot_v2", "x_lo",
+PARAM = layout("bound", "goal_x", "goal_y", "goal_r", "cow_r", "cow_v2", "robot_v2", "x_lo",
               "x_hi", "y_lo", "y_hi", "dt", "rigid")
-"""Slots of :func:`observe`'s constants (:meth:`Limits.params`)."""
+"""Slots of :func:`observe`'s constants (the run's :class:`~herdphys.engine.run_metrics.Metrics`
+fills them)."""
 
 
 @njit(cache=True)
@@ -596,46 +595,68 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
     return OK
 
 
-@dataclass(frozen=True)
-class Limits:
-    """Where a state stops being physical (see the module's docs), computed once per run."""
+class Tally:
+    """The buffers :func:`observe` updates, and the run's other running values, by name: what
+    the shipped reporters read (and a plugin's may: ``state.metrics``)."""
 
-    robot_speed: float
-    """m/s: ten times the drive's top speed, or the map's diagonal per step if that is more."""
-    x_lo: float
-    x_hi: float
-    y_lo: float
-    y_hi: float
+    def __init__(self, world: World, state: SimState, telemetry_names: tuple[str, ...],
+                 rigid: bool, contact: bool) -> None:
+        geometry = state.geometry
+        self.state = state
+        self.danger_names = geometry.regions.names
+        self.has_path = geometry.path is not None
+        self.has_leader = state.n > 0
+        self.followers = max(state.n - 1, 0)
+        self.rigid = rigid
+        self.telemetry_names = telemetry_names
+        self.dt = world.time.dt
+        self.contact = contact
+        k = len(self.danger_names)
+        self.marks = np.zeros((len(MARK), state.m, k), dtype=np.uint8)
+        self.ints = np.zeros((len(ROW), k), dtype=np.int64)
+        t = len(telemetry_names)
+        self.floats = np.zeros(TELEMETRY + t + k)
+        self.floats[TELEMETRY + t:] = np.inf
+        self.center = self.floats[SLOT.center_x:SLOT.center_y + 1]
+        self.counts = self.ints[ROW.counts]
+        self.entries = self.ints[ROW.entries]
+        self.inside_steps = self.ints[ROW.inside_steps]
+        self.touches = self.ints[ROW.touches]
+        self.telemetry_sums = self.floats[TELEMETRY:TELEMETRY + t]
+        self.closest_approach = self.floats[TELEMETRY + t:]
+        self.min_cow_distance = math.inf
+        """The closest pair of cows so far (the herd-force pass measures it)."""
+        self.time_to_goal: float | None = None
+        self.split: HerdSplit | None = HerdSplit.from_world(world)
+        """Whether the herd holds together (:mod:`herdphys.model.split`), observed every
+        ``split_every`` steps: grouping the cows costs about a herd-force pass."""
+        self.split_every = world.output.record_every
 
-    @classmethod
-    def of(cls, world: World, geometry: MapGeometry) -> Limits:
-        diagonal = float(np.hypot(geometry.width, geometry.height))
-        far = FAR_OUTSIDE * max(geometry.width, geometry.height)
-        return cls(max(10.0 * world.robots.drive.max_speed, diagonal / world.time.dt),
-                   -far, geometry.width + far, -far, geometry.height + far)
+    @property
+    def deviation_now(self) -> float:
+        return float(self.floats[SLOT.deviation_now])
 
-    def fault(self, status: int, state: SimState) -> SimulationError:
-        """The error naming the first body that made :func:`observe` return ``status``."""
-        pos, vel = state.positions, state.velocities
-        speed = np.hypot(vel[:, 0], vel[:, 1])
-        if status == NOT_FINITE:
-            bad = ~(np.isfinite(pos).all(axis=1) & np.isfinite(vel).all(axis=1))
-            what = "has a non-finite state"
-        elif status == TOO_FAST:
-            limits = np.full(len(speed), self.robot_speed)
-            limits[: state.m] = MAX_COW_SPEED
-            bad = speed > limits
-            what = "moves faster than any body can"
-        else:
-            assert status == FAR_AWAY
-            bad = ((pos[:, 0] < self.x_lo) | (pos[:, 0] > self.x_hi)
-                   | (pos[:, 1] < self.y_lo) | (pos[:, 1] > self.y_hi))
-            what = f"is more than {FAR_OUTSIDE:g} map sizes outside the map"
-        i = int(np.flatnonzero(bad)[0])
-        who = f"cow {i}" if i < state.m else f"robot {i - state.m}"
-        p, v = pos[i], vel[i]
-        return SimulationError(
-            state.step,
-            f"{who} {what} (position ({p[0]:.6g}, {p[1]:.6g}) m, velocity ({v[0]:.6g}, "
-            f"{v[1]:.6g}) m/s, speed {speed[i]:.6g} m/s)",
-        )
+    @property
+    def lead_now(self) -> float:
+        return float(self.floats[SLOT.lead_now])
+
+    @property
+    def formation_error_now(self) -> float:
+        return float(self.floats[SLOT.formation_error_now])
+
+    @property
+    def strikes_so_far(self) -> int:
+        return int(self.floats[SLOT.robot_cow_strikes])
+
+    @property
+    def leader_blocked_so_far(self) -> float:
+        return float(self.floats[SLOT.leader_blocked_seconds])
+
+    @property
+    def observed_steps(self) -> float:
+        return max(float(self.floats[SLOT.observed_steps]), 1.0)
+
+    def clear_sums(self) -> None:
+        """Zero what accumulates over steps (the start state is observed, not counted)."""
+        self.ints[ROW.entries:] = 0
+        self.floats[FIRST_SUM:TELEMETRY + len(self.telemetry_names)] = 0.0

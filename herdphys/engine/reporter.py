@@ -31,7 +31,8 @@ flags, contacts, ...; views: read them, copy what you keep, never write them), t
 ``cows``, ``cow_velocities``, ``robots``, ``robot_velocities`` and ``herd_center`` into it,
 ``t`` (s) and ``step``, ``dt`` (s), ``world`` (the validated world), ``geometry`` (the map's
 built geometry) and ``metrics``, the shipped metrics' running values by name
-(:class:`herdphys.engine.run_metrics.Metrics`: ``deviation_now``, ``lead_now``, ``counts``, ...).
+(``deviation_now``, ``lead_now``, ``formation_error_now``, ``counts``, ``entries``,
+``min_cow_distance``, ``time_to_goal``: :class:`RunningMetrics`).
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ from __future__ import annotations
 import math
 import traceback
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, ClassVar, TypeVar
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol, TypeVar
 
 import numpy as np
 
@@ -47,7 +48,6 @@ from herdphys.schema.errors import HerdphysError, SimulationError
 from herdphys.schema.registry import RegistrationError, Registry
 
 if TYPE_CHECKING:
-    from herdphys.engine.run_metrics import Metrics
     from herdphys.model.mapgeometry import MapGeometry
     from herdphys.model.state import SimState
     from herdphys.schema.world import World
@@ -61,10 +61,34 @@ RESERVED = frozenset({"world", "method", "mode", "seed", "cows", "robots", "wall
 may take them."""
 
 
+class RunningMetrics(Protocol):
+    """The shipped metrics' running values a reporter may read
+    (:class:`herdphys.engine.metrics.Tally` has them, and more)."""
+
+    counts: np.ndarray
+    """(k,) cows inside each danger region now."""
+    entries: np.ndarray
+    """(k,) entries into each danger region so far."""
+    min_cow_distance: float
+    time_to_goal: float | None
+
+    @property
+    def deviation_now(self) -> float:
+        """The herd centre's distance from the path now (m)."""
+
+    @property
+    def lead_now(self) -> float:
+        """How far the leader is ahead of the herd along the path now (m)."""
+
+    @property
+    def formation_error_now(self) -> float:
+        """The followers' mean distance from their formation slots now (m)."""
+
+
 class MetricState:
     """What a reporter reads each step (see the module's docs)."""
 
-    def __init__(self, sim: SimState, world: World, metrics: Metrics) -> None:
+    def __init__(self, sim: SimState, world: World, metrics: RunningMetrics) -> None:
         self.sim = sim
         self.world = world
         self.dt: float = world.time.dt

@@ -9,22 +9,21 @@ Python unless a registered reporter asks for it (overrides ``observe``).
 
 from __future__ import annotations
 
-import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from herdphys.engine.contacts import N_EVENTS
 from herdphys.engine.metrics import (
-    FIRST_SUM,
-    MARK,
+    FAR_AWAY,
+    FAR_OUTSIDE,
     MAX_COW_SPEED,
+    NOT_FINITE,
     PARAM,
-    ROW,
     SHIPPED,
-    SLOT,
-    TELEMETRY,
-    Limits,
+    TOO_FAST,
+    Tally,
 )
 from herdphys.engine.reporter import (
     METRICS,
@@ -36,11 +35,56 @@ from herdphys.engine.reporter import (
 )
 from herdphys.model.mapgeometry import MapGeometry
 from herdphys.model.robots import Formation
-from herdphys.model.split import HerdSplit
 from herdphys.model.state import SimState
 from herdphys.schema.errors import SimulationError
 from herdphys.schema.registry import RegistrationError
 from herdphys.schema.world import World
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Where a state stops being physical (:mod:`herdphys.engine.metrics` says why), computed
+    once per run."""
+
+    robot_speed: float
+    """m/s: ten times the drive's top speed, or the map's diagonal per step if that is more."""
+    x_lo: float
+    x_hi: float
+    y_lo: float
+    y_hi: float
+
+    @classmethod
+    def of(cls, world: World, geometry: MapGeometry) -> Limits:
+        diagonal = float(np.hypot(geometry.width, geometry.height))
+        far = FAR_OUTSIDE * max(geometry.width, geometry.height)
+        return cls(max(10.0 * world.robots.drive.max_speed, diagonal / world.time.dt),
+                   -far, geometry.width + far, -far, geometry.height + far)
+
+    def fault(self, status: int, state: SimState) -> SimulationError:
+        """The error naming the first body that made :func:`observe` return ``status``."""
+        pos, vel = state.positions, state.velocities
+        speed = np.hypot(vel[:, 0], vel[:, 1])
+        if status == NOT_FINITE:
+            bad = ~(np.isfinite(pos).all(axis=1) & np.isfinite(vel).all(axis=1))
+            what = "has a non-finite state"
+        elif status == TOO_FAST:
+            limits = np.full(len(speed), self.robot_speed)
+            limits[: state.m] = MAX_COW_SPEED
+            bad = speed > limits
+            what = "moves faster than any body can"
+        else:
+            assert status == FAR_AWAY
+            bad = ((pos[:, 0] < self.x_lo) | (pos[:, 0] > self.x_hi)
+                   | (pos[:, 1] < self.y_lo) | (pos[:, 1] > self.y_hi))
+            what = f"is more than {FAR_OUTSIDE:g} map sizes outside the map"
+        i = int(np.flatnonzero(bad)[0])
+        who = f"cow {i}" if i < state.m else f"robot {i - state.m}"
+        p, v = pos[i], vel[i]
+        return SimulationError(
+            state.step,
+            f"{who} {what} (position ({p[0]:.6g}, {p[1]:.6g}) m, velocity ({v[0]:.6g}, "
+            f"{v[1]:.6g}) m/s, speed {speed[i]:.6g} m/s)",
+        )
 
 
 def reporter_classes() -> list[type[Reporter]]:
@@ -50,9 +94,9 @@ def reporter_classes() -> list[type[Reporter]]:
     return [*SHIPPED, *(metric_class(name) for name in METRICS.names() if name not in shipped)]
 
 
-class Metrics:
-    """A run's metrics: the buffers :func:`observe` updates, read by name, and one instance of
-    every registered reporter.
+class Metrics(Tally):
+    """A run's metrics: the :class:`~herdphys.engine.metrics.Tally` the compiled observe
+    updates, one instance of every registered reporter, and what the simulation calls.
 
     Built by the simulation with the run's world, state, controller telemetry (values and
     names), formation and contact events (None where nothing touches).
@@ -61,35 +105,8 @@ class Metrics:
     def __init__(self, world: World, state: SimState, telemetry: np.ndarray,
                  telemetry_names: tuple[str, ...], formation: Formation,
                  events: np.ndarray | None, contact: bool) -> None:
+        super().__init__(world, state, telemetry_names, formation.rigid, contact)
         geometry = state.geometry
-        self.state = state
-        self.danger_names = geometry.regions.names
-        self.has_path = geometry.path is not None
-        self.has_leader = state.n > 0
-        self.followers = max(state.n - 1, 0)
-        self.rigid = formation.rigid
-        self.telemetry_names = telemetry_names
-        self.dt = world.time.dt
-        self.contact = contact
-        k = len(self.danger_names)
-        self.marks = np.zeros((len(MARK), state.m, k), dtype=np.uint8)
-        self.ints = np.zeros((len(ROW), k), dtype=np.int64)
-        t = len(telemetry_names)
-        self.floats = np.zeros(TELEMETRY + t + k)
-        self.floats[TELEMETRY + t:] = np.inf
-        self.center = self.floats[SLOT.center_x:SLOT.center_y + 1]
-        self.counts = self.ints[ROW.counts]
-        self.entries = self.ints[ROW.entries]
-        self.inside_steps = self.ints[ROW.inside_steps]
-        self.touches = self.ints[ROW.touches]
-        self.telemetry_sums = self.floats[TELEMETRY:TELEMETRY + t]
-        self.closest_approach = self.floats[TELEMETRY + t:]
-        self.min_cow_distance = math.inf
-        self.time_to_goal: float | None = None
-        self.split: HerdSplit | None = HerdSplit.from_world(world)
-        """Whether the herd holds together (:mod:`herdphys.model.split`), observed every
-        ``split_every`` steps: grouping the cows costs about a herd-force pass."""
-        self.split_every = world.output.record_every
         self.limits = Limits.of(world, geometry)
         self.kernel_args = self._kernel_args(geometry, telemetry, formation, events, world)
         """:func:`observe`'s arguments (the simulation calls it with them every step)."""
@@ -137,32 +154,6 @@ class Metrics:
             events if events is not None else np.zeros(N_EVENTS),
         )
 
-    # The running values, by name (the recorder's columns, a plugin's reads).
-
-    @property
-    def deviation_now(self) -> float:
-        return float(self.floats[SLOT.deviation_now])
-
-    @property
-    def lead_now(self) -> float:
-        return float(self.floats[SLOT.lead_now])
-
-    @property
-    def formation_error_now(self) -> float:
-        return float(self.floats[SLOT.formation_error_now])
-
-    @property
-    def strikes_so_far(self) -> int:
-        return int(self.floats[SLOT.robot_cow_strikes])
-
-    @property
-    def leader_blocked_so_far(self) -> float:
-        return float(self.floats[SLOT.leader_blocked_seconds])
-
-    @property
-    def observed_steps(self) -> float:
-        return max(float(self.floats[SLOT.observed_steps]), 1.0)
-
     # What the simulation calls.
 
     def fault(self, status: int) -> SimulationError:
@@ -172,8 +163,7 @@ class Metrics:
     def start(self) -> None:
         """After the start state is observed: zero what accumulates over steps (the start
         state is observed, not counted) and reset every reporter."""
-        self.ints[ROW.entries:] = 0
-        self.floats[FIRST_SUM:TELEMETRY + len(self.telemetry_names)] = 0.0
+        self.clear_sums()
         for reporter in self.reporters:
             try:
                 reporter.reset(self.view)
