@@ -146,15 +146,19 @@ def herd_world(interaction: str, cows: int = 400, steps: int = 60) -> dict:
     )
 
 
+def kernel_of(world: dict) -> object:
+    """The kernel the world's Schwager model sums its pair forces with."""
+    return Simulation(parse_world(world, "w")).herd_model.kernel
+
+
 def test_the_exact_kernel_is_the_default_and_the_approximate_one_is_chosen_by_the_world():
-    exact = Simulation(parse_world(herd_world("exact"), "w")).herd_forces
-    assert exact is herd.herd_forces            # the module's, compiled or not
+    assert kernel_of(herd_world("exact")) is herd.herd_forces     # the module's, compiled or not
     default = herd_world("exact")
     del default["herd"]["interaction"]
-    assert Simulation(parse_world(default, "w")).herd_forces is herd.herd_forces
+    assert kernel_of(default) is herd.herd_forces
     chosen = herd_world("approximate")
     chosen["herd"]["approximation"] = {"theta": 0.3}
-    kernel = Simulation(parse_world(chosen, "w")).herd_forces
+    kernel = kernel_of(chosen)
     assert isinstance(kernel, FarFieldForces) and kernel.theta == 0.3
 
 

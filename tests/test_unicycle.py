@@ -145,13 +145,13 @@ def test_paper_mode_moves_a_unicycle_by_the_exact_kinematic_update_within_its_li
     world = unicycle_world(spec, [200.0, 95.0], 2.5, 300, False)
     world["robots"]["unicycle"].update(limits)
     sim = Simulation(parse_world(world, "unicycle"))
-    state, mode = sim.state, sim.mode
+    state, dynamics = sim.state, sim.dynamics
     vw_before = np.zeros(2)
     speed_limited = turn_limited = 0
     for _ in range(300):
         p, th = state.robots[0].copy(), float(state.robot_headings[0])
         sim.step()
-        v, w = mode.vw[0]                            # what the robot did this step
+        v, w = dynamics.vw[0]                        # what the robot did this step
         want = p + np.array([v * math.cos(th), v * math.sin(th)]) * sim.dt
         assert np.array_equal(state.robots[0], want)             # bit for bit
         assert state.robot_headings[0] == th + w * sim.dt
@@ -273,7 +273,8 @@ def test_a_box_unicycle_struck_off_centre_turns():
     ({"unicycle": {"length": 2.0}}, "robots.unicycle.length: only a box has a length"),
     ({"unicycle": {"heading": [0.0, 1.0]}},
      "robots.unicycle.heading: has 2 entries for 1 robots"),
-    ({"dynamics": "tracked"}, "robots.dynamics: must be one of 'holonomic' or 'unicycle'"),
+    ({"dynamics": "unicylce"}, "robots.dynamics: unknown robot dynamics 'unicylce'; did you "
+                                 "mean 'unicycle'?"),
     ({"unicycle": {"max_turn_rate": 0}}, "robots.unicycle.max_turn_rate: must be > 0"),
     ({"unicycle": {"max_sped": 1.0}},
      "robots.unicycle.max_sped: unknown key 'max_sped' (did you mean 'max_speed'?)"),

@@ -27,7 +27,6 @@ import pymunk.autogeometry
 import pymunk.batch as batch
 
 from herdphys.engine.bulk import BulkReader
-from herdphys.engine.substeps import spatial_hash
 from herdphys.model.kernels import njit
 from herdphys.schema.world import World
 
@@ -39,6 +38,20 @@ DANGER = 4
 _READ = batch.BodyFields.POSITION | batch.BodyFields.VELOCITY
 _WRITE = batch.BodyFields.VELOCITY | batch.BodyFields.FORCE
 _WRITE_FORCE = batch.BodyFields.FORCE
+
+
+def spatial_hash(world: World) -> tuple[float, int] | None:
+    """``(cell size, cells)`` for ``Space.use_spatial_hash``, or None for pymunk's tree.
+
+    pymunk suggests cells the size of a body and about ten cells a body; 1.5 diameters
+    measured as well as any (tools/bench_broadphase.py).
+    """
+    if world.physics.broadphase != "hash":
+        return None
+    cell = world.physics.hash_cell
+    if cell is None:
+        cell = 3.0 * max(world.herd.radius, world.robots.radius)
+    return cell, 10 * (world.herd.size + world.robots.size)
 
 
 def substep_force_scale(damping: float, substeps: int) -> float:

@@ -1,21 +1,30 @@
 """The simulation: one world, one seed, one random generator, a fixed step order.
 
 Building a :class:`Simulation` places the bodies (the generator's first use), builds the map's
-geometry once (:class:`~herdphys.model.mapgeometry.MapGeometry`), the mode's pymunk space
-(:mod:`herdphys.engine.modes`), the controller with its layers, and observes the start.
+geometry once (:class:`~herdphys.model.mapgeometry.MapGeometry`), and then three parts chosen
+from the world, each once: the regime, which builds the pymunk space and steps it
+(:mod:`herdphys.engine.regime`: the paper's point masses or rigid bodies), the ground
+(:mod:`herdphys.engine.ground`: terrain) and the robots' dynamics
+(:mod:`herdphys.engine.dynamics`: holonomic, unicycle or a plugin's); then the herd model
+(:mod:`herdphys.model.herd_models`: the paper's Schwager model or a plugin's), the controller
+with its layers, and observes the start.
 
 Each :meth:`Simulation.step`, in this order:
 
 1. the controller (and its layers, in order) turns the state into robot velocity commands; the
    state it reads is the end of the step before, with what that step sensed (contacts, blocked
    robots, fences near each robot: :mod:`herdphys.model.state`);
-2. the herd force of every cow, ``F_i = (1/m) sum_j f_ij + w_i``, over all other cows and all
-   robots (robots are socially integrated: cows feel them as herd members), with the step's
-   noise; the same pass measures the closest pair of cows;
-3. the mode moves every body one ``dt``: forces (and, in paper mode, robot velocities; in
-   contact mode, the robots' bounded drive forces) are written to pymunk in bulk, and
-   ``Space.step(dt / substeps)`` runs ``substeps`` times, forces rewritten before each;
-4. the mode reads the new state back in bulk and senses: contacts, blocked robots, fences;
+2. the herd model's force on every cow (Schwager's ``F_i = (1/m) sum_j f_ij + w_i``, over
+   all other cows and all robots: robots are socially integrated, cows feel them as herd
+   members; with the step's noise), scaled so that the step's substeps add ``F dt / mass``
+   to each velocity; the same pass measures the closest pair of cows;
+3. the ground adds the terrain's damping to the cows on it and finds each robot's share of
+   its top speed;
+4. the regime moves every body one ``dt``: the dynamics turns the commands into robot
+   velocities (paper mode) or bounded robot forces (contact mode); forces are written to
+   pymunk in bulk, and ``Space.step(dt / substeps)`` runs ``substeps`` times, forces rewritten
+   before each; then the regime reads the new state back in bulk and senses: contacts,
+   blocked robots, fences;
 5. the metrics observe the new state (herd centre, path, danger regions, goal, contact
    events) in one compiled call, which also ends the run on a state that is not physical.
 
@@ -33,6 +42,8 @@ import numpy as np
 from herdphys import controllers
 from herdphys.controllers.base import Context, Controller
 from herdphys.engine.contacts import ContactSensor
+from herdphys.engine.dynamics import Dynamics, dynamics_class
+from herdphys.engine.ground import Ground
 from herdphys.engine.metrics import (
     FAR_AWAY,
     FAR_OUTSIDE,
@@ -57,13 +68,12 @@ from herdphys.engine.metrics import (
     Metrics,
     observe,
 )
-from herdphys.engine.modes import Mode
 from herdphys.engine.physics import substep_force_scale
-from herdphys.engine.robot_modes import mode_class
+from herdphys.engine.regime import Regime, regime_class
 from herdphys.engine.substeps import substeps
 from herdphys.model import kernels
-from herdphys.model.farfield import herd_kernel
-from herdphys.model.herd import NoiseSource
+from herdphys.model.closest_pair import closest_distance
+from herdphys.model.herd_models import HerdModel, build_herd_model
 from herdphys.model.mapgeometry import MapGeometry
 from herdphys.model.placement import herd_start, robots_start
 from herdphys.model.robots import Formation
@@ -98,35 +108,40 @@ class Simulation:
             kernels.compile_kernels()
         self.dt = world.time.dt
         self.geometry = MapGeometry.from_world(world)
-        self.mode: Mode = mode_class(world)(world, cows0, robots0, self.geometry)
-        self.space = self.mode.space
+        self.regime: Regime = regime_class(world)(world, cows0, robots0, self.geometry,
+                                                  substeps(world))
+        self.space = self.regime.space
+        self.ground = Ground(world, n, self.regime.substeps)
+        self.dynamics: Dynamics = dynamics_class(world.robots.dynamics)(
+            world, self.regime, self.ground)
         self.state = SimState(m, n, self.geometry)
-        self.mode.attach(self.state)
+        self.regime.attach(self.state)
+        self.dynamics.attach(self.state)
 
         model = world.herd.model
         self.theta1, self.theta2 = model.theta1, model.theta2
-        self.noise = NoiseSource(self.rng, m, model.noise_var)
-        self.herd_forces = herd_kernel(world.herd)
-        self.cow_force_per_dv = world.herd.mass * substep_force_scale(
-            model.damping, self.mode.substeps) / self.dt
+        self.herd_model: HerdModel = build_herd_model(world, self.rng)
+        self.substep_scale = substep_force_scale(model.damping, self.regime.substeps)
+        """What the herd force is multiplied by so that the substeps add it whole."""
         self.commands = np.zeros((n, 2))
         self.forces = np.zeros((m + n, 2))
         self._cow_forces = self.forces[:m]
 
         self.formation = Formation(world.robots.formation, robots0, self.theta1, self.theta2,
                                    self.dt)
-        self.context = Context(world, self.geometry, self.formation, self.mode.has_contacts,
+        self.context = Context(world, self.geometry, self.formation, self.regime.has_contacts,
                                np.random.default_rng(np.random.SeedSequence(
                                    world.seed, spawn_key=(CONTROLLER_STREAM,))))
         self.controller: Controller = controllers.build(world, self.context)
         self.metrics = Metrics(self.geometry.regions.names, m, n, self.geometry.path is not None,
                                self.controller.telemetry_names, self.dt,
-                               self.mode.has_contacts, self.formation.rigid,
+                               self.regime.has_contacts, self.formation.rigid,
                                HerdSplit.from_world(world), world.output.record_every)
         self.state.herd_center = self.metrics.center
         self._observe_args = self._observe_arguments()
 
-        self.mode.read(self.state)
+        self.regime.read(self.state)
+        self.dynamics.read(self.state)
         status = observe(*self._observe_args)
         if status < OK:
             self._raise_fault(status)
@@ -156,12 +171,11 @@ class Simulation:
             raise self._controller_error("command", exc) from exc
         forces = self.forces
         metrics = self.metrics
-        closest = self.herd_forces(state.cows, state.robots, self.theta1, self.theta2,
-                                   self.noise.draw(), self.noise.sigma, self.cow_force_per_dv,
-                                   self._cow_forces)
+        closest = self.herd_model.applied_forces(state, self._cow_forces, self.substep_scale)
         if closest < metrics.min_cow_distance:   # Metrics.see_closest_cows, inlined: hot
             metrics.min_cow_distance = closest
-        self.mode.advance(state, self.commands, forces)
+        self.ground.apply(state, forces)
+        self.regime.advance(state, self.dynamics, self.commands, forces)
         state.step += 1
         state.t = state.step * self.dt
         status = observe(*self._observe_args)
@@ -173,15 +187,12 @@ class Simulation:
 
     def finish(self) -> None:
         """Include the last state in ``min_cow_distance`` (forces only saw the earlier ones)."""
-        scratch = np.zeros((self.m, 2))
-        self.metrics.see_closest_cows(self.herd_forces(
-            self.state.cows, self.state.robots, self.theta1, self.theta2, scratch, 0.0, 1.0,
-            scratch))
+        self.metrics.see_closest_cows(closest_distance(self.state.cows))
 
     @property
     def sensor(self) -> ContactSensor | None:
         """The contact sensor (contact mode), whose events the metrics sum."""
-        return getattr(self.mode, "sensor", None)
+        return self.regime.sensor
 
     def _reach_goal(self) -> None:
         if not self.goal_reached:
@@ -198,7 +209,7 @@ class Simulation:
             params[P_GOAL_R] = geometry.goal.radius
         else:
             params[P_GOAL_R] = -1.0
-        params[P_COW_R] = world.herd.radius if self.mode.has_contacts else -1.0
+        params[P_COW_R] = world.herd.radius if self.regime.has_contacts else -1.0
         params[P_COW_V2] = MAX_COW_SPEED ** 2
         diagonal = float(np.hypot(geometry.width, geometry.height))
         params[P_ROBOT_V2] = max(10.0 * world.robots.drive.max_speed, diagonal / self.dt) ** 2

@@ -1,7 +1,9 @@
-"""How finely the engine steps a world: pymunk steps per ``dt`` and the broad phase.
+"""How finely the engine steps a world: pymunk steps per ``dt``.
 
-Physics policy, so the engine's and not the world file's: ``time.substeps: auto`` and
-``physics.broadphase: hash`` are resolved here from the validated world.
+Physics policy, so the engine's and not the world file's: ``time.substeps: auto`` is resolved
+here from the validated world, with what the robots' dynamics and the herd model say about
+how fast their bodies move. The broad phase (``physics.broadphase: hash``) is resolved where
+the space is built, :func:`herdphys.engine.physics.spatial_hash` (also importable from here).
 """
 
 from __future__ import annotations
@@ -9,8 +11,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from herdphys.model.herd import stationary_speed_spread
+from herdphys.engine.dynamics import dynamics_class
+from herdphys.engine.physics import spatial_hash
+from herdphys.model.herd_models import herd_model_class
+from herdphys.model.herd_models.schwager import FASTEST_COW_SIGMAS
 from herdphys.schema.world import World
+
+__all__ = ["FASTEST_COW_SIGMAS", "MIN_CONTACT_SUBSTEPS", "SAFE_TRAVEL", "SubstepNeed",
+           "safe_substeps", "spatial_hash", "substeps"]
 
 
 def substeps(world: World) -> int:
@@ -21,20 +29,6 @@ def substeps(world: World) -> int:
     return int(world.time.substeps)
 
 
-def spatial_hash(world: World) -> tuple[float, int] | None:
-    """``(cell size, cells)`` for ``Space.use_spatial_hash``, or None for pymunk's tree.
-
-    pymunk suggests cells the size of a body and about ten cells a body; 1.5 diameters
-    measured as well as any (tools/bench_broadphase.py).
-    """
-    if world.physics.broadphase != "hash":
-        return None
-    cell = world.physics.hash_cell
-    if cell is None:
-        cell = 3.0 * max(world.herd.radius, world.robots.radius)
-    return cell, 10 * (world.herd.size + world.robots.size)
-
-
 SAFE_TRAVEL = 0.5
 """The share of the thinnest obstacle a body may cross in one substep: pymunk (Chipmunk) has
 no continuous collision detection, so a body that moves further than its own radius plus the
@@ -42,8 +36,6 @@ obstacle's half-width in one substep can pass through it (tunnelling)."""
 MIN_CONTACT_SUBSTEPS = 8
 """Contact mode's least substeps: 30 packed cows overlapped by up to 1.07 m at one substep,
 0.06 m at four and 0.01 m at ten (docs/DESIGN notes)."""
-FASTEST_COW_SIGMAS = 4.0
-"""A cow's plausible top speed on its own: this many times the herd noise's speed spread."""
 
 
 @dataclass(frozen=True)
@@ -63,19 +55,19 @@ def safe_substeps(world: World) -> SubstepNeed:
     """The fewest substeps (at least ``MIN_CONTACT_SUBSTEPS``) at which no body travels more
     than ``SAFE_TRAVEL`` of the thinnest obstacle it can meet in one substep.
 
-    Robots move at most their top speed (``robots.drive.max_speed``, a unicycle's
-    ``max_speed``) and are as thin as half their narrowest side. A cow moves at
-    ``FASTEST_COW_SIGMAS`` times the herd's speed spread on its own, and as fast as a robot when
-    one pushes it. The thinnest obstacle is the body's half-width plus the thinnest of half a
-    fence, another cow or a robot.
+    Robots move at most their dynamics' top speed (``robots.drive.max_speed``, a unicycle's
+    ``max_speed``) and are as thin as half their narrowest side. A cow moves as fast as its
+    herd model says it plausibly does on its own (Schwager's: ``FASTEST_COW_SIGMAS`` times the
+    herd's speed spread), and as fast as a robot when one pushes it. The thinnest obstacle is
+    the body's half-width plus the thinnest of half a fence, another cow or a robot.
     """
     fence = min((f.thickness / 2.0 for f in world.fences), default=math.inf)
-    cow_r, robot_r = world.herd.radius, world.robots.half_width
+    dynamics = dynamics_class(world.robots.dynamics)
+    cow_r, robot_r = world.herd.radius, dynamics.half_width(world.robots)
     robots = world.robots.size
     model = world.herd.model
-    robot_speed = world.robots.top_speed if robots else 0.0
-    cow_speed = max(FASTEST_COW_SIGMAS * stationary_speed_spread(model.damping, model.noise_var)
-                    * math.sqrt(2.0), robot_speed)
+    robot_speed = dynamics.top_speed(world.robots) if robots else 0.0
+    cow_speed = max(herd_model_class(model).lone_cow_speed(model), robot_speed)
     needs = [("cows", cow_speed, cow_r + min(fence, cow_r, robot_r if robots else math.inf))]
     if robots:
         needs.append(("robots", robot_speed,

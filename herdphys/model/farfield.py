@@ -38,7 +38,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from herdphys.model.herd import add_robots_pull, herd_forces
+from herdphys.model.herd import add_robots_pull, herd_forces, pair_force
 from herdphys.model.kernels import njit, prange
 from herdphys.schema.world import HerdSpec
 
@@ -301,10 +301,9 @@ def _walk(leaf: int, xs: np.ndarray, ys: np.ndarray, start: np.ndarray, end: np.
                         best = d2
                     if d2 == 0.0:
                         continue
-                    dist = math.sqrt(d2)
-                    mag = theta1 - theta2 / dist
-                    fx += mag * (dx / dist)
-                    fy += mag * (dy / dist)
+                    px, py = pair_force(dx, dy, d2, theta1, theta2)
+                    fx += px
+                    fy += py
                 ax[t] += fx
                 ay[t] += fy
             k += 1

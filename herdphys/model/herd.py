@@ -9,10 +9,17 @@ The sum is divided by m, the number of cows, and Gaussian noise with variance ``
 axis is added: ``F_i = (1/m) sum_j f_ij + w_i``. ``F_i`` is the velocity change of one step
 (``v' = a v + F``), which :mod:`herdphys.engine.physics` turns into a pymunk force.
 
-The kernel is written as the paper's formula, term by term, so that an independent transcription
-of the formula gives the same bits (the exactness test relies on it). It uses Newton's third
-law to visit each cow pair once; cow k still receives its terms in the order j = 0, 1, ..., so
-the sums are the same as the plain double loop.
+The pair force is written once, in :func:`pair_force` (its magnitude in
+:func:`pair_magnitude`); every kernel that needs it calls it: the all-pairs kernel here, the
+far field's near pairs (:mod:`herdphys.model.farfield`) and the paper's follower robots
+(:mod:`herdphys.model.robots`). It is the paper's formula, term by term, so that an
+independent transcription of the formula gives the same bits (the exactness test relies on
+it). The all-pairs kernel uses Newton's third law to visit each cow pair once; cow k still
+receives its terms in the order j = 0, 1, ..., so the sums are the same as the plain double
+loop.
+
+The Schwager model that applies these kernels in a run is
+:class:`herdphys.model.herd_models.schwager.Schwager`.
 """
 
 from __future__ import annotations
@@ -22,6 +29,23 @@ import math
 import numpy as np
 
 from herdphys.model.kernels import njit
+
+
+@njit(cache=True)
+def pair_magnitude(distance: float, theta1: float, theta2: float) -> float:
+    """The signed magnitude ``theta1 - theta2 / r`` of the pair force (positive attracts)."""
+    return theta1 - theta2 / distance
+
+
+@njit(cache=True)
+def pair_force(dx: float, dy: float, d2: float, theta1: float, theta2: float
+               ) -> tuple[float, float]:
+    """f_ij, the force agent j exerts on agent i, for ``(dx, dy) = p_j - p_i`` and
+    ``d2 = dx * dx + dy * dy > 0`` (the callers skip coincident agents, whose direction is
+    undefined)."""
+    dist = math.sqrt(d2)
+    mag = pair_magnitude(dist, theta1, theta2)
+    return mag * (dx / dist), mag * (dy / dist)
 
 
 @njit(cache=True)
@@ -35,10 +59,9 @@ def add_robots_pull(x: float, y: float, robots: np.ndarray, theta1: float, theta
         d2 = dx * dx + dy * dy
         if d2 == 0.0:
             continue
-        dist = math.sqrt(d2)
-        mag = theta1 - theta2 / dist
-        fx += mag * (dx / dist)
-        fy += mag * (dy / dist)
+        px, py = pair_force(dx, dy, d2, theta1, theta2)
+        fx += px
+        fy += py
     return fx, fy
 
 
@@ -73,10 +96,7 @@ def herd_forces(cows: np.ndarray, robots: np.ndarray, theta1: float, theta2: flo
                 best = d2
             if d2 == 0.0:
                 continue
-            dist = math.sqrt(d2)
-            mag = theta1 - theta2 / dist
-            fx = mag * (dx / dist)
-            fy = mag * (dy / dist)
+            fx, fy = pair_force(dx, dy, d2, theta1, theta2)
             out[i, 0] += fx
             out[i, 1] += fy
             out[j, 0] -= fx
@@ -90,22 +110,12 @@ def herd_forces(cows: np.ndarray, robots: np.ndarray, theta1: float, theta2: flo
     return math.sqrt(best)
 
 
-@njit(cache=True)
-def pair_force(pi: np.ndarray, pj: np.ndarray, theta1: float, theta2: float) -> tuple[float, float]:
-    """f_ij: the force agent j exerts on agent i (used for the paper's follower robots)."""
-    dx = pj[0] - pi[0]
-    dy = pj[1] - pi[1]
-    d2 = dx * dx + dy * dy
-    if d2 == 0.0:
-        return 0.0, 0.0
-    dist = math.sqrt(d2)
-    mag = theta1 - theta2 / dist
-    return mag * (dx / dist), mag * (dy / dist)
-
-
 def pair_force_magnitude(distance: np.ndarray, theta1: float, theta2: float) -> np.ndarray:
-    """Signed magnitude ``theta1 - theta2 / r`` (positive attracts): the paper's Fig. 1."""
-    return theta1 - theta2 / np.asarray(distance, dtype=float)
+    """Signed magnitude ``theta1 - theta2 / r`` (positive attracts) at each distance: the
+    paper's Fig. 1."""
+    r = np.asarray(distance, dtype=float)
+    return np.fromiter((pair_magnitude(float(x), theta1, theta2) for x in r.flat), float,
+                       r.size).reshape(r.shape)
 
 
 def equilibrium_distance(theta1: float, theta2: float) -> float:

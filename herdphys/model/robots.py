@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from herdphys.model.herd import pair_force
 from herdphys.model.kernels import njit
 
 PAPER = 0
@@ -52,10 +53,7 @@ def formation_commands(robots: np.ndarray, ux: float, uy: float, offsets: np.nda
                 out[i, 0] = 0.0
                 out[i, 1] = 0.0
                 continue
-            dist = math.sqrt(d2)
-            mag = theta1 - theta2 / dist
-            out[i, 0] = mag * (dx / dist)
-            out[i, 1] = mag * (dy / dist)
+            out[i, 0], out[i, 1] = pair_force(dx, dy, d2, theta1, theta2)
 
 
 @njit(cache=True)

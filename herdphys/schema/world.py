@@ -19,12 +19,15 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
+    ModelWrapValidatorHandler,
     SerializeAsAny,
     SerializerFunctionWrapHandler,
     Strict,
     model_serializer,
     model_validator,
 )
+
+from herdphys.schema.registries import HERD_MODELS, ROBOT_DYNAMICS, known
 
 if TYPE_CHECKING:
     from herdphys.schema.fields import FieldConstants
@@ -135,12 +138,48 @@ class DiscSpec(Section):
 
 
 class HerdModelSpec(Section):
-    """The Schwager herd model's parameters (section II.A of the paper)."""
+    """The herd model: ``kind`` names it, and the rest are its parameters.
 
+    The default, ``schwager``, is the paper's model (section II.A), with the parameters below.
+    Another model (a plugin's, :mod:`herdphys.model.herd_models`) subclasses this spec with
+    ``kind: Literal["its_name"]`` and its own fields; a ``herd.model`` of that kind is
+    validated as that subclass, through the registry (:data:`HERD_MODELS`). Every model has a
+    ``damping``, with which the engine applies its force in both modes. A subclass inherits
+    ``theta1``, ``theta2`` and ``noise_var`` too: its force ignores them, but the paper's
+    follower robots (``robots.formation: paper``) move by the Schwager pair force, and the
+    estimates of a herd's size (planning clearances) read them.
+    """
+
+    kind: Annotated[str, Strict()] = "schwager"
     damping: Damping = 0.9294
     theta1: NonNegative = 0.0225
     theta2: NonNegative = 0.0732
     noise_var: NonNegative = 0.0122
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _of_its_kind(cls, data: Any, handler: ModelWrapValidatorHandler[HerdModelSpec]
+                     ) -> HerdModelSpec:
+        """A mapping of another kind than this spec's own is validated as that kind's spec."""
+        own = cls.model_fields["kind"].default
+        kind = data.get("kind", own) if isinstance(data, dict) else own
+        if isinstance(kind, str) and kind != own:
+            try:
+                spec = HERD_MODELS[known(HERD_MODELS, kind)].spec
+            except ValueError as exc:
+                raise ValueError(f"kind: {exc}") from None
+            if spec is not cls:
+                return spec.model_validate(data)  # type: ignore[no-any-return]
+        return handler(data)
+
+    @model_serializer(mode="wrap")
+    def _kind_if_not_schwager(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """``kind`` only for another model than the paper's: a world of the Schwager model
+        resolves to the same file as before the key existed."""
+        out: dict[str, Any] = handler(self)
+        if type(self) is HerdModelSpec:
+            out.pop("kind", None)
+        return out
 
 
 class ApproximationSpec(Section):
@@ -161,10 +200,12 @@ class HerdSpec(Section):
     """Smallest centre distance when placing cows at random; default twice the radius."""
     radius: Positive = 0.75
     mass: Positive = 1.0
-    model: HerdModelSpec = HerdModelSpec()
+    model: SerializeAsAny[HerdModelSpec] = HerdModelSpec()
+    """The herd model (``kind``, default the paper's ``schwager``) and its parameters."""
     interaction: Literal["exact", "approximate"] = "exact"
-    """``exact``: every pair, as the paper writes it (bit-exact in paper mode); ``approximate``:
-    far cows in groups, with an error set by ``approximation.theta``, for large herds."""
+    """How the Schwager model sums its pair forces: ``exact``, every pair, as the paper writes
+    it (bit-exact in paper mode); ``approximate``, far cows in groups, with an error set by
+    ``approximation.theta``, for large herds. Other models ignore it."""
     approximation: ApproximationSpec = ApproximationSpec()
 
     @model_validator(mode="after")
@@ -235,6 +276,10 @@ class UnicycleSpec(Section):
         return [float(self.heading)] * count
 
 
+def _registered_dynamics(name: str) -> str:
+    return known(ROBOT_DYNAMICS, name)
+
+
 class RobotsSpec(Section):
     """The robots: the first is the overall leader, the others follow it in a formation."""
 
@@ -246,9 +291,10 @@ class RobotsSpec(Section):
     mass: Positive = 1.0
     formation: Literal["paper", "rigid"] = "rigid"
     drive: DriveSpec = DriveSpec()
-    dynamics: Literal["holonomic", "unicycle"] = "holonomic"
-    """``holonomic``: the paper's robots (paper mode: velocity is the command; contact mode:
-    ``drive``); ``unicycle``: a heading and ``unicycle``'s limits, commands tracked."""
+    dynamics: Annotated[str, Strict(), AfterValidator(_registered_dynamics)] = "holonomic"
+    """How a robot moves on its command (:mod:`herdphys.engine.dynamics`, a registered name):
+    ``holonomic``, the paper's robots (paper mode: velocity is the command; contact mode:
+    ``drive``); ``unicycle``, a heading and ``unicycle``'s limits, commands tracked."""
     unicycle: UnicycleSpec = UnicycleSpec()
 
     @model_validator(mode="after")
@@ -261,21 +307,6 @@ class RobotsSpec(Section):
     def size(self) -> int:
         return len(self.positions) if self.positions is not None else int(self.count or 0)
 
-    @property
-    def top_speed(self) -> float:
-        """The fastest a robot moves in contact mode (m/s)."""
-        if self.dynamics == "unicycle":
-            return float(max(self.unicycle.max_speed, self.unicycle.max_reverse_speed))
-        return float(self.drive.max_speed)
-
-    @property
-    def half_width(self) -> float:
-        """Half a robot's narrowest extent (m): its radius, or half a box's shorter side."""
-        spec = self.unicycle
-        if self.dynamics == "unicycle" and spec.shape == "box":
-            assert spec.length is not None and spec.width is not None
-            return 0.5 * float(min(spec.length, spec.width))
-        return float(self.radius)
 
 
 def _check_robots_apart(spec: RobotsSpec) -> None:
