@@ -21,7 +21,6 @@ from pathlib import Path
 from herdphys.engine.sim import Simulation
 from herdphys.engine.substeps import substeps
 from herdphys.io.loading import load_world
-from herdphys.model.herd import herd_forces
 from herdphys.run import run_world
 from herdphys.schema.world import World
 
@@ -46,17 +45,16 @@ def scaled_world(path: Path, cows: int, mode: str, steps: int) -> World:
 
 def bare_steps_per_second(world: World, steps: int) -> float:
     sim = Simulation(world)
-    state, m, table, space = sim.state, sim.m, sim.mode.table, sim.space
-    noise = sim.noise
+    state, m, table, space = sim.state, sim.m, sim.regime.table, sim.space
+    model, scale = sim.herd_model, sim.substep_scale
     forces = sim.forces
-    substeps = sim.mode.substeps
+    substeps = sim.regime.substeps
     h = world.time.dt / substeps
-    contact = sim.mode.has_contacts
+    contact = sim.regime.has_contacts
     start = time.perf_counter()
     for _ in range(steps):
         table.read(state.positions, state.velocities)
-        herd_forces(state.cows, state.robots, sim.theta1, sim.theta2, noise.draw(),
-                    noise.sigma, sim.cow_force_per_dv, forces[:m])
+        model.applied_forces(state, forces[:m], scale)
         if contact:
             table.write_forces(forces)
         else:

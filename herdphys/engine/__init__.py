@@ -1,5 +1,7 @@
-"""The physics engine: pymunk spaces, the two regimes (paper and contact), robot dynamics,
-contact sensing, bulk reads, the per-step metrics and :class:`~herdphys.engine.sim.Simulation`.
+"""The physics engine: pymunk spaces, the two regimes (paper and contact:
+:mod:`~herdphys.engine.regime`), the robots' dynamics (:mod:`~herdphys.engine.dynamics`, a
+registry), the ground (:mod:`~herdphys.engine.ground`), contact sensing, bulk reads, the
+per-step metrics and :class:`~herdphys.engine.sim.Simulation`, which composes them.
 
 May import: :mod:`herdphys.schema`, :mod:`herdphys.model`, :mod:`herdphys.controllers`;
 pymunk. Never pygame, matplotlib or Dask.

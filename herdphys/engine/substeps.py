@@ -67,7 +67,7 @@ def safe_substeps(world: World) -> SubstepNeed:
     robots = world.robots.size
     model = world.herd.model
     robot_speed = dynamics.top_speed(world.robots) if robots else 0.0
-    cow_speed = max(herd_model_class(model).lone_cow_speed(model), robot_speed)
+    cow_speed = max(herd_model_class(model).lone_cow_speed(world), robot_speed)
     needs = [("cows", cow_speed, cow_r + min(fence, cow_r, robot_r if robots else math.inf))]
     if robots:
         needs.append(("robots", robot_speed,

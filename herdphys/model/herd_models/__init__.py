@@ -102,11 +102,11 @@ class HerdModel:
         return closest_distance(state.cows) if closest is None else closest
 
     @classmethod
-    def lone_cow_speed(cls, spec: Any) -> float:
-        """How fast (m/s) a cow plausibly moves on its own, with no robot pushing it: what
-        contact mode's substeps must resolve (:func:`herdphys.engine.substeps.safe_substeps`).
-        0 by default (a cow as fast as the robots that push it); a model that drives cows
-        faster says so."""
+    def lone_cow_speed(cls, world: World) -> float:
+        """How fast (m/s) a cow of ``world`` (whose ``herd.model`` is this model's) plausibly
+        moves on its own, with no robot pushing it: what contact mode's substeps must resolve
+        (:func:`herdphys.engine.substeps.safe_substeps`). 0 by default (a cow as fast as the
+        robots that push it); a model that drives cows faster says so."""
         return 0.0
 
 

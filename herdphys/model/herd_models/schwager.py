@@ -20,7 +20,7 @@ from herdphys.model.farfield import HerdKernel, herd_kernel
 from herdphys.model.herd import NoiseSource, stationary_speed_spread
 from herdphys.model.herd_models import HerdContext, HerdModel
 from herdphys.model.state import SimState
-from herdphys.schema.world import HerdModelSpec
+from herdphys.schema.world import HerdModelSpec, World
 
 FASTEST_COW_SIGMAS = 4.0
 """A cow's plausible top speed on its own: this many times the herd noise's speed spread."""
@@ -50,7 +50,8 @@ class Schwager(HerdModel):
                            noise.sigma, self.mass * substep_scale / self.dt, out)
 
     @classmethod
-    def lone_cow_speed(cls, spec: HerdModelSpec) -> float:
+    def lone_cow_speed(cls, world: World) -> float:
         """``FASTEST_COW_SIGMAS`` times a lone cow's speed spread (both axes)."""
+        spec = world.herd.model
         return (FASTEST_COW_SIGMAS * stationary_speed_spread(spec.damping, spec.noise_var)
                 * math.sqrt(2.0))
