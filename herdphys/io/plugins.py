@@ -31,6 +31,7 @@ from pathlib import Path
 
 from herdphys.controllers.base import CONTROLLERS, LAYERS
 from herdphys.schema.errors import HerdphysError
+from herdphys.schema.registries import HERD_MODELS, ROBOT_DYNAMICS
 from herdphys.schema.registry import RegistrationError
 
 ENTRY_POINT_GROUP = "herdphys.controllers"
@@ -177,5 +178,7 @@ def load_entry_points() -> None:
                               f"{_last_line(exc)}") from None
 
 
-# A method or layer name no registry knows is looked for in installed packages.
-CONTROLLERS.on_missing = LAYERS.on_missing = load_entry_points
+# A method, layer, herd model or dynamics name no registry knows is looked for in installed
+# packages.
+for _registry in (CONTROLLERS, LAYERS, HERD_MODELS, ROBOT_DYNAMICS):
+    _registry.on_missing = load_entry_points
