@@ -28,6 +28,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "render": ("herdphys.commands.render", "render a saved run folder to video or PNG frames"),
     "plot": ("herdphys.commands.plot", "the paper's figures for a run folder (PNG and SVG)"),
     "paper": ("herdphys.commands.paper", "regenerate the paper's figures and the collision study"),
+    "compare": ("herdphys.commands.compare",
+                "every variant against a baseline on many worlds, paired by seed"),
     "layer-study": ("herdphys.commands.layer_study",
                     "every method with and without each collision-aware layer, paired by seed"),
     "robot-study": ("herdphys.commands.robot_study",

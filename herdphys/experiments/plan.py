@@ -24,7 +24,7 @@ import hashlib
 import itertools
 import pickle
 import shlex
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -138,12 +138,28 @@ class SweepPlan:
         return out
 
     def command(self, run: RunSpec) -> str:
-        """The command line that repeats one run on its own."""
+        """The command line that repeats one run on its own, with a ``--plugin`` for each
+        plugin the run needs that its world file does not name itself."""
         sets = [*self.overrides, *self.combos[run.combo].assignments]
+        named = set(run.world.plugins)
+        plugins = [p.ref for p in self.plugins if p.ref not in named]
         parts = ["python", "-m", "herdphys", self.world_path,
+                 *(part for ref in plugins for part in ("--plugin", shown_path(ref))),
                  *(part for s in sets for part in ("--set", s)),
                  "--seed", str(run.seed), "--headless"]
         return shlex.join(parts)
+
+
+def shown_path(ref: str) -> str:
+    """A path as a command line shows it: relative to the current folder when it lies inside
+    it (a module name, or a path outside, as it is)."""
+    path = Path(ref)
+    if not path.is_absolute():
+        return ref
+    try:
+        return str(path.relative_to(Path.cwd()))
+    except ValueError:
+        return ref
 
 
 def derive_seed(base: int, index: int) -> int:
@@ -218,38 +234,75 @@ def plan_sweep(world_path: str | Path, grid: GridInput | Sequence[Axis] = (), se
                overrides: Sequence[str] = (), base_seed: int | None = None) -> SweepPlan:
     """Expand and validate a sweep: raises WorldError or UsageError before anything runs."""
     axes = normalize_grid(grid)
-    if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
-        raise UsageError(f"--seeds {seeds}: must be a whole number >= 1")
-    if base_seed is not None and base_seed < 0:
-        raise UsageError(f"--seed {base_seed}: must be >= 0")
+    check_seeds(seeds, base_seed)
     set_keys = {text.partition("=")[0].strip() for text in overrides}
     for axis in axes:
         if axis.key in set_keys:
             raise UsageError(f"--grid {axis.key}: the key is also given with --set")
-    source = str(world_path)
     raw = read_world_file(world_path)
     digest = hashlib.sha256(Path(world_path).read_bytes()).hexdigest()
-    folder = Path(world_path).parent
-    base = parse_world(raw, source, overrides, base=folder)
+    combos = [(tuple(values), tuple(f"{axis.key}={value}" for axis, value
+                                    in zip(axes, values, strict=True)))
+              for values in itertools.product(*(axis.values for axis in axes))]
+
+    def explain(exc: WorldError, values: tuple[str, ...] | None) -> WorldError:
+        return exc if values is None else _grid_error(exc, axes, values)
+
+    return plan_world(raw, str(world_path), digest, Path(world_path).parent, overrides, axes,
+                      combos, seeds, base_seed, explain)
+
+
+def check_seeds(seeds: int, base_seed: int | None) -> None:
+    """``--seeds`` and ``--seed`` as a sweep takes them (a usage error otherwise)."""
+    if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
+        raise UsageError(f"--seeds {seeds}: must be a whole number >= 1")
+    if base_seed is not None and base_seed < 0:
+        raise UsageError(f"--seed {base_seed}: must be >= 0")
+
+
+Explain = Callable[[WorldError, "tuple[str, ...] | None"], WorldError]
+"""Says where a world's problems come from: given the error and the combination's values
+(None for the world with the common overrides only), the error to raise."""
+
+
+def plan_world(raw: dict[str, Any], source: str, digest: str, folder: Path,
+               overrides: Sequence[str], axes: Sequence[Axis],
+               combos: Sequence[tuple[tuple[str, ...], tuple[str, ...]]], seeds: int,
+               base_seed: int | None, explain: Explain, every_problem: bool = False
+               ) -> SweepPlan:
+    """One world's runs: each combination (its axis values and the ``--set`` assignments
+    that make it) on the same seeds, every combination validated and probed first.
+
+    :func:`plan_sweep` gives it a grid's product (and stops at the first combination with a
+    problem); a comparison its variants (``every_problem``: each variant's problems, once)."""
+    check_seeds(seeds, base_seed)
+    try:
+        base = parse_world(raw, source, overrides, base=folder)
+    except WorldError as exc:
+        raise explain(exc, None) from None
     base_seed = base.seed if base_seed is None else base_seed
     seed_list = tuple(derive_seed(base_seed, k) for k in range(seeds))
-    combos: list[Combo] = []
+    planned: list[Combo] = []
     columns: list[str] = []
-    for index, values in enumerate(itertools.product(*(axis.values for axis in axes))):
-        assignments = tuple(f"{axis.key}={value}" for axis, value in zip(axes, values,
-                                                                          strict=True))
+    problems: list[Problem] = []
+    for index, (values, assignments) in enumerate(combos):
         try:
             world = parse_world(raw, source, [*overrides, *assignments], seed_list[0],
                                 base=folder)
-            _merge_in_order(columns, _probe(world, source))
+            merge_in_order(columns, _probe(world, source))
         except WorldError as exc:
-            raise _grid_error(exc, axes, values) from None
-        combos.append(Combo(index, tuple(values), assignments, world))
-    return SweepPlan(source, digest, tuple(overrides), axes, base_seed, seed_list,
-                     tuple(combos), tuple(columns), loaded_plugins())
+            if not every_problem:
+                raise explain(exc, values) from None
+            problems += [p for p in explain(exc, values).problems if p not in problems]
+            continue
+        planned.append(Combo(index, tuple(values), tuple(assignments), world))
+    if problems:
+        raise WorldError.of(problems)
+    return SweepPlan(source, digest, tuple(overrides), tuple(axes), base_seed, seed_list,
+                     tuple(planned), tuple(columns), loaded_plugins())
 
 
-def _merge_in_order(merged: list[str], names: Sequence[str]) -> None:
+def merge_in_order(merged: list[str], names: Sequence[str]) -> None:
     """Add the names ``merged`` lacks, each right after the name it follows in ``names``
     (contact mode's ``danger.D1.touches`` goes next to ``danger.D1.closest_approach``)."""
     at = 0

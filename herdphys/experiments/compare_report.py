@@ -1,0 +1,187 @@
+"""``report.md`` of a comparison: what holds on every world first, then a table per world.
+
+Each table has a row per variant and a column per metric; the baseline's row gives its means,
+each variant's cell its mean over the seeds paired with the baseline and, in brackets, the
+paired difference with its 95% interval (:mod:`herdphys.experiments.paired`). A difference
+whose interval excludes 0 is bold, with ✓ where it is better and ✗ where worse (for a metric
+that has a better direction).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from herdphys.experiments.paired import Paired, value
+from herdphys.experiments.plan import shown_path
+from herdphys.experiments.stats import summarize
+from herdphys.experiments.variants import ALL
+
+if TYPE_CHECKING:
+    from herdphys.experiments.compare import CompareResult
+    from herdphys.experiments.compare_plan import ComparePlan
+
+MARK = {"better": " ✓", "worse": " ✗"}
+
+
+def digits(x: float) -> int:
+    size = abs(x)
+    return 0 if size >= 100 else 1 if size >= 10 else 2 if size >= 1 else 3
+
+
+def num(x: float | None, places: int | None = None, sign: bool = False) -> str:
+    """A number for a table: three figures or so, thousands spaced (``12 680``, ``0.123``)."""
+    if x is None or not math.isfinite(x):
+        return "–"
+    if x == 0 and not sign:
+        return "0"
+    places = digits(x) if places is None else places
+    text = f"{x:+,.{places}f}" if sign else f"{x:,.{places}f}"
+    return text.replace(",", " ")
+
+
+def difference(p: Paired) -> str:
+    """``-13.7 [-17.7, -9.6]``, bold when the interval excludes 0, with its mark."""
+    if p.diff_mean is None:
+        return "–"
+    scale = max(abs(v) for v in (p.diff_mean, p.ci_low or 0.0, p.ci_high or 0.0))
+    places = digits(scale) if scale else 1
+    text = num(p.diff_mean, places, sign=True)
+    if p.ci_low is not None and p.ci_high is not None:
+        text += f" [{num(p.ci_low, places, sign=True)}, {num(p.ci_high, places, sign=True)}]"
+    if p.significant:
+        text = f"**{text}**{MARK.get(p.verdict or '', '')}"
+    return text
+
+
+def _where(n: int, total: int) -> str:
+    return "every world" if n == total else f"{n} of {total} worlds"
+
+
+def everywhere(plan: ComparePlan, table: Sequence[Paired]) -> list[str]:
+    """One sentence per variant: what its paired differences agree on across the worlds."""
+    by = {(p.world, p.variant, p.metric): p for p in table}
+    worlds = [w.name for w in plan.worlds]
+    lines = []
+    for variant in plan.variants:
+        if variant == plan.baseline:
+            continue
+        agreed, unclear, mixed = [], [], []
+        for metric in plan.metrics:
+            cells = [by[(w, variant, metric)] for w in worlds
+                     if by[(w, variant, metric)].n >= 2]
+            if not cells:
+                continue
+            verdicts = {c.verdict for c in cells}
+            if verdicts == {None}:
+                unclear.append(f"`{metric}`")
+            elif len(verdicts) == 1:
+                (verdict,) = verdicts
+                word = "lower" if (cells[0].diff_mean or 0.0) < 0 else "higher"
+                what = word if verdict in ("higher", "lower") else f"{word} ({verdict})"
+                pooled = by[(ALL, variant, metric)]
+                lines_where = "" if len(cells) == len(worlds) else \
+                    f" on the {len(cells)} worlds where it has values"
+                agreed.append(f"`{metric}` {what}{lines_where}, pooled {difference(pooled)}")
+            else:
+                counts = [f"{v} on {sum(1 for c in cells if c.verdict == v)}"
+                          for v in ("better", "worse", "higher", "lower")
+                          if any(c.verdict == v for c in cells)]
+                mixed.append(f"`{metric}` ({', '.join(counts)} of {len(cells)})")
+        where = "on every world" if len(worlds) > 1 else f"on {worlds[0]}"
+        parts = []
+        if agreed:
+            parts.append(f"{where}, {'; '.join(agreed)}")
+        if mixed:
+            parts.append(f"it depends on the world for {', '.join(mixed)}")
+        if unclear:
+            parts.append(f"no difference the seeds can tell anywhere in {', '.join(unclear)}")
+        text = ". ".join(p[0].upper() + p[1:] for p in parts) if parts else \
+            "No metric has paired values"
+        same = [by[(w, variant, m)] for w in worlds for m in plan.metrics]
+        if any(c.n for c in same) and all(c.n == 0 or (c.ci_low == 0.0 and c.ci_high == 0.0
+                                                     and c.diff_mean == 0.0) for c in same):
+            text = "The same as the baseline on every seed of every world, 0 [0, 0] on " \
+                   "every metric (the runs are paired)"
+        lines.append(f"**{variant}** against **{plan.baseline}**: {text}.")
+    return lines
+
+
+def _baseline_mean(result: CompareResult, world: str, metric: str) -> str:
+    rows = result.results[world].text_rows
+    values = [value(r, metric) for r in rows if r["variant"] == result.plan.baseline]
+    est = summarize([v for v in values if v is not None])
+    return num(est.mean)
+
+
+def world_table(result: CompareResult, world: str, table: Sequence[Paired]) -> list[str]:
+    plan = result.plan
+    by = {(p.variant, p.metric): p for p in table if p.world == world}
+    lines = ["| variant | " + " | ".join(f"`{m}`" for m in plan.metrics) + " |",
+             "|---|" + "---:|" * len(plan.metrics)]
+    if world != ALL:
+        lines.append(f"| {plan.baseline} (baseline) | " + " | ".join(
+            _baseline_mean(result, world, m) for m in plan.metrics) + " |")
+    seeds = plan.seeds * (len(plan.worlds) if world == ALL else 1)
+    for variant in plan.variants:
+        if variant == plan.baseline:
+            continue
+        cells = []
+        for metric in plan.metrics:
+            p = by[(variant, metric)]
+            if p.n == 0:
+                cells.append("–")
+                continue
+            cell = f"{num(p.variant_mean)}<br>{difference(p)}"
+            if p.n != seeds:
+                cell += f" (n = {p.n})"
+            cells.append(cell)
+        lines.append(f"| {variant} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def render(plan: ComparePlan, result: CompareResult, command: str,
+           figures: str | None = "figures") -> str:
+    """The whole report (see the module's docs)."""
+    table = result.paired
+    n_worlds, n_variants = len(plan.worlds), len(plan.variants)
+    title = plan.spec.title or "Comparison"
+    lines = [
+        f"# {title}: every variant against {plan.baseline}",
+        "",
+        f"{n_worlds} world{'s' if n_worlds != 1 else ''} x {n_variants} variants x "
+        f"{plan.seeds} seeds = {plan.size} runs ({result.failed} failed), paired by seed: "
+        "every variant ran on the baseline's seeds of each world. Under each mean, the mean "
+        "of the per-seed differences (variant - baseline) and its 95% interval (Student's t, "
+        "see paired.csv for the sign test and the worst seed). **Bold**: the interval "
+        "excludes 0, ✓ better, ✗ worse (for a metric with a better direction). A mean is over "
+        "the seeds where both runs have a value; n says how many when some lack one "
+        "(`time_to_goal` of a run that never arrived).",
+        "",
+    ]
+    if plan.quick is not None:
+        lines += [f"**{plan.quick.describe()}.**", ""]
+    if command:
+        lines += [f"    {command}", ""]
+    lines += ["## What holds everywhere", "", " ".join(everywhere(plan, table)), ""]
+    for world in [*(w.name for w in plan.worlds), *([ALL] if n_worlds > 1 else [])]:
+        if world == ALL:
+            lines += ["## All worlds pooled", "",
+                      "Every world's paired seeds together (worlds differ, so this mixes "
+                      "their spreads: read it after the worlds' own tables).", ""]
+        else:
+            source = next(w for w in plan.worlds if w.name == world)
+            lines += [f"## {world}", "", f"`{shown_path(source.plan.world_path)}`"
+                      + (f" ({source.source.made_by})" if source.source.made_by else "")
+                      + f", runs of up to {source.duration:g} s.", ""]
+            failed = result.results[world].failed
+            if failed:
+                lines += [f"{failed} runs failed (their rows in runs.csv say why).", ""]
+        lines += [*world_table(result, world, table), ""]
+    files = ["`runs.csv` (every run)", "`paired.csv` (every difference, with its sign test "
+             "and worst seed)"]
+    if figures is not None:
+        files.append(f"`{figures}/` (a figure per metric)")
+    lines += ["Files: " + ", ".join(files) + ".", ""]
+    return "\n".join(lines)
