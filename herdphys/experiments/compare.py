@@ -186,7 +186,8 @@ def run_compare(plan: ComparePlan, out: Path | None, *, executor: str | Executor
             from herdphys.experiments.compare_plots import write_figures
 
             write_figures(out / FIGURES_DIR, plan, table)
-        atomic_write_text(out / report_name, render(plan, result, command,
+        rows = {name: r.text_rows for name, r in results.items()}
+        atomic_write_text(out / report_name, render(plan, table, rows, command,
                                                     figures=FIGURES_DIR if figures else None))
     return result
 

@@ -10,7 +10,7 @@ that has a better direction).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 from herdphys.experiments.paired import Paired, value
@@ -19,8 +19,11 @@ from herdphys.experiments.stats import summarize
 from herdphys.experiments.variants import ALL
 
 if TYPE_CHECKING:
-    from herdphys.experiments.compare import CompareResult
     from herdphys.experiments.compare_plan import ComparePlan
+    from herdphys.experiments.results import Row
+
+Rows = Mapping[str, Sequence["Row"]]
+"""Each world's runs (``results.csv`` rows of text cells), by world name."""
 
 MARK = {"better": " ✓", "worse": " ✗"}
 
@@ -108,21 +111,20 @@ def everywhere(plan: ComparePlan, table: Sequence[Paired]) -> list[str]:
     return lines
 
 
-def _baseline_mean(result: CompareResult, world: str, metric: str) -> str:
-    rows = result.results[world].text_rows
-    values = [value(r, metric) for r in rows if r["variant"] == result.plan.baseline]
+def _baseline_mean(plan: ComparePlan, rows: Rows, world: str, metric: str) -> str:
+    values = [value(r, metric) for r in rows[world] if r["variant"] == plan.baseline]
     est = summarize([v for v in values if v is not None])
     return num(est.mean)
 
 
-def world_table(result: CompareResult, world: str, table: Sequence[Paired]) -> list[str]:
-    plan = result.plan
+def world_table(plan: ComparePlan, rows: Rows, world: str, table: Sequence[Paired]
+                ) -> list[str]:
     by = {(p.variant, p.metric): p for p in table if p.world == world}
     lines = ["| variant | " + " | ".join(f"`{m}`" for m in plan.metrics) + " |",
              "|---|" + "---:|" * len(plan.metrics)]
     if world != ALL:
         lines.append(f"| {plan.baseline} (baseline) | " + " | ".join(
-            _baseline_mean(result, world, m) for m in plan.metrics) + " |")
+            _baseline_mean(plan, rows, world, m) for m in plan.metrics) + " |")
     seeds = plan.seeds * (len(plan.worlds) if world == ALL else 1)
     for variant in plan.variants:
         if variant == plan.baseline:
@@ -141,17 +143,18 @@ def world_table(result: CompareResult, world: str, table: Sequence[Paired]) -> l
     return lines
 
 
-def render(plan: ComparePlan, result: CompareResult, command: str,
+def render(plan: ComparePlan, table: Sequence[Paired], rows: Rows, command: str,
            figures: str | None = "figures") -> str:
-    """The whole report (see the module's docs)."""
-    table = result.paired
+    """The whole report (see the module's docs) from the paired table and the runs."""
+    failed = {w: sum(1 for r in world_rows if r["status"] != "ok")
+              for w, world_rows in rows.items()}
     n_worlds, n_variants = len(plan.worlds), len(plan.variants)
     title = plan.spec.title or "Comparison"
     lines = [
         f"# {title}: every variant against {plan.baseline}",
         "",
         f"{n_worlds} world{'s' if n_worlds != 1 else ''} x {n_variants} variants x "
-        f"{plan.seeds} seeds = {plan.size} runs ({result.failed} failed), paired by seed: "
+        f"{plan.seeds} seeds = {plan.size} runs ({sum(failed.values())} failed), paired by seed: "
         "every variant ran on the baseline's seeds of each world. Under each mean, the mean "
         "of the per-seed differences (variant - baseline) and its 95% interval (Student's t, "
         "see paired.csv for the sign test and the worst seed). **Bold**: the interval "
@@ -175,10 +178,9 @@ def render(plan: ComparePlan, result: CompareResult, command: str,
             lines += [f"## {world}", "", f"`{shown_path(source.plan.world_path)}`"
                       + (f" ({source.source.made_by})" if source.source.made_by else "")
                       + f", runs of up to {source.duration:g} s.", ""]
-            failed = result.results[world].failed
-            if failed:
-                lines += [f"{failed} runs failed (their rows in runs.csv say why).", ""]
-        lines += [*world_table(result, world, table), ""]
+            if failed[world]:
+                lines += [f"{failed[world]} runs failed (their rows in runs.csv say why).", ""]
+        lines += [*world_table(plan, rows, world, table), ""]
     files = ["`runs.csv` (every run)", "`paired.csv` (every difference, with its sign test "
              "and worst seed)"]
     if figures is not None:
