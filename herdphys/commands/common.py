@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 from herdphys.io.loading import load_world
 from herdphys.schema.errors import UsageError
@@ -38,7 +37,8 @@ def add_study_arguments(parser: argparse.ArgumentParser, *, quick: str, worlds: 
     """What every study command takes: its output folder, seeds, ``--quick``, where its
     worlds are, an executor, ``--force`` and ``--quiet``."""
     parser.add_argument("--out", type=Path, required=True, metavar="DIR",
-                        help="output folder: report.md, report.json, sweeps/")
+                        help="output folder: report.md, report.json, the comparison's "
+                             "compare.md, runs.csv, paired.csv, figures/, sweeps/")
     parser.add_argument("--seeds", type=int, default=20, metavar="N",
                         help="seeds per combination (default 20)")
     parser.add_argument("--seed", type=int, default=None, metavar="BASE",
@@ -49,6 +49,9 @@ def add_study_arguments(parser: argparse.ArgumentParser, *, quick: str, worlds: 
     parser.add_argument("--force", action="store_true",
                         help="discard what DIR holds and start over")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="check everything, list the runs and the first run's command, "
+                             "run nothing")
 
 
 def check_study_arguments(args: argparse.Namespace) -> None:
@@ -56,36 +59,6 @@ def check_study_arguments(args: argparse.Namespace) -> None:
     check_executor_arguments(args)
     if args.seeds < 1:
         raise UsageError(f"--seeds {args.seeds}: must be >= 1")
-
-
-def run_study(args: argparse.Namespace, command: str, plans: Any, settings: Any,
-              run: Callable[..., Any], analyse: Callable[[Any, Any], dict[str, Any]],
-              render: Callable[[dict[str, Any], str], str]) -> int:
-    """Run a study's planned sweeps into ``args.out`` (resuming what is there), then write
-    its ``report.json`` and ``report.md`` with the command that made them."""
-    import json
-    import shlex
-
-    from herdphys.experiments.executors import make_executor
-    from herdphys.io.record import atomic_write_text, write_json
-
-    out: Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
-    executor = make_executor(args.executor, args.workers)
-    try:
-        results = run(plans, executor=executor, out=out, force=args.force,
-                      progress=not args.quiet and sys.stdout.isatty(),
-                      log=None if args.quiet else print)
-    finally:
-        executor.close()
-    report = analyse(results, settings)
-    line = shlex.join(["python", "-m", "herdphys", command, *sys.argv[2:]])
-    report["command"] = line
-    write_json(out / "report.json", json.loads(json.dumps(report)))
-    atomic_write_text(out / "report.md", render(report, line))
-    if not args.quiet:
-        print(f"report: {out / 'report.md'}")
-    return 0
 
 
 def check_executor_arguments(args: argparse.Namespace) -> None:

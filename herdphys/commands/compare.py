@@ -13,7 +13,9 @@ from __future__ import annotations
 import argparse
 import shlex
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from herdphys.commands.common import add_executor_arguments, check_executor_arguments
 from herdphys.schema.errors import UsageError
@@ -75,10 +77,34 @@ def main(args: argparse.Namespace) -> int:
     return run_planned(plan, args, command_line(args))
 
 
+def run_study(plan: object, args: argparse.Namespace, command: str,
+              analyse: Callable[[Any, Any], dict[str, Any]],
+              render: Callable[[dict[str, Any], str], str]) -> int:
+    """A study command (``layer-study``, ``robot-study``): the comparison of its shipped
+    variants file, its report as ``compare.md``, then the study's own ``report.md`` and
+    ``report.json`` from the same runs."""
+    import json
+
+    from herdphys.io.record import atomic_write_text, write_json
+
+    line = study_command_line(command, args)
+
+    def write(result: Any) -> None:
+        rows = {name: r.text_rows for name, r in result.results.items()}
+        report = analyse(result.plan, rows)
+        report["command"] = line
+        write_json(args.out / "report.json", json.loads(json.dumps(report)))
+        atomic_write_text(args.out / "report.md", render(report, line))
+
+    return run_planned(plan, args, line, report_name="compare.md", then=write,
+                       report_file="report.md")
+
+
 def run_planned(plan: object, args: argparse.Namespace, command: str,
-                report_name: str = "report.md") -> int:
-    """Print what will run, then run it (or, with ``--dry-run``, stop there): shared with the
-    study commands, which are comparisons of shipped variants files."""
+                report_name: str = "report.md", then: Callable[[Any], None] | None = None,
+                report_file: str | None = None) -> int:
+    """Print what will run, then run it (or, with ``--dry-run``, stop there); ``then`` gets
+    the result before the last line names the report."""
     from herdphys.commands.common import world_warnings
     from herdphys.experiments.compare import run_compare
     from herdphys.experiments.compare_plan import ComparePlan
@@ -129,10 +155,32 @@ def run_planned(plan: object, args: argparse.Namespace, command: str,
                   + (f": {rate:.2f} runs/s" if rate else ""))
         else:
             print(f"nothing to run: all {plan.size} runs are in {args.out / 'sweeps'}")
+    if then is not None:
+        then(result)
+    if report:
         for line in everywhere(plan, result.paired):
             print(line.replace("**", "").replace("`", ""))
-        print(f"report: {args.out / report_name}")
+        print(f"report: {args.out / (report_file or report_name)}")
     return 0
+
+
+def study_command_line(command: str, args: argparse.Namespace) -> str:
+    """The command that made a study, for its report."""
+    parts = ["python", "-m", "herdphys", command]
+    for p in getattr(args, "plugins", []):
+        parts += ["--plugin", p]
+    if args.quick:
+        parts.append("--quick")
+    elif args.seeds != 20:
+        parts += ["--seeds", str(args.seeds)]
+    if args.seed is not None:
+        parts += ["--seed", str(args.seed)]
+    if getattr(args, "methods", None):
+        parts += ["--methods", *args.methods]
+    if args.worlds is not None:
+        parts += ["--worlds", str(args.worlds)]
+    parts += ["--out", str(args.out)]
+    return shlex.join(parts)
 
 
 def command_line(args: argparse.Namespace) -> str:

@@ -1,15 +1,18 @@
 """``herdphys layer-study --out DIR``: every method with and without each collision-aware layer.
 
-On ``crossing.yaml``, ``gate.yaml`` and ``paper-fenced-lane.yaml``, in contact mode, paired by
-seed; ``DIR/report.md`` and ``report.json``, and each world's sweep in ``DIR/sweeps/``. See
-:mod:`herdphys.experiments.layer_study` and docs/collision-aware.md.
+An alias of ``herdphys compare layers`` (the shipped variants file) that also writes the
+study's own ``DIR/report.md`` and ``report.json`` (a table per world and method); the
+comparison's report is ``DIR/compare.md``. On ``crossing.yaml``, ``gate.yaml`` and
+``paper-fenced-lane.yaml``, in contact mode, paired by seed. ``--plugin my_layer.py`` adds each
+layer the plugin defines to the study. See :mod:`herdphys.experiments.layer_study` and
+docs/collision-aware.md.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from herdphys.commands.common import add_study_arguments, check_study_arguments, run_study
+from herdphys.commands.common import add_study_arguments, check_study_arguments
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -19,21 +22,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
+    from herdphys.commands.compare import run_study
     from herdphys.experiments.layer_study import (
-        WORLDS,
         StudySettings,
         analyse,
         plan_layer_study,
+        plugin_layers,
         render,
-        run_layer_study,
     )
-    from herdphys.experiments.methods import worlds_folder
 
     check_study_arguments(args)
-    if args.quick:
-        settings = StudySettings(seeds=3, base_seed=args.seed, methods=("Method 1",),
-                                 duration=1500.0)
-    else:
-        settings = StudySettings(seeds=args.seeds, base_seed=args.seed)
-    plans = plan_layer_study(worlds_folder(args.worlds, WORLDS), settings)
-    return run_study(args, "layer-study", plans, settings, run_layer_study, analyse, render)
+    settings = StudySettings(seeds=args.seeds, base_seed=args.seed, quick=args.quick)
+    plan = plan_layer_study(settings, args.worlds, plugin_layers(), out=args.out)
+    return run_study(plan, args, "layer-study", analyse, render)

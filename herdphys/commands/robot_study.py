@@ -1,16 +1,17 @@
 """``herdphys robot-study --out DIR``: the paper's methods with unicycles and mud, paired by seed.
 
-Holonomic against unicycle robots, with and without a strip of mud across the path, for the
-three methods on the paper map, in both modes; ``DIR/report.md`` and ``report.json``, and each
-method's sweep in ``DIR/sweeps/``. See :mod:`herdphys.experiments.robot_study` and
-docs/robots.md.
+An alias of ``herdphys compare robots`` (the shipped variants file) that also writes the
+study's own ``DIR/report.md`` and ``report.json``; the comparison's report is
+``DIR/compare.md``. Holonomic against unicycle robots, with and without a strip of mud across
+the path, for the three methods on the paper map, in both modes. See
+:mod:`herdphys.experiments.robot_study` and docs/robots.md.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from herdphys.commands.common import add_study_arguments, check_study_arguments, run_study
+from herdphys.commands.common import add_study_arguments, check_study_arguments
 from herdphys.schema.errors import UsageError
 
 
@@ -22,7 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.experiments.methods import worlds_folder
+    from herdphys.commands.compare import run_study
     from herdphys.experiments.robot_study import (
         METHODS,
         StudySettings,
@@ -30,16 +31,14 @@ def main(args: argparse.Namespace) -> int:
         methods_from,
         plan_robot_study,
         render,
-        run_robot_study,
     )
 
     check_study_arguments(args)
     try:
-        methods = methods_from(args.methods) if args.methods else tuple(METHODS)
+        methods = methods_from(args.methods) if args.methods else METHODS
     except ValueError as exc:
         raise UsageError(f"--methods {exc}") from None
-    settings = StudySettings(seeds=3 if args.quick else args.seeds, base_seed=args.seed,
-                             methods=methods)
-    folder = worlds_folder(args.worlds, tuple(METHODS[m] for m in methods))
-    plans = plan_robot_study(folder, settings)
-    return run_study(args, "robot-study", plans, settings, run_robot_study, analyse, render)
+    settings = StudySettings(seeds=args.seeds, base_seed=args.seed, methods=methods,
+                             quick=args.quick)
+    plan = plan_robot_study(settings, args.worlds, out=args.out)
+    return run_study(plan, args, "robot-study", analyse, render)

@@ -54,7 +54,9 @@ PAIRED_FILE = "paired.csv"
 REPORT_FILE = "report.md"
 FIGURES_DIR = "figures"
 SWEEPS_DIR = "sweeps"
-OUTPUTS = (RUNS_FILE, PAIRED_FILE, REPORT_FILE)
+OUTPUTS = (RUNS_FILE, PAIRED_FILE, REPORT_FILE, "compare.md", "report.json")
+"""Written when every run is done (the last two by the study commands): taken away while
+runs are missing."""
 FOLDERS = (FIGURES_DIR, SWEEPS_DIR, MAPS_DIR)
 
 

@@ -1,52 +1,47 @@
 """The realistic-robot study: the paper's three methods with ideal points and with unicycles,
 with and without a strip of mud across the path, in both modes.
 
-For each method's world on the paper map (:mod:`herdphys.experiments.methods`), one sweep runs
-the grid ``robots.dynamics`` (holonomic, unicycle) x ``terrain`` (none, mud) x
-``physics.collisions`` (paper mode, contact mode) on the same seeds. The unicycles have the
-schema's default limits (2 m/s, 0.5 rad/s, 0.5 m/s^2, 0.5 rad/s^2, forward only) and a 2 m x
-1.2 m box footprint (a quad bike's); the mud (:data:`MUD`) lies across the path's northward
-leg between D1 and D2, where Method 3's herd passes too, and slows robots to a tenth of their
-top speed and the herd to half its drift.
+The study is a variants file that ships with herdphys, ``studies/robots.yaml``
+(``herdphys compare robots`` runs it as any comparison): each method's world on the paper map
+(:mod:`herdphys.experiments.methods`) in paper mode and in contact mode is a world entry, and
+the variants are ``DYNAMICS, GROUND``: holonomic or unicycle robots, on open ground or with the
+mud, on the same seeds. The unicycles have the schema's default limits (2 m/s, 0.5 rad/s,
+0.5 m/s^2, 0.5 rad/s^2, forward only) and a 2 m x 1.2 m box footprint (a quad bike's); the mud
+lies across the path's northward leg between D1 and D2, where Method 3's herd passes too, and
+slows robots to a tenth of their top speed and the herd to half its drift.
 
 Within a mode, each combination is compared with the paper's own robots on open ground
 (holonomic, no mud) **paired by seed**: the mean of the per-seed differences with a 95% t
 interval, so that an effect whose interval excludes 0 is the robots' or the mud's doing, not
-the seeds'. Everything runs through :func:`~herdphys.experiments.sweep.run_sweep`: ``--executor
-dask://HOST:PORT`` spreads it over a cluster and an interrupted study resumes.
+the seeds'. This module turns the comparison's runs into the study's own report (with the
+unicycle-against-holonomic contrast on each ground); everything runs through the sweep
+machinery: ``--executor dask://HOST:PORT`` spreads it over a cluster and an interrupted study
+resumes.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from herdphys.experiments.executors import Executor
-from herdphys.experiments.methods import ADAPTIVE_GAIN, FIELD_A, FIXED_GAIN
-from herdphys.experiments.plan import Axis, SweepPlan, plan_sweep
-from herdphys.experiments.stats import row_number, summarize, summarize_proportion
-from herdphys.experiments.sweep import SweepResult, run_sweeps
+from herdphys.experiments.compare_plan import ComparePlan, plan_compare
+from herdphys.experiments.layer_study import method_of
+from herdphys.experiments.paired import value
+from herdphys.experiments.results import Row
+from herdphys.experiments.stats import summarize, summarize_proportion
+from herdphys.experiments.variants import CompareSpec, Partial, load_variants, shipped_studies
 
-METHODS: dict[str, str] = {
-    "Method 1": FIXED_GAIN,
-    "Method 2": ADAPTIVE_GAIN,
-    "Method 3": FIELD_A,
-}
-"""Each method's world file in ``worlds/`` (Method 1 at k_L = 3, Method 2 at alpha = 10,
-Method 3 from A), as shipped."""
-MUD = ("[{name: mud, polygon: [[185, 140], [295, 140], [295, 175], [185, 175]], "
-       "speed_factor: 0.1, cow_speed_factor: 0.5}]")
-"""The study's mud (``worlds/paper-unicycle-mud.yaml`` has the same)."""
-ROBOTS = ("robots.unicycle.shape=box", "robots.unicycle.length=2.0",
-          "robots.unicycle.width=1.2")
-"""The unicycles' footprint (holonomic robots ignore it)."""
+STUDY = "robots.yaml"
+METHODS = ("Method 1", "Method 2", "Method 3")
+"""The study's methods (Method 1 at k_L = 3, Method 2 at alpha = 10, Method 3 from A: the
+paper's worlds as shipped)."""
 DYNAMICS = ("holonomic", "unicycle")
-GROUNDS: dict[str, str] = {"open": "[]", "mud": MUD}
-MODES: dict[str, str] = {"paper": "false", "contact": "true"}
-KEYS = ("robots.dynamics", "terrain", "physics.collisions")
+GROUNDS = ("open", "mud")
+MODES = ("paper", "contact")
 METRICS: tuple[tuple[str, str, str], ...] = (
     ("time_to_goal", "time to goal", " s"),
     ("max_path_deviation", "max deviation", " m"),
@@ -60,79 +55,85 @@ METRICS: tuple[tuple[str, str, str], ...] = (
     ("robot_cow_strikes", "strikes", ""),
     ("leader_blocked_seconds", "leader blocked", " s"),
 )
-"""What the study compares: (metrics.json key, label, unit)."""
+"""What the study's report shows: (metrics.json key, label, unit)."""
 CONTACT_ONLY = frozenset({"robot_cow_strikes", "leader_blocked_seconds"})
 BASELINE = ("holonomic", "open")
 
 
 @dataclass(frozen=True)
 class StudySettings:
-    seeds: int = 20
+    seeds: int | None = 20
+    """Seeds per combination (None: the file's, or with ``quick`` the file's quick ones)."""
     base_seed: int | None = None
-    methods: tuple[str, ...] = tuple(METHODS)
+    methods: tuple[str, ...] = METHODS
+    quick: bool = False
     duration: float | None = None
     """Cap on each run's duration (s)."""
 
 
-def study_axes() -> list[Axis]:
-    return [Axis(KEYS[0], DYNAMICS), Axis(KEYS[1], tuple(GROUNDS.values())),
-            Axis(KEYS[2], tuple(MODES.values()))]
-
-
-def plan_robot_study(worlds: Path, settings: StudySettings) -> dict[str, SweepPlan]:
-    """One validated sweep per method (a bad world fails here, before any run)."""
-    overrides = list(ROBOTS)
+def study_spec(settings: StudySettings, world_dir: Path | None = None) -> CompareSpec:
+    """The shipped study file, cut to the settings' methods (world names ``methodN-MODE``)."""
+    spec = load_variants(shipped_studies() / STUDY, world_dir)
+    prefixes = tuple(m.lower().replace(" ", "") + "-" for m in settings.methods)
+    spec = dataclasses.replace(spec, worlds=tuple(
+        w for w in spec.worlds if w.name.startswith(prefixes)))
     if settings.duration is not None:
-        overrides.append(f"time.duration={settings.duration:g}")
-    return {method: plan_sweep(worlds / METHODS[method], study_axes(), settings.seeds,
-                               overrides, settings.base_seed)
-            for method in settings.methods}
+        common = spec.common
+        spec = dataclasses.replace(spec, common=Partial(
+            (*common.assignments, f"time.duration={settings.duration:g}"), common.plugins))
+    return spec
 
 
-def run_robot_study(plans: Mapping[str, SweepPlan], *, executor: Executor,
-                    out: Path | None = None, force: bool = False, progress: bool = False,
-                    log: Callable[[str], None] | None = None) -> dict[str, SweepResult]:
-    """Run every planned sweep; with ``out``, each in ``out/sweeps/<method>/``."""
-    return run_sweeps(plans, executor=executor, what="robot study", out=out,
-                      folder_of=lambda method: method.lower().replace(" ", "-"),
-                      force=force, progress=progress, log=log)
+def plan_robot_study(settings: StudySettings, world_dir: Path | None = None,
+                     out: Path | None = None) -> ComparePlan:
+    """The study planned and validated (a bad world fails here, before any run)."""
+    return plan_compare(study_spec(settings, world_dir), quick=settings.quick,
+                        seeds=None if settings.quick else settings.seeds,
+                        base_seed=settings.base_seed, out=out)
 
 
-def analyse(results: Mapping[str, SweepResult], settings: StudySettings) -> dict[str, Any]:
+def analyse(plan: ComparePlan, rows: Mapping[str, Sequence[Row]]) -> dict[str, Any]:
     """Per method, mode and (dynamics, ground): each metric's mean and its paired difference
     from holonomic robots on open ground, with 95% intervals, and the share that reached B."""
-    ground_of = {text: name for name, text in GROUNDS.items()}
-    mode_of = {text: name for name, text in MODES.items()}
-    out: dict[str, Any] = {"seeds": settings.seeds, "methods": {}}
-    for method, result in results.items():
-        combos = result.plan.combos
-        by: dict[tuple[str, str, str, int], Mapping[str, Any]] = {}
-        for r in result.rows:
+    out: dict[str, Any] = {"seeds": plan.seeds, "methods": {}}
+    if plan.quick is not None:
+        out["quick"] = plan.quick.describe()
+    by_method: dict[str, dict[tuple[str, str, str, int], Row]] = {}
+    failed: dict[str, int] = {}
+    for world in plan.worlds:
+        combo_world = world.plan.combos[0].world
+        method = method_of(combo_world.controller.method)
+        mode = combo_world.mode
+        by = by_method.setdefault(method, {})
+        failed[method] = failed.get(method, 0)
+        for r in rows[world.name]:
             if r["status"] != "ok":
+                failed[method] += 1
                 continue
-            dynamics, ground, mode = combos[int(r["combo"])].values
-            by[(mode_of[mode], dynamics, ground_of[ground], int(r["seed_index"]))] = r
-        failed = sum(1 for r in result.rows if r["status"] != "ok")
-        method_out: dict[str, Any] = {"failed_runs": failed, "modes": {}, "unicycle_cost": {}}
+            dynamics, _, ground = r["variant"].partition(", ")
+            by[(mode, dynamics, ground, int(r["seed_index"]))] = r
+    for method, by in by_method.items():
+        method_out: dict[str, Any] = {"failed_runs": failed[method], "modes": {},
+                                      "unicycle_cost": {}}
         for mode in MODES:
             mode_out: dict[str, Any] = {}
             for dynamics in DYNAMICS:
                 for ground in GROUNDS:
                     seeds = sorted(k for (m, d, g, k) in by
                                    if (m, d, g) == (mode, dynamics, ground))
-                    rows = [by[(mode, dynamics, ground, k)] for k in seeds]
+                    chosen = [by[(mode, dynamics, ground, k)] for k in seeds]
                     entry: dict[str, Any] = {
-                        "runs": len(rows),
+                        "runs": len(chosen),
                         "reached_goal": summarize_proportion(
-                            [bool(r["reached_goal"]) for r in rows]).as_json(),
+                            [value(r, "reached_goal") == 1.0 for r in chosen]).as_json(),
                         "metrics": {},
                     }
                     for key, _, _ in METRICS:
-                        values = [row_number(r, key) for r in rows]
+                        values = [value(r, key) for r in chosen]
                         diffs = []
                         for k, v in zip(seeds, values, strict=True):
                             base = by.get((mode, *BASELINE, k))
-                            b = row_number(base, key) if base is not None else None
+                            b = value(base, key) if base is not None else None
                             if v is not None and b is not None:
                                 diffs.append(v - b)
                         entry["metrics"][key] = {
@@ -150,7 +151,7 @@ def analyse(results: Mapping[str, SweepResult], settings: StudySettings) -> dict
                         other = by.get((mode, "holonomic", ground, k))
                         if (m, d, g) != (mode, "unicycle", ground) or other is None:
                             continue
-                        v, b = row_number(row, key), row_number(other, key)
+                        v, b = value(row, key), value(other, key)
                         if v is not None and b is not None:
                             diffs.append(v - b)
                     contrast[key] = summarize(diffs).as_json()
@@ -211,9 +212,12 @@ def render(report: Mapping[str, Any], command: str) -> str:
         "robots (holonomic) on open ground, with its 95% interval (an interval that excludes "
         "0 is the robots' or the mud's doing, not the seeds').",
         "",
-        f"    {command}",
-        "",
     ]
+    if report.get("quick"):
+        lines += [f"**{report['quick']}.**", ""]
+    lines += [f"    {command}", "",
+              "The comparison's own report, with every run and paired difference, is "
+              "compare.md (runs.csv, paired.csv, figures/).", ""]
     for method, m in report["methods"].items():
         lines += [f"## {method}", ""]
         if m["failed_runs"]:

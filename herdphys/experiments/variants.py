@@ -469,7 +469,7 @@ def as_path(value: Any, folder: Path) -> Any:
 
 def yaml_text(value: Any) -> str:
     """A value as the YAML text of a ``--set`` (``[gentle]``, ``true``, ``3.0``)."""
-    text = yaml.safe_dump(value, default_flow_style=True, width=10_000).strip()
+    text = yaml.safe_dump(value, default_flow_style=True, width=10_000, sort_keys=False).strip()
     return text.removesuffix("...").strip()
 
 
