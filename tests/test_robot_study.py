@@ -1,46 +1,49 @@
-"""The realistic-robot study's plumbing: its grid, its pairing by seed and its report (the
-numbers over 20 seeds are ``herdphys robot-study``'s, in docs/robots.md)."""
+"""The realistic-robot study's plumbing: the shipped variants file it is, its pairing by seed
+and its report (the numbers over 20 seeds are ``herdphys robot-study``'s, in docs/robots.md)."""
 
 from __future__ import annotations
 
 import pytest
 
-from herdphys.experiments.executors import SerialExecutor
+from herdphys.experiments.compare import run_compare
 from herdphys.experiments.robot_study import (
     StudySettings,
     analyse,
     headline,
     plan_robot_study,
     render,
-    run_robot_study,
 )
-from tests.conftest import WORLDS, run_cli
+from tests.conftest import run_cli
 
 
 @pytest.fixture(scope="module")
 def short_study():
     settings = StudySettings(seeds=2, methods=("Method 1",), duration=300.0)
-    plans = plan_robot_study(WORLDS, settings)
-    results = run_robot_study(plans, executor=SerialExecutor())
-    return settings, plans, results
+    plan = plan_robot_study(settings)
+    result = run_compare(plan, None, executor="serial")
+    rows = {name: r.text_rows for name, r in result.results.items()}
+    return plan, result, rows
 
 
 def test_the_study_runs_every_dynamics_ground_and_mode_on_the_same_seeds(short_study):
-    _, plans, results = short_study
-    plan = plans["Method 1"]
+    plan, result, _ = short_study
+    assert [w.name for w in plan.worlds] == ["method1-paper", "method1-contact"]
     assert plan.size == 2 * 2 * 2 * 2
-    rows = results["Method 1"].rows
-    assert all(r["status"] == "ok" for r in rows)
-    seeds = {tuple(c.values): sorted(r["seed"] for r in rows if r["combo"] == c.index)
-             for c in plan.combos}
-    assert len(set(map(tuple, seeds.values()))) == 1          # paired: the same seeds each
-    unicycle_mud = next(c for c in plan.combos if c.values[:2] != ("holonomic", "[]"))
+    for world in plan.worlds:
+        rows = result.results[world.name].rows
+        assert all(r["status"] == "ok" for r in rows)
+        seeds = {c.values: sorted(r["seed"] for r in rows if r["combo"] == c.index)
+                 for c in world.plan.combos}
+        assert len(set(map(tuple, seeds.values()))) == 1      # paired: the same seeds each
+    unicycle_mud = plan.worlds[0].plan.combos[3]
+    assert unicycle_mud.values == ("unicycle, mud",)
     assert unicycle_mud.world.robots.unicycle.shape == "box"
+    assert unicycle_mud.world.terrain[0].name == "mud"
 
 
 def test_each_combination_is_compared_with_holonomic_robots_on_open_ground(short_study):
-    settings, _, results = short_study
-    report = analyse(results, settings)
+    plan, _, rows = short_study
+    report = analyse(plan, rows)
     paper = report["methods"]["Method 1"]["modes"]["paper"]
     assert set(paper) == {"holonomic, open", "holonomic, mud", "unicycle, open",
                           "unicycle, mud"}
@@ -56,8 +59,8 @@ def test_each_combination_is_compared_with_holonomic_robots_on_open_ground(short
 
 
 def test_the_report_names_its_command_and_has_a_table_per_method_and_mode(short_study):
-    settings, _, results = short_study
-    report = analyse(results, settings)
+    plan, _, rows = short_study
+    report = analyse(plan, rows)
     text = render(report, "python -m herdphys robot-study --out X")
     assert "    python -m herdphys robot-study --out X" in text
     assert text.count("### paper mode") == 1 and text.count("### contact mode") == 1
