@@ -55,7 +55,7 @@ def tiny(tmp_path: Path) -> Path:
     write(tmp_path / "field.yaml", world)
     return write(tmp_path / "variants.yaml", {
         "worlds": ["field.yaml"], "seeds": 3, "set": {"time": {"duration": 60}},
-        "baseline": "bare",
+        "baseline": "bare", "metrics": ["time_to_goal", "max_path_deviation", "mean_gain"],
         "variants": {"bare": {}, "same": {}, "faster": {"controller": {"k_L": 8.0}}}})
 
 
@@ -116,8 +116,8 @@ def test_gentle_strikes_less_than_the_bare_method_on_crossing_with_an_interval_b
         "baseline": "bare", "metrics": ["robot_cow_strikes", "time_to_goal"],
         "variants": {"bare": {}, "gentle": {"controller": {"collision_aware": ["gentle"]}}}})
     out = tmp_path / "out"
-    done = run_cli("compare", variants, "--out", out, "--workers", "1", "--quiet")
-    assert done.returncode == 0, done.stderr
+    code, _, stderr = cli("compare", variants, "--out", out, "--workers", "1", "--quiet")
+    assert code == 0, stderr
     (strikes,) = [r for r in read_paired(out / "paired.csv")
                   if r["metric"] == "robot_cow_strikes" and r["world"] == "crossing"]
     assert strikes["n"] == 4
@@ -142,7 +142,7 @@ def test_a_plugin_layer_named_in_a_variant_is_applied_and_its_telemetry_is_in_ru
         "variants": {"bare": {}, "ease": {"plugins": ["layers/my_layer.py"],
                                           "controller": {"collision_aware": ["ease"]}}}})
     out = tmp_path / "out"
-    done = run_cli("compare", variants, "--out", out, "--workers", "2", "--quiet")
+    done = run_cli("compare", variants, "--out", out, "--workers", "1", "--quiet")
     assert done.returncode == 0, done.stderr
     assert "plugin: importing" in done.stderr and "variants.ease: plugins[0]" in done.stderr
     runs = rows_of(out / "runs.csv")
@@ -239,7 +239,7 @@ def test_a_bad_variants_file_is_one_line_naming_the_file_and_the_key(tiny, text,
     variants = tiny.parent / "variants.yaml"
     variants.write_text(text)
     out = tiny.parent / "out"
-    code, stdout, stderr = cli("compare", variants, "--out", out)
+    code, _, stderr = cli("compare", variants, "--out", out)
     assert code == 2
     (got,) = stderr.strip().splitlines()
     assert got.startswith(f"error: {variants.parent / line}" if line.startswith("variants")
@@ -269,3 +269,28 @@ def test_a_folder_holding_another_comparison_is_refused_without_force(tiny, tmp_
     code, _, stderr = cli("compare", other, "--out", out, "--quiet", "--force", "--workers", "1")
     assert code == 0, stderr
     assert "9.0" in (out / "compare.json").read_text()
+
+
+def test_the_walkthrough_s_layer_is_the_example_plugin_as_shipped():
+    text = (ROOT / "docs" / "compare.md").read_text()
+    start = text.index("## 1. Write a layer")
+    block = text[text.index("```python\n", start) + 10:text.index("```", text.index(
+        "```python\n", start) + 10)]
+    example = EXAMPLE_LAYER.read_text()
+    for line in block.splitlines():
+        code = line.split("  #")[0].rstrip()
+        assert code in example, code
+
+
+@pytest.mark.slow
+def test_the_walkthrough_s_comparison_runs_on_quick(tmp_path):
+    out = tmp_path / "ease"
+    done = run_cli("compare", "examples/compare-ease.yaml", "--out", out, "--quick",
+                   "--seeds", "2", "--workers", "2", "--quiet")
+    assert done.returncode == 0, done.stderr
+    report = (out / "report.md").read_text()
+    assert "--quick: 2 seeds instead of 10; every run cut at 1500 s" in report
+    assert "## random-102" in report and "| ease |" in report
+    runs = rows_of(out / "runs.csv")
+    assert len(runs) == 5 * 3 * 2
+    assert all(r["mean_ease_capped"] != "" for r in runs if r["variant"] == "ease")

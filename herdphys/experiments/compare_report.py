@@ -58,8 +58,9 @@ def difference(p: Paired) -> str:
     return text
 
 
-def _where(n: int, total: int) -> str:
-    return "every world" if n == total else f"{n} of {total} worlds"
+def _names(worlds: Sequence[str], most: int = 3) -> str:
+    """``crossing, gate`` (or ``5 worlds`` when there are many)."""
+    return ", ".join(worlds) if len(worlds) <= most else f"{len(worlds)} worlds"
 
 
 def everywhere(plan: ComparePlan, table: Sequence[Paired]) -> list[str]:
@@ -88,10 +89,13 @@ def everywhere(plan: ComparePlan, table: Sequence[Paired]) -> list[str]:
                     f" on the {len(cells)} worlds where it has values"
                 agreed.append(f"`{metric}` {what}{lines_where}, pooled {difference(pooled)}")
             else:
-                counts = [f"{v} on {sum(1 for c in cells if c.verdict == v)}"
+                counts = [f"{v} on {_names([c.world for c in cells if c.verdict == v])}"
                           for v in ("better", "worse", "higher", "lower")
                           if any(c.verdict == v for c in cells)]
-                mixed.append(f"`{metric}` ({', '.join(counts)} of {len(cells)})")
+                unsure = sum(1 for c in cells if c.verdict is None)
+                if unsure:
+                    counts.append(f"no clear difference on the other {unsure}")
+                mixed.append(f"`{metric}` ({'; '.join(counts)})")
         where = "on every world" if len(worlds) > 1 else f"on {worlds[0]}"
         parts = []
         if agreed:
@@ -117,6 +121,14 @@ def _baseline_mean(plan: ComparePlan, rows: Rows, world: str, metric: str) -> st
     return num(est.mean)
 
 
+def _unpaired(plan: ComparePlan, rows: Rows, world: str, variant: str, metric: str) -> str:
+    """A metric only the variant has (its own layer's telemetry, say): its mean, unpaired."""
+    worlds = [w.name for w in plan.worlds] if world == ALL else [world]
+    values = [value(r, metric) for w in worlds for r in rows[w] if r["variant"] == variant]
+    est = summarize([v for v in values if v is not None])
+    return "–" if est.mean is None else f"{num(est.mean)} (the baseline has none)"
+
+
 def world_table(plan: ComparePlan, rows: Rows, world: str, table: Sequence[Paired]
                 ) -> list[str]:
     by = {(p.variant, p.metric): p for p in table if p.world == world}
@@ -133,7 +145,7 @@ def world_table(plan: ComparePlan, rows: Rows, world: str, table: Sequence[Paire
         for metric in plan.metrics:
             p = by[(variant, metric)]
             if p.n == 0:
-                cells.append("–")
+                cells.append(_unpaired(plan, rows, world, variant, metric))
                 continue
             cell = f"{num(p.variant_mean)}<br>{difference(p)}"
             if p.n != seeds:
@@ -149,10 +161,10 @@ def render(plan: ComparePlan, table: Sequence[Paired], rows: Rows, command: str,
     failed = {w: sum(1 for r in world_rows if r["status"] != "ok")
               for w, world_rows in rows.items()}
     n_worlds, n_variants = len(plan.worlds), len(plan.variants)
-    title = plan.spec.title or "Comparison"
     lines = [
-        f"# {title}: every variant against {plan.baseline}",
+        f"# {plan.spec.title or 'Every variant against ' + plan.baseline}",
         "",
+        f"Every variant against **{plan.baseline}**: "
         f"{n_worlds} world{'s' if n_worlds != 1 else ''} x {n_variants} variants x "
         f"{plan.seeds} seeds = {plan.size} runs ({sum(failed.values())} failed), paired by seed: "
         "every variant ran on the baseline's seeds of each world. Under each mean, the mean "
