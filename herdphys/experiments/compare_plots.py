@@ -1,6 +1,7 @@
 """A comparison's figures: per metric, each variant's paired difference from the baseline with
 its 95% interval, a row per world (and the pooled row). Drawn with matplotlib's object API on
-the Agg canvas (no pyplot state, no display), so they draw the same on a server.
+the Agg canvas (no pyplot state, no display), so they draw the same on a server; matplotlib is
+imported when a figure is drawn, never by importing this module.
 """
 
 from __future__ import annotations
@@ -10,13 +11,12 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
-
 from herdphys.experiments.paired import Paired
 from herdphys.experiments.variants import ALL
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
     from herdphys.experiments.compare_plan import ComparePlan
 
 MARKERS = "osD^vP*Xh<>"
@@ -29,6 +29,8 @@ def figure_name(metric: str) -> str:
 def metric_figure(plan: ComparePlan, metric: str, table: Sequence[Paired]) -> Figure:
     """One metric: a row per world, each variant a marker at its mean difference with a
     horizontal bar for its interval, and a line at 0 (no difference)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # only where figures are drawn
+    from matplotlib.figure import Figure
     worlds = [w.name for w in plan.worlds] + ([ALL] if len(plan.worlds) > 1 else [])
     variants = [v for v in plan.variants if v != plan.baseline]
     by = {(p.world, p.variant): p for p in table if p.metric == metric}
