@@ -94,6 +94,8 @@ class ComparePlan:
     metrics: tuple[str, ...]
     seeds: int
     quick: QuickCut | None = None
+    base_seed: int | None = None
+    """The base seed given (the file's ``seed`` or ``--seed``); None: each world's own."""
 
     @property
     def variants(self) -> tuple[str, ...]:
@@ -129,7 +131,7 @@ class ComparePlan:
             "worlds": [{"name": w.name, "file": w.plan.world_path, "sha256": w.plan.world_sha256,
                         "set": list(w.plan.overrides)} for w in self.worlds],
             "variants": {c.values[0]: list(c.assignments) for c in self.worlds[0].plan.combos},
-            "seed": self.worlds[0].plan.base_seed if self.spec.base_seed is not None else None,
+            "seed": self.base_seed,
             "seeds": self.seeds,
             "quick": self.quick.describe() if self.quick is not None else None,
             "herdphys_version": __version__,
@@ -163,7 +165,7 @@ def plan_compare(spec: CompareSpec, *, quick: bool = False, seeds: int | None = 
     if cut is not None:
         quick_cut = QuickCut(n, spec.seeds, cut.duration, longest,
                              tuple(w.name for w in planned), len(spec.worlds))
-    return ComparePlan(spec, tuple(planned), metrics, n, quick_cut)
+    return ComparePlan(spec, tuple(planned), metrics, n, quick_cut, base_seed)
 
 
 def _plan_one(spec: CompareSpec, source: WorldSource, seeds: int, base_seed: int | None,

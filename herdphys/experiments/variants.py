@@ -228,7 +228,7 @@ def study_names() -> list[str]:
 def find_variants(given: str) -> Path:
     """``given`` if it is a file; a bare name (``layers``) is the shipped study of that name."""
     path = Path(given)
-    if path.exists() or path.parent != Path(".") or path.suffix not in ("", ".yaml"):
+    if path.is_file() or path.parent != Path(".") or path.suffix not in ("", ".yaml"):
         return path
     shipped = shipped_studies() / f"{path.stem}.yaml"
     return shipped if shipped.is_file() else path
