@@ -1,24 +1,26 @@
 """Generated worlds, valid and corrupted, and the one rule every outcome must keep.
 
 Shared by ``tests/test_fuzz.py`` (a few examples, derandomized, in the suite) and
-``tools/fuzz.py`` (thousands). Every world goes through loading and a few simulation steps, and
-ends in one of three ways:
+``tools/fuzz.py`` (thousands). Every world goes through loading, building (placing the bodies)
+and a few simulation steps, and ends in one of four ways:
 
 * ``ran``: it loaded and stepped;
 * ``bad input``: a :class:`~herdphys.schema.errors.WorldError` of one to five one-line problems,
-each
-  naming the file (or ``--set``), in a user's words;
-* ``fault``: a :class:`~herdphys.schema.errors.SimulationError` (exit 1);
+  each naming the file (or ``--set``), in a user's words;
+* ``fault``: a :class:`~herdphys.schema.errors.SimulationError` (exit 1) in a step;
 * ``known finding``: a world that would run into one of the simulation's ``FINDINGS`` (see
   :func:`known_finding`), left out of the stepping and counted.
 
-Anything else (any other exception) is a failure: a traceback a user would see.
+Anything else is a failure: any other exception (a traceback a user would see), or a world that
+loads but is refused or faults when it is built, before its first step (then ``check``, which
+builds nothing, would have passed bad input).
 
-Where a value is excluded from the generated range, a comment names the reason; those are
-findings inside the simulation step, left to it (``FINDINGS`` lists them).
+Corrupted worlds put the extremes (:data:`HUGE`) in every numeric key, counts included. Where
+a valid world's range stops short of an extreme, a comment names the reason; those are findings
+inside the simulation step, left to it (``FINDINGS`` lists them).
 
-The simulation runs its kernels as plain Python here (``jit=False``), as ``check`` and short
-runs do: compiling them would cost seconds and change nothing that is checked.
+The simulation runs its kernels as plain Python here (``jit=False``), as short runs do:
+compiling them would cost seconds and change nothing that is checked.
 """
 
 from __future__ import annotations
@@ -65,15 +67,9 @@ FINDINGS = {
 }
 """Findings inside the simulation step (not loading): excluded below where named."""
 
-UNCAPPED_KEYS = {
-    # Counts set the work of placement and of every step: refusing sizes the machine cannot
-    # place or hold is the limits check's job; here they stay small so examples stay quick.
-    "count",
-    # More pymunk steps per dt: a huge number is a long run (not a hang of loading).
-    "substeps",
-    "max_speed",   # FINDINGS["huge-max-speed"]
-}
-"""Keys whose values are never replaced by huge numbers in :func:`corrupted_worlds`."""
+BIG_WORLD = 5000
+"""Cows and robots a world may have here to be placed and stepped: a bigger herd the limits
+let through is a long run, not a hang of loading (counts get huge values like any key)."""
 
 Raw = dict[str, Any]
 
@@ -222,7 +218,15 @@ def _controller(draw: Any, method: str) -> Raw:
 
 # -- corrupted worlds -----------------------------------------------------------------------
 
-HUGE = [1e300, -1e300, 1e-300, -1e-300, 2**63, -(2**63), 10**40, 1.7976931348623157e308]
+EXTREME_FLOATS = [1e300, -1e300, 1e-300, -1e-300, 1.7976931348623157e308, 5e-324, 1e11, -1e11,
+                  1.0000001e7]
+"""Floats at the edges: near the largest and smallest doubles, 10^11 m (a herd started that far
+off the map), and just past the largest coordinate a world allows."""
+EXTREME_INTS = [2**31, 2**63, -(2**63), 10**40, 10**400]
+"""Whole numbers beyond any count: past 32 and 64 bits, and past the largest double."""
+HUGE = [*EXTREME_FLOATS, *EXTREME_INTS]
+OFFSET = 1e11
+"""What the ``offset`` corruption adds to a number: a point or a radius 10^11 m further out."""
 JUNK = st.one_of(
     st.none(), st.booleans(), st.integers(-(10**6), 10**6),
     st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=8),
@@ -244,6 +248,10 @@ def _places(value: Any, at: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
     return found
 
 
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
 def _parent(world: Raw, at: tuple[Any, ...]) -> Any:
     node: Any = world
     for token in at[:-1]:
@@ -254,16 +262,18 @@ def _parent(world: Raw, at: tuple[Any, ...]) -> Any:
 @st.composite
 def corrupted_worlds(draw: Any) -> Raw:
     """A valid world with one to three things broken: a key dropped, renamed or added, a value
-    of the wrong kind, out of range, zero, huge or tiny, a list entry repeated (a point twice),
-    or a whole section replaced."""
+    of the wrong kind, out of range, zero, huge or tiny (the extremes of floats and of whole
+    numbers, in any numeric key, counts included), moved 10^11 m, a list entry repeated (a
+    point twice), or a whole section replaced. Half the time the thing broken is a number."""
     world = draw(valid_worlds())
     for _ in range(draw(st.integers(1, 3))):
         places = [p for p in _places(world) if p]
-        at = draw(st.sampled_from(places))
+        numbers = [p for p in places if _is_number(_parent(world, p)[p[-1]])]
+        at = draw(st.sampled_from(numbers if numbers and draw(st.booleans()) else places))
         parent = _parent(world, at)
         key = at[-1]
-        kind = draw(st.sampled_from(["drop", "rename", "add", "junk", "huge", "negate",
-                                     "scale", "zero", "repeat"]))
+        kind = draw(st.sampled_from(["drop", "rename", "add", "junk", "huge", "huge", "offset",
+                                     "negate", "scale", "zero", "repeat"]))
         if kind == "repeat" and isinstance(parent, list):   # a point twice, a region twice
             parent.insert(key, copy.deepcopy(parent[key]))
         elif kind == "zero" and isinstance(parent[key], int | float):
@@ -277,17 +287,77 @@ def corrupted_worlds(draw: Any) -> Raw:
         elif kind == "add" and isinstance(parent, dict):
             parent[draw(st.text(string.ascii_lowercase + "_", min_size=1, max_size=8))] = (
                 draw(JUNK))
-        elif kind == "huge" and at[-1] not in UNCAPPED_KEYS and at[-2:-1] != ("positions",):
+        elif kind == "huge":
             parent[key] = draw(st.sampled_from(HUGE))
+        elif kind == "offset" and _is_number(parent[key]):
+            parent[key] = parent[key] + draw(st.sampled_from([OFFSET, -OFFSET]))
         elif kind == "negate" and isinstance(parent[key], int | float):
             parent[key] = -parent[key]
         elif kind == "scale" and isinstance(parent[key], float):
-            parent[key] = parent[key] * draw(st.sampled_from([0.0, 1e-9, 1e9]))
+            parent[key] = parent[key] * draw(st.sampled_from([0.0, 1e-9, 1e9, 1e-300, 1e300]))
         else:
             parent[key] = draw(JUNK)
         if not isinstance(world, dict):   # pragma: no cover - the top is never replaced
             break
     return world
+
+
+# -- every numeric key at every extreme --------------------------------------------------
+
+FULL_BASE = Path(__file__).resolve().parent.parent / "worlds" / "paper-unicycle-mud.yaml"
+FULL_SECTIONS: Raw = {
+    "physics": {"collisions": True, "broadphase": "hash", "hash_cell": 2.0},
+    "herd": {"spacing": 1.6, "interaction": "approximate"},
+    "robots": {"drive": {"max_speed": 2.0}},
+    "fences": [{"polyline": [[300, 20], [300, 60]], "thickness": 0.3}],
+    "output": {"record_cows": {"every": 2}},
+}
+FULL_CONTROLLERS: list[Raw] = [
+    {"method": "fixed_gain"},
+    {"method": "adaptive_gain"},
+    {"method": "potential_field", "explore": {"alpha": 10.0, "ramp": 50.0}},
+]
+LAYERS = [{"name": "gentle", "braking": 0.2}, {"name": "unblock"}, {"name": "slide"}]
+
+
+def full_worlds() -> list[Raw]:
+    """Resolved worlds (every default written out) that give every numeric key of the schema
+    a value: the paper's map with box-shaped unicycle robots, mud, danger circles and a fence
+    in contact mode, every optional number set, each method under every layer."""
+    from herdphys.io.loading import dump_world
+
+    base = yaml.safe_load(FULL_BASE.read_text())
+    worlds = []
+    for controller in FULL_CONTROLLERS:
+        raw = copy.deepcopy(base)
+        for section, values in FULL_SECTIONS.items():
+            if isinstance(values, dict):
+                raw.setdefault(section, {}).update(copy.deepcopy(values))
+            else:
+                raw[section] = copy.deepcopy(values)
+        raw["danger"].append({"name": "P", "polygon": [[100, 300], [140, 300], [120, 340]],
+                              "influence": 40.0, "k_obst": 100.0})
+        raw["controller"] = {**controller, "collision_aware": LAYERS}
+        worlds.append(yaml.safe_load(dump_world(parse_world(raw, SOURCE))))
+    return worlds
+
+
+def extreme_cases(values: list[Any] = HUGE) -> list[tuple[str, Raw]]:
+    """Each of :func:`full_worlds` with one numeric key set to one of ``values`` (and moved
+    10^11 m): every numeric key of the schema at every extreme, labelled ``key = value``."""
+    cases = []
+    for world in full_worlds():
+        method = world["controller"]["method"]
+        for at in _places(world):
+            if not at or not _is_number(_parent(world, at)[at[-1]]):
+                continue
+            value = _parent(world, at)[at[-1]]
+            for extreme in [*values, value + OFFSET]:
+                case = copy.deepcopy(world)
+                _parent(case, at)[at[-1]] = extreme
+                label = ".".join(map(str, at))
+                cases.append((f"{method}: {label} = {str(extreme)[:24]}", case))
+    return cases
 
 
 # -- odd YAML text --------------------------------------------------------------------------
@@ -358,7 +428,10 @@ MAX_SUBSTEPS = 1000
 
 
 def known_finding(world: Any) -> str | None:
-    """Which of ``FINDINGS`` a loaded world would run into, if any."""
+    """Which of ``FINDINGS`` a loaded world would run into, if any (or ``long run``: a world
+    too big or too finely stepped to step here, as asked)."""
+    if world.herd.size + world.robots.size > BIG_WORLD:
+        return "long run"
     if world.controller.method == "potential_field" and 0.0 < world.herd.model.theta1 < 1e-100:
         return "method3-tiny-theta1"
     if world.physics.collisions and world.time.substeps == "auto":
@@ -379,67 +452,78 @@ def expected_of_valid(world: Raw) -> set[str]:
     return {"ran"}
 
 
-def outcome_of_world(world: Any, steps: int = STEPS) -> str:
-    """Load a raw world and step it: ``ran``, ``bad input`` or ``fault`` (else it raises)."""
+def built(world: Any, source: str) -> Any:
+    """The simulation of a world that loaded. Whatever loads must build: a start the
+    simulation refuses (a body already far off the map, a herd that cannot be placed) is bad
+    input that validation, and so ``check``, which builds nothing, must have refused."""
     from herdphys.engine.sim import Simulation
 
     try:
-        loaded = parse_world(world, SOURCE) if isinstance(world, dict) else None
-        if loaded is None:
-            raise AssertionError("a generated world is always a mapping")
-        if known_finding(loaded) is not None:
-            return "known finding"
-        simulation = Simulation(loaded, SOURCE, jit=False)
+        return Simulation(world, source, jit=False)
+    except (WorldError, SimulationError) as error:
+        raise AssertionError(f"a world that loads is refused when built: {error}") from error
+
+
+def _stepped(world: Any, source: str, steps: int) -> str:
+    if known_finding(world) is not None:
+        return "known finding"
+    simulation = built(world, source)
+    try:
         for _ in range(steps):
             simulation.step()
-    except WorldError as error:
-        check_bad_input(error)
-        return "bad input"
     except SimulationError:
         return "fault"
     return "ran"
 
 
+def outcome_of_world(world: Any, steps: int = STEPS) -> str:
+    """Load a raw world, build it and step it: ``ran``, ``bad input`` or ``fault`` (else it
+    raises)."""
+    if not isinstance(world, dict):
+        raise AssertionError("a generated world is always a mapping")
+    try:
+        loaded = parse_world(world, SOURCE)
+    except WorldError as error:
+        check_bad_input(error)
+        return "bad input"
+    return _stepped(loaded, SOURCE, steps)
+
+
 def outcome_of_file(data: bytes, steps: int = STEPS) -> str:
     """Write ``data`` as a world file, load it and step it (as :func:`outcome_of_world`)."""
-    from herdphys.engine.sim import Simulation
-
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / SOURCE
         path.write_bytes(data)
         try:
             loaded = load_world(path)
-            if known_finding(loaded) is not None:
-                return "known finding"
-            simulation = Simulation(loaded, str(path), jit=False)
-            for _ in range(steps):
-                simulation.step()
         except WorldError as error:
             check_bad_input(error, str(path))
             return "bad input"
-        except SimulationError:
-            return "fault"
-    return "ran"
+        return _stepped(loaded, str(path), steps)
 
 
 def outcome_of_command(data: bytes, run: bool,
                        main: Callable[[list[str]], int] | None = None) -> str:
-    """``herdphys check FILE`` (and, if it is valid and short, ``herdphys FILE --headless``)
-    in this process: exit 0, 1 or 2, every stderr line an ``error:`` or ``warning:`` line."""
+    """``herdphys check FILE`` in this process, then, with ``run``, the world built and (if it
+    is short) ``herdphys FILE --headless``: exit 0, 1 or 2, every stderr line an ``error:`` or
+    ``warning:`` line. ``check`` builds and steps nothing, so it answers every file, worlds
+    with findings inside the simulation included."""
     if main is None:
         from herdphys.cli import main
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / SOURCE
         path.write_bytes(data)
-        with contextlib.suppress(WorldError):
-            if known_finding(load_world(path)) is not None:
-                return "known finding"
         code, err = _call(main, ["check", str(path)])
         _check_stderr(code, err)
-        if code != 0 or not run:
-            return {0: "ran", 2: "bad input"}[code]
+        if code == 2:
+            return "bad input"
+        if not run:
+            return "ran"
         world = load_world(path)
-        if world.max_steps > 10 * STEPS:   # the check passed; a long run is not the point here
+        if known_finding(world) is not None:
+            return "known finding"
+        built(world, str(path))
+        if world.max_steps > 10 * STEPS:   # a long run is not the point here
             return "ran"
         out = Path(folder) / "run"
         code, err = _call(main, [str(path), "--headless", "--quiet", "--out", str(out)])

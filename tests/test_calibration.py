@@ -114,3 +114,31 @@ def test_the_command_refuses_a_folder_that_holds_something_else(tmp_path, capsys
     (tmp_path / "old.txt").write_text("x")
     code, _, stderr = calibrate_cli(capsys, "--out", tmp_path)
     assert code == 2 and "not empty" in stderr
+
+
+def test_the_slopes_interval_comes_from_the_runs_scatter_and_needs_three_runs():
+    result = calibrate(worlds([6, 8]), runs=1, workers=1)
+    assert result.slope_interval() is None          # two points: a line, and no scatter
+    result = calibrate(worlds([4, 6, 8]), runs=2, workers=1)
+    lo, hi = result.slope_interval()
+    slope, _, _ = result.fit()
+    assert lo < slope < hi
+    n = np.array([c.n for c in result.curves], dtype=float)
+    v = np.array([c.speed for c in result.curves])
+    fitted = np.polyfit(n, v, 1, cov=True)[1]       # numpy's own standard error, t with 4 df
+    assert (hi - lo) / 2 == pytest.approx(2.7764451 * np.sqrt(fitted[0, 0]), rel=1e-6)
+
+
+def test_the_command_says_when_its_runs_are_too_few_to_compare_with_the_paper(tmp_path,
+                                                                              capsys):
+    code, stdout, _ = calibrate_cli(capsys, "--leaders", "6", "8", "--runs", "1",
+                                    "--out", tmp_path / "one")
+    assert code == 0
+    assert "2 runs are too few to compare with the paper" in stdout
+    code, stdout, _ = calibrate_cli(capsys, "--leaders", "6", "8", "--runs", "2",
+                                    "--out", tmp_path / "two")
+    assert code == 0
+    line = next(text for text in stdout.splitlines() if "slope 95% interval" in text)
+    assert "from 4 runs" in line and "this fit has n = 6, 8 only" in line
+    data = json.loads((tmp_path / "two" / "calibration.json").read_text())
+    assert len(data["slope_interval"]) == 2

@@ -45,3 +45,16 @@ def test_the_command_exits_1_naming_the_check_and_2_for_an_unknown_name():
     assert unknown.returncode == 2 and unknown.stderr.startswith("error: check-controller nope")
     with pytest.raises(UsageError):
         check_controller("nope")
+
+
+@pytest.mark.parametrize(("layers", "unknown", "meant"), [
+    ("[gentle]", "[gentle]", "gentle"),          # the world file's list form
+    ("gentle,sldie", "sldie", "slide"),
+], ids=["a list", "a typo"])
+def test_layers_that_name_no_layer_are_a_usage_error_naming_the_flag(layers, unknown, meant):
+    done = run_cli("check-controller", "fixed_gain", "--layers", layers, "--steps", "5")
+    assert done.returncode == 2 and not done.stdout
+    (line,) = done.stderr.splitlines()
+    assert line.startswith(f"error: --layers {layers}: '{unknown}' is not a layer "
+                           f"(did you mean '{meant}'?)")
+    assert "give layer names separated by commas, e.g. --layers gentle,slide" in line

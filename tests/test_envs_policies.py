@@ -133,6 +133,27 @@ def test_a_saved_policy_runs_from_the_command_line_without_the_learning_librarie
     assert metrics["method"] == "policy" and metrics["steps"] == 50
 
 
+@pytest.mark.parametrize("use", [
+    "from herdphys.envs.gym_env import HerdingEnv",
+    "herdphys.envs.parallel_env(world='worlds/crossing.yaml')",
+], ids=["gymnasium env", "pettingzoo env"])
+def test_the_environments_without_the_rl_extra_say_in_one_line_what_to_install(use):
+    code = textwrap.dedent(f"""
+        import sys
+        for name in {LEARNING!r}:
+            sys.modules[name] = None          # as if the rl extra were not installed
+        import herdphys.envs                  # imports: the policy controller needs it
+        try:
+            {use}
+        except ImportError as exc:
+            print(exc)
+    """)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "herdphys.envs needs gymnasium: pip install 'herdphys[rl]'"
+
+
 def test_a_gaussian_policy_acts_with_the_mean_of_its_clipped_actions():
     from herdphys.envs.policies import clipped_gaussian_mean
 

@@ -116,3 +116,32 @@ def test_a_part_of_a_run_starts_at_start_ends_at_end_and_keeps_the_earlier_trail
     assert [f.index for f in frames] == [0, 1, 2, 3, 4]
     assert frames[0].trail == 3  # the rows at 0, 10, 20 are already on the trail
     assert frames[-1].cows[0, 0] == pytest.approx(58.0)  # between the rows at 50 and 60
+
+
+def test_a_stacked_controller_title_wraps_to_fit_the_panel_at_the_default_size():
+    from herdphys.render.scene import Scene
+
+    world = load_world(WORLDS / "crossing.yaml",
+                       ["controller.collision_aware=[unblock, slide, gentle]"])
+    assert world.controller.title == "Method 1 · fixed gain + unblock + slide + gentle"
+    scene = Scene(world, frame_size(world_extent(world), None))
+    panel = scene._make_panel(())
+    room = panel.rect.width - 2 * panel.label_x
+    whole = scene.fonts.text(world.controller.title, (0, 0, 0)).get_width()
+    assert whole > room                               # on one line it would be cut
+    assert len(panel.title_widths) == 3               # the name, then the title on two lines
+    assert max(panel.title_widths) <= room
+
+
+def test_titles_break_before_a_layers_plus_and_cut_a_word_too_long_for_any_line():
+    from herdphys.render.scene import Fonts
+
+    fonts = Fonts(16)
+    size = fonts.regular.size
+    title = "Method 1 · fixed gain + unblock + slide + gentle"
+    width = max(size("Method 1 · fixed gain")[0], size("+ unblock + slide")[0])
+    assert size("+ unblock + slide + gentle")[0] > width
+    assert fonts.lines(title, width) == ["Method 1 · fixed gain", "+ unblock + slide",
+                                         "+ gentle"]
+    cut = fonts.lines("a-world-name-far-too-long-for-any-panel", 120)
+    assert len(cut) == 1 and cut[0].endswith("…") and size(cut[0])[0] <= 120

@@ -214,4 +214,32 @@ def test_render_can_keep_to_a_part_of_the_run(tmp_path, recorded):
     assert done.returncode == 0, done.stderr
     assert len(frames_in(tmp_path / "f")) == 5  # t = 50, 70, 90, 110, 115
     done = run_cli("render", recorded / "run", "--start", "80", "--end", "40")
-    assert done.returncode == 2 and "after --start" in done.stderr
+    assert done.returncode == 2 and "--end 40: must not be before --start 80" in done.stderr
+
+
+def test_the_same_start_and_end_render_the_one_frame_at_that_time(tmp_path, recorded):
+    done = run_cli("render", recorded / "run", "--frames", tmp_path / "f", *TIMING, *SMALL,
+                   "--start", "100", "--end", "100")
+    assert done.returncode == 0, done.stderr
+    assert "1 frame," in done.stdout
+    (only,) = frames_in(tmp_path / "f")
+    assert (pixels(only) == pixels(frames_in(recorded / "live")[50])).all()  # t = 100
+
+
+def test_every_k_keeps_every_kth_frame_and_the_last_numbered_on(tmp_path, recorded):
+    done = run_cli("render", recorded / "run", "--frames", tmp_path / "f", *TIMING, *SMALL,
+                   "--every", "30")
+    assert done.returncode == 0, done.stderr
+    kept = frames_in(tmp_path / "f")
+    assert [p.name for p in kept] == [f"frame_{i:06d}.png" for i in range(5)]
+    every = frames_in(recorded / "live")
+    for frame, i in zip(kept, [0, 30, 60, 90, FRAMES - 1], strict=True):
+        assert (pixels(frame) == pixels(every[i])).all()
+    assert "5 of 101 frames: one in 30 and the last" in done.stdout
+
+
+def test_every_needs_frames_and_a_whole_number(tmp_path, recorded):
+    done = run_cli("render", recorded / "run", "--video", tmp_path / "v.mp4", "--every", "3")
+    assert done.returncode == 2 and "--every 3" in done.stderr and "--frames" in done.stderr
+    done = run_cli("render", recorded / "run", "--frames", tmp_path / "f", "--every", "0")
+    assert done.returncode == 2 and "--every" in done.stderr

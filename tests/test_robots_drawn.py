@@ -91,3 +91,42 @@ def test_the_map_figure_draws_and_labels_the_terrain():
     draw_map(ax, world)
     assert any(t.get_text() == "mud ×0.3" for t in ax.texts)
     assert len(ax.patches) >= 2                      # the map's rectangle and the mud
+
+
+def _nose_reach(world: dict, size: tuple[int, int] | None = None) -> tuple[float, float]:
+    """How far (px) the leader's heading line reaches from its centre, heading east, and the
+    leader body's own reach, on a frame of ``size`` (default: the default frame)."""
+    from herdphys.render import style
+    from herdphys.render.scene import Scene
+    from herdphys.render.timeline import History, frame_from_row
+    from herdphys.render.view import frame_size, world_extent
+
+    loaded = parse_world(world, "test")
+    scene = Scene(loaded, size or frame_size(world_extent(loaded), None))
+    robot = np.array(loaded.robots.positions[0])
+    row = Row.of(t=0.0, cows=np.array([[180.0, 180.0]]), robots=robot[None],
+                 robot_headings=np.array([0.0]))
+    surface = scene.draw(frame_from_row(row, History()))
+    x, y = (round(v) for v in scene.view.point(*robot))
+    reach = 0
+    while tuple(surface.get_at((x + reach + 1, y))[:3]) == style.ROBOT_NOSE:
+        reach += 1
+    body = max(loaded.robots.radius * scene.view.scale, scene._robot_r * 1.45)
+    return reach, body
+
+
+def test_a_unicycles_heading_line_is_clearly_visible_at_the_default_frame_size():
+    # The paper's map at the default 1280 px: a 0.5 m robot is about 1 px to scale.
+    world = minimal_world(map={"width": 600, "height": 400}, herd={"positions": [[180, 180]]},
+                          robots={"positions": [[100.0, 100.0]], "dynamics": "unicycle"})
+    reach, body = _nose_reach(world)
+    assert reach >= body + 9       # about ten pixels past the body, not the two it was
+
+
+def test_a_unicycles_heading_line_grows_with_the_body_when_zoomed_in():
+    world = minimal_world(map={"width": 60, "height": 40}, herd={"positions": [[50, 30]]},
+                          robots={"positions": [[20.0, 20.0]], "radius": 2.0,
+                                  "dynamics": "unicycle"})
+    reach, body = _nose_reach(world, (1280, 864))
+    assert body > 30               # the body is drawn to scale, large
+    assert reach >= 1.7 * body     # and its heading line reaches most of a body further

@@ -186,7 +186,31 @@ def summary(data: dict[str, Any], out: Path) -> str:
         f"fit:   v_n = {data['slope']:.5f} n {data['intercept']:+.5f}   (r2 = {data['r2']:.4f})",
         f"paper: v_n = {paper['slope']:.5f} n {paper['intercept']:+.5f}   "
         f"(slope {100 * data['slope_vs_paper']:+.1f}% vs the paper)",
+        _against_paper(data),
         f"far-field theory: slope {data['far_field_slope']:.5f} (theta1 / (m (1 - a)))",
         f"written: {out}{os.sep}calibration.json, separation.csv, fig5-7 PNGs",
     ]
     return "\n".join(lines)
+
+
+def _against_paper(data: dict[str, Any]) -> str:
+    """Whether the runs can tell the fitted slope from the paper's: its 95% interval (see
+    :meth:`~herdphys.experiments.calibration.Calibration.slope_interval`)."""
+    from herdphys.experiments.calibration import DEFAULT_LEADERS as PAPER_LEADERS  # Fig. 7's
+
+    runs = sum(len(row["speeds"]) for row in data["per_n"])
+    interval, paper = data["slope_interval"], data["paper"]["slope"]
+    if interval is None:
+        return (f"       {runs} runs are too few to compare with the paper: a line through "
+                "two points leaves no scatter to judge it by (give more --runs or --leaders)")
+    lo, hi = interval
+    if lo <= paper <= hi:
+        verdict = f"it holds the paper's {paper:.5f}: these runs cannot tell the two apart"
+    else:
+        verdict = f"the paper's {paper:.5f} is outside it"
+    leaders = [row["n"] for row in data["per_n"]]
+    if leaders != list(PAPER_LEADERS):
+        shown = ", ".join(map(str, leaders))
+        verdict += (f" (the paper fitted n = {PAPER_LEADERS[0]} to {PAPER_LEADERS[-1]}; this "
+                    f"fit has n = {shown} only)")
+    return f"       slope 95% interval [{lo:.5f}, {hi:.5f}] from {runs} runs: {verdict}"

@@ -1,7 +1,10 @@
 """``herdphys check WORLD...``: validate world files without running them.
 
-Besides the schema this builds each world's simulation (no step is taken), which catches what
-only placement can tell, such as a start disc too small for the herd.
+Everything a world can get wrong is found by validation (:func:`herdphys.io.loading.load_world`):
+the schema, the checks across sections, and what the machine can give (room to place the herd,
+memory: :mod:`herdphys.schema.limits`). ``check`` builds no simulation and takes no step, so it
+answers at once for any world, however large, and a world it passes starts: a body far outside
+the map, say, is refused here by its key, never met as a fault at step 0.
 """
 
 from __future__ import annotations
@@ -16,11 +19,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.engine.sim import Simulation
-
     for path in args.world:
         world = load_from_args(path, args)
-        Simulation(world, path, jit=False)   # placing the bodies can still reject a world
         for warning in world_warnings(world, path):
             print(f"warning: {warning}")
         print(f"ok: {path} ({describe(world)})")

@@ -25,7 +25,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--start", type=float, default=None, metavar="T",
                         help="first frame at sim time T seconds (trails still from the start)")
     parser.add_argument("--end", type=float, default=None, metavar="T",
-                        help="last frame at or before sim time T seconds")
+                        help="last frame at or before sim time T seconds (--start T --end T: "
+                             "the one frame at T)")
     parser.add_argument("--force", action="store_true",
                         help="replace an existing video or frames")
     parser.add_argument("--quiet", action="store_true",
@@ -61,8 +62,9 @@ def main(args: argparse.Namespace) -> int:
     if args.video is None and args.frames is None:
         args.video = args.run_dir / DEFAULT_VIDEO
     options = options_from_args(args)
-    if args.start is not None and args.end is not None and args.end <= args.start:
-        raise UsageError(f"--end {args.end:g}: must be after --start {args.start:g}")
+    if args.start is not None and args.end is not None and args.end < args.start:
+        raise UsageError(f"--end {args.end:g}: must not be before --start {args.start:g} "
+                         "(the same time gives one frame)")
 
     from herdphys.render.movie import render_run
 

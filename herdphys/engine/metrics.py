@@ -72,6 +72,7 @@ from herdphys.model.split import HerdSplit
 from herdphys.model.state import BLOCKED
 from herdphys.model.state import SPEED_LIMITED as SPEED_LIMITED_FLAG
 from herdphys.model.state import TURN_LIMITED as TURN_LIMITED_FLAG
+from herdphys.schema.world import FAR_OUTSIDE as FAR_OUTSIDE  # validation refuses a start beyond
 
 OK = 0
 GOAL = 1
@@ -81,8 +82,6 @@ FAR_AWAY = -3
 
 MAX_COW_SPEED = 50.0
 """m/s: a cow running flat out makes about 11; the herd model's noise gives about 0.3."""
-FAR_OUTSIDE = 10.0
-"""Map sizes (the larger side) a body may stray outside the map before the state is a fault."""
 
 # Slots of the float accumulator (names for the views in Metrics).
 CENTER = slice(0, 2)

@@ -15,8 +15,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, SupportsFloat, cast
 
-import gymnasium as gym
 import numpy as np
+
+from herdphys.envs import rl_extra
+
+with rl_extra():
+    import gymnasium as gym
 
 from herdphys.envs import spaces
 from herdphys.envs.episode import MAX_WORLD_SEED, Episode

@@ -17,9 +17,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, ClassVar
 
-import gymnasium as gym
 import numpy as np
-from pettingzoo import ParallelEnv
+
+from herdphys.envs import rl_extra
+
+with rl_extra():
+    import gymnasium as gym
+    from pettingzoo import ParallelEnv
 
 from herdphys.envs import spaces
 from herdphys.envs.episode import MAX_WORLD_SEED, Episode

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
-import gymnasium as gym
 import numpy as np
 
+from herdphys.envs import rl_extra
 from herdphys.envs.observation import ObservationBuilder
+
+with rl_extra():
+    import gymnasium as gym
 
 
 def observation_space(builder: ObservationBuilder, mode: str) -> gym.Space[object]:

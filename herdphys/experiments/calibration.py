@@ -30,6 +30,7 @@ import numpy as np
 from herdphys.engine.sim import Simulation
 from herdphys.experiments.executors import Executor, make_executor
 from herdphys.experiments.plan import derive_seed
+from herdphys.experiments.stats import t_quantile_975
 from herdphys.model.prediction import PAPER_INTERCEPT, PAPER_SLOPE
 from herdphys.schema.errors import UsageError
 from herdphys.schema.world import World
@@ -37,6 +38,7 @@ from herdphys.schema.world import World
 STOP_DISTANCE = 20.0
 """Separation (m) at which a run stops: the paper's "until the followers got close (~20m)"."""
 DEFAULT_LEADERS = tuple(range(1, 9))
+"""The numbers of leaders the paper fits its line to (Fig. 7: n = 1 to 8)."""
 DEFAULT_RUNS = 5
 
 
@@ -171,6 +173,24 @@ class Calibration:
         means = [float(self.speeds(n).mean()) for n in self.leaders]
         return fit_line(self.leaders, means)
 
+    def slope_interval(self) -> tuple[float, float] | None:
+        """The 95% interval of the fitted slope, or None when the runs cannot give one.
+
+        Every run's speed is a point (n, v); their scatter about the line sets the slope's
+        standard error, and Student's t with ``runs - 2`` degrees of freedom the interval. With
+        the same runs for every n this line is the fit of the means (:meth:`fit`). Two runs in
+        all are two points on a line, with no scatter left to measure: no interval."""
+        x = np.array([c.n for c in self.curves], dtype=float)
+        y = np.array([c.speed for c in self.curves], dtype=float)
+        df = len(x) - 2
+        if df < 1 or np.ptp(x) == 0.0:
+            return None
+        slope, intercept = np.polyfit(x, y, 1)
+        residual = y - (slope * x + intercept)
+        se = math.sqrt(float(residual @ residual) / df / float(np.sum((x - x.mean()) ** 2)))
+        half = t_quantile_975(df) * se
+        return float(slope - half), float(slope + half)
+
     def unfinished(self) -> list[Curve]:
         """Runs that ended (at the world's duration) before reaching the stop distance."""
         return [c for c in self.curves if not c.reached_stop]
@@ -195,6 +215,7 @@ class Calibration:
             "per_n": self.per_n(),
             "paper": {"slope": PAPER_SLOPE, "intercept": PAPER_INTERCEPT},
             "slope_vs_paper": slope / PAPER_SLOPE - 1.0,
+            "slope_interval": self.slope_interval(),
             "far_field_slope": far_field,
             "herdphys_version": __version__,
         }

@@ -26,7 +26,7 @@ from herdphys.io import plugins
 from herdphys.schema.errors import Problem, WorldError
 from herdphys.schema.limits import world_limits
 from herdphys.schema.paths import FOLDERS
-from herdphys.schema.world import Interval, World
+from herdphys.schema.world import FAR_OUTSIDE, Interval, World
 
 SET_SOURCE = "--set"
 
@@ -731,6 +731,15 @@ def _check_consistency(world: World, add: Callable[[Loc, str], None]) -> None:
         inside(("robots", "start", "center"), world.robots.start.center)
     for i, p in enumerate(world.robots.positions or []):
         inside(("robots", "positions", i), p)
+    # A start disc about a centre in the map keeps every body it places within ``far`` of it.
+    far = FAR_OUTSIDE * max(width, height)
+    for section, spec, bodies, placed in (("herd", world.herd, "cows", 1),
+                                          ("robots", world.robots, "robots", 2)):
+        if spec.start is not None and spec.size >= placed and spec.start.radius > far:
+            add((section, "start", "radius"),
+                f"{spec.start.radius:g} m places {bodies} more than {FAR_OUTSIDE:g} map sizes "
+                f"({far:g} m) outside the {width:g} x {height:g} map; it may be at most "
+                f"{far:g} m")
     if world.path is not None:
         for i, p in enumerate(world.path.waypoints):
             inside(("path", "waypoints", i), p)

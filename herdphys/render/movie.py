@@ -50,8 +50,14 @@ class Movie:
         self.sinks: list[FrameSink] = []
         if video is not None:
             self.sinks.append(open_video(video, self.size, self.fps, force, RESERVED_COLOURS))
+        self.png: PngFrames | None = None
         if frames is not None:
-            self.sinks.append(PngFrames(frames, force))
+            self.png = PngFrames(frames, force)
+            self.sinks.append(self.png)
+        self.every = options.frames_every
+        """The frame folder gets frames 0, every, 2 every, ... and the last."""
+        self._unwritten: Frame | None = None
+        """The latest frame the frame folder skipped (written at the end if it is the last)."""
         self.timeline = Timeline(self.fps, self.speed, start, end)
         self.scene = Scene(world, self.size, speed=self.speed)
         self.frames = 0
@@ -68,9 +74,14 @@ class Movie:
         try:
             with _interrupt_between_frames():
                 for frame in frames:
+                    # Every frame is drawn (the trails grow frame by frame), so a frame the
+                    # folder keeps is the same picture with or without --every.
                     surface = self.scene.draw(frame)
+                    skip = self.png if self.frames % self.every else None
                     for sink in self.sinks:
-                        sink.write(surface)
+                        if sink is not skip:
+                            sink.write(surface)
+                    self._unwritten = frame if skip is not None else None
                     self.frames += 1
                     if self.on_frame is not None:
                         self.on_frame(frame)
@@ -85,6 +96,13 @@ class Movie:
         """Render the last frame, finish every file; raises if writing failed on the way."""
         if self._error is None:
             self._emit(self.timeline.finish())
+        if self._error is None and self._unwritten is not None and self.png is not None:
+            try:   # the frame folder ends on the last frame, as the video does
+                self.png.write(self.scene.draw(self._unwritten))
+            except OSError as exc:
+                self._error = str(exc).strip().splitlines()[0] if str(exc).strip() else repr(exc)
+                self.abort()
+            self._unwritten = None
         if self._error is None:
             try:
                 for sink in self.sinks:
@@ -106,10 +124,17 @@ class Movie:
         """One line per output, for the terminal."""
         w, h = self.size
         seconds = self.frames / self.fps
-        return "\n".join(
-            f"{'frames' if isinstance(s, PngFrames) else 'video':<6}  {s.path}  "
-            f"({self.frames} frames, {w}x{h}, {self.fps:g} fps, {seconds:.1f} s at "
-            f"{self.speed:g}x)" for s in self.sinks)
+        lines = []
+        for sink in self.sinks:
+            if sink is self.png and self.every > 1:
+                lines.append(f"frames  {sink.path}  ({sink.frames} of {self.frames} frames: "
+                             f"one in {self.every} and the last, {w}x{h})")
+                continue
+            frames = f"{self.frames} frame{'' if self.frames == 1 else 's'}"
+            lines.append(f"{'frames' if sink is self.png else 'video':<6}  {sink.path}  "
+                         f"({frames}, {w}x{h}, {self.fps:g} fps, {seconds:.1f} s "
+                         f"at {self.speed:g}x)")
+        return "\n".join(lines)
 
 
 @contextlib.contextmanager

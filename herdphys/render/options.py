@@ -38,6 +38,8 @@ class RenderOptions:
     size: tuple[int, int | None] | None = None
     fps: float | None = None
     speed: float = DEFAULT_SPEED
+    frames_every: int = 1
+    """``--every K``: the frame folder keeps every K-th video frame (and the last)."""
 
     def fps_for(self, video: Path | None) -> float:
         if self.fps is not None:
@@ -79,6 +81,16 @@ def _positive(text: str) -> float:
     return value
 
 
+def _whole(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"'{text}' must be a whole number >= 1")
+    return value
+
+
 def add_view_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
     parser.add_argument("--size", type=parse_size, default=None, metavar="WxH",
                         help="frame size in pixels, WIDTHxHEIGHT or WIDTH (height from the "
@@ -97,6 +109,9 @@ def add_output_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGro
                         help="write a video of the run: .mp4 (H.264) or .gif")
     parser.add_argument("--frames", type=Path, default=None, metavar="DIR",
                         help="write every video frame as DIR/frame_000000.png, ...")
+    parser.add_argument("--every", type=_whole, default=1, metavar="K",
+                        help="with --frames: write only every K-th frame (and the last), "
+                             "numbered on from frame_000000.png")
 
 
 def add_render_arguments(parser: argparse.ArgumentParser) -> None:
@@ -107,7 +122,11 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def options_from_args(args: argparse.Namespace) -> RenderOptions:
-    options = RenderOptions(size=args.size, fps=args.fps, speed=args.speed)
+    every = getattr(args, "every", 1)
+    options = RenderOptions(size=args.size, fps=args.fps, speed=args.speed, frames_every=every)
+    if every != 1 and getattr(args, "frames", None) is None:
+        raise UsageError(f"--every {every}: thins the frames of --frames DIR, which is not "
+                         "given (a video's frames are set by --fps and --speed)")
     video = getattr(args, "video", None)
     if video is not None:
         check_video_suffix(video)

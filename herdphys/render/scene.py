@@ -92,6 +92,22 @@ def field_direction_for(world: World) -> FieldDirection | None:
     return direction
 
 
+NOSE_BEYOND = 0.8
+"""How far a unicycle's heading line reaches past its body, in body half-lengths (radii)."""
+NOSE_MIN = 5.0
+"""...and at least this many line widths (px at 640 px wide: 10 px at the default 1280), so
+the heading reads at a glance however small the robot is drawn."""
+
+
+def _cut(text: str, font: pygame.font.Font, width: float) -> str:
+    """``text``, shortened with an ellipsis until it is no wider than ``width`` px."""
+    if font.size(text)[0] <= width:
+        return text
+    while len(text) > 1 and font.size(text + "…")[0] > width:
+        text = text[:-1]
+    return text.rstrip() + "…"
+
+
 class Fonts:
     """The frame's typefaces at one size, with a cache of rendered strings."""
 
@@ -117,6 +133,30 @@ class Fonts:
             surf = self._render(text, color, bold, rich)
             self._cache[key] = surf
         return surf
+
+    def wrapped(self, text: str, color: tuple[int, int, int], width: float,
+                bold: bool = False) -> list[pygame.Surface]:
+        """:meth:`lines` of ``text`` as pictures."""
+        return [self.text(line, color, bold) for line in self.lines(text, width, bold)]
+
+    def lines(self, text: str, width: float, bold: bool = False) -> list[str]:
+        """``text`` in lines no wider than ``width`` px: broken between words, never after a
+        ``+`` (``fixed gain + unblock`` breaks before ``+ unblock``); a word wider than a
+        line on its own is cut short with an ellipsis."""
+        font = self.bold if bold else self.regular
+        words: list[str] = []
+        for word in text.split(" "):
+            if words and (words[-1] == "+" or word == "·"):
+                words[-1] += " " + word   # a layer stays with its +, a · with the word before
+            else:
+                words.append(word)
+        lines: list[str] = []
+        for word in words:
+            if lines and font.size(f"{lines[-1]} {word}")[0] <= width:
+                lines[-1] = f"{lines[-1]} {word}"
+            else:
+                lines.append(word)
+        return [_cut(line, font, width) for line in lines]
 
     def _render(self, text: str, color: tuple[int, int, int], bold: bool, rich: bool
                 ) -> pygame.Surface:
@@ -261,6 +301,8 @@ class _Panel:
     value_x: int
     top: int
     line: int
+    title_widths: tuple[int, ...] = ()
+    """Widths (px) of the title's lines: the name, then the method and its layers."""
 
 
 class Scene:
@@ -470,10 +512,13 @@ class Scene:
         line = round(fonts.regular.get_linesize() * 1.08)
         gap = round(0.8 * fonts.size)
         padx, pady = round(0.7 * fonts.size), round(0.5 * fonts.size)
-        title_h = line * 2
         legend = self._legend_items()
         legend_w = sum(item.get_width() for item, _ in legend) + 0.6 * fonts.size * len(legend)
         width = round(padx * 2 + max(label_w + gap + value_w, legend_w))
+        # The name and the method with its layers wrap to the panel's width, not widen it.
+        title = [*fonts.wrapped(world.name, style.TEXT, width - 2 * padx, bold=True),
+                 *fonts.wrapped(world.controller.title, style.TEXT_DIM, width - 2 * padx)]
+        title_h = line * len(title)
         height = pady * 2 + title_h + line * (len(rows) + 3)  # + footer, status, legend
         rects = self._corner_rects(width, height)
         rect = rects[self._quietest(rects)]
@@ -481,9 +526,8 @@ class Scene:
         bg = pygame.Surface(rect.size, pygame.SRCALPHA)
         bg.fill((*style.PANEL, style.PANEL_ALPHA))
         pygame.draw.rect(bg, (*style.MAP_EDGE, 255), bg.get_rect(), max(1, round(0.5 * u)))
-        bg.blit(fonts.text(world.name, style.TEXT, bold=True), (padx, pady))
-        bg.blit(fonts.text(world.controller.title, style.TEXT_DIM),
-                (padx, pady + line))
+        for i, text in enumerate(title):
+            bg.blit(text, (padx, pady + i * line))
         top = pady + title_h
         for i, (_, label) in enumerate(rows):
             bg.blit(fonts.text(label, style.TEXT_DIM, rich=True), (padx, top + i * line))
@@ -492,7 +536,8 @@ class Scene:
         for item, mid in legend:
             bg.blit(item, (round(x), round(y - mid)))
             x += item.get_width() + 0.6 * fonts.size
-        return _Panel(rect, bg, rows, padx, padx + label_w + gap, top, line)
+        return _Panel(rect, bg, rows, padx, padx + label_w + gap, top, line,
+                      tuple(t.get_width() for t in title))
 
     def _legend_items(self) -> list[tuple[pygame.Surface, float]]:
         """Symbol-and-name pictures for the legend line, each with its vertical middle."""
@@ -674,8 +719,9 @@ class Scene:
                 reach = max(footprint.radius * s, least)
                 pygame.draw.circle(surf, color, (x, y), reach)
                 pygame.draw.circle(surf, (255, 255, 255), (x, y), reach, edge)
-            tip = (x + 1.5 * reach * ex, y + 1.5 * reach * ey)
-            pygame.draw.line(surf, style.ROBOT_NOSE, (x, y), tip, max(1, round(0.9 * u)))
+            nose = reach + max(NOSE_BEYOND * reach, NOSE_MIN * u)
+            tip = (x + nose * ex, y + nose * ey)
+            pygame.draw.line(surf, style.ROBOT_NOSE, (x, y), tip, max(1, round(u)))
 
     def _draw_strikes(self, surf: pygame.Surface, frame: Frame, cows: np.ndarray) -> None:
         """A ring under each cow a robot struck in the last moments (``STRIKE_FLASH``)."""

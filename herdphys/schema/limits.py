@@ -32,9 +32,10 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 from dataclasses import dataclass
 
-from herdphys.schema.world import World
+from herdphys.schema.world import FAR_OUTSIDE, World
 
 PLACEABLE_COVERAGE = 0.5
 """Largest share of the start disc the cows' spacing discs may cover for random placement."""
@@ -59,15 +60,32 @@ class BrokenLimit:
 
 
 def placeable_count(radius: float, spacing: float) -> int | None:
-    """The most cows random placement puts in a disc of ``radius`` at ``spacing`` (None: any)."""
-    if spacing <= 0.0:
+    """The most cows random placement puts in a disc of ``radius`` at ``spacing`` (None: any).
+
+    A disc more than :data:`ANY_HERD` spacings wide holds more cows than any count a world may
+    give, so it holds any (and the square, which could overflow a double, is never taken)."""
+    half = 0.5 * spacing
+    if half <= 0.0:   # no spacing (or one so small that half of it is none)
         return None
-    return max(1, math.floor(PLACEABLE_COVERAGE * (radius / (0.5 * spacing)) ** 2))
+    ratio = radius / half
+    if ratio > ANY_HERD:
+        return None
+    return max(1, math.floor(PLACEABLE_COVERAGE * ratio * ratio))
+
+
+ANY_HERD = 1e10
+"""Disc radii, in half spacings, beyond which every count fits: 50 % of 1e20 is more than
+:data:`~herdphys.schema.world.MAX_COUNT`."""
 
 
 def radius_for(count: int, spacing: float) -> float:
     """The smallest start disc radius that :func:`placeable_count` allows ``count`` cows."""
-    return 0.5 * spacing * math.sqrt(count / PLACEABLE_COVERAGE)
+    return 0.5 * spacing * math.sqrt(_as_float(count) / PLACEABLE_COVERAGE)
+
+
+def _as_float(n: float) -> float:
+    """``n`` as a double; a whole number beyond the largest double is the largest."""
+    return float(min(n, sys.float_info.max))
 
 
 def simulation_bytes(bodies: int) -> int:
@@ -116,10 +134,13 @@ def available_memory() -> int | None:
 
 
 def size_text(n: float) -> str:
-    """Bytes as a short human number: 320 KB, 4.1 GB."""
+    """Bytes as a short human number: 320 KB, 4.1 GB (any size: 1.8e+293 PB)."""
+    n = _as_float(n)
     for unit in ("bytes", "KB", "MB", "GB", "TB", "PB"):
         if n < 1000.0 or unit == "PB":
-            return f"{n:.0f} {unit}" if unit in ("bytes", "KB") else f"{n:.1f} {unit}"
+            if unit in ("bytes", "KB"):
+                return f"{n:.0f} {unit}"
+            return f"{n:.1f} {unit}" if n < 1e6 else f"{n:.2g} {unit}"
         n /= 1000.0
     raise AssertionError("unreachable")
 
@@ -138,12 +159,17 @@ def world_limits(world: World, count_was_set: bool = False) -> BrokenLimit | Non
         fits = placeable_count(radius, spacing)
         if fits is not None and herd.count > fits:
             key = ("herd", "count") if count_was_set else ("herd", "start", "radius")
+            needed = radius_for(herd.count, spacing)
+            far = FAR_OUTSIDE * max(world.map.width, world.map.height)
+            enlarge = (f" or enlarge herd.start.radius to {math.ceil(needed * 10) / 10:g} m"
+                       if needed <= far else
+                       f" (a disc that holds them reaches more than {FAR_OUTSIDE:g} map sizes "
+                       "outside the map)")
             return BrokenLimit(key, (
                 f"cannot place {herd.count} cows at least {spacing:g} m apart in a disc of "
                 f"radius {radius:g} m: at most {fits} {'fits' if fits == 1 else 'fit'} (random "
                 f"placement fills at most "
-                f"{PLACEABLE_COVERAGE:.0%} of the disc); lower herd.count to {fits} or enlarge "
-                f"herd.start.radius to {math.ceil(radius_for(herd.count, spacing) * 10) / 10:g} m"))
+                f"{PLACEABLE_COVERAGE:.0%} of the disc); lower herd.count to {fits}{enlarge}"))
     available = available_memory()
     if available is None:
         return None

@@ -71,8 +71,12 @@ Positive = Annotated[float, Strict(), _interval(0, None, True, False)]
 NonNegative = Annotated[float, Strict(), _interval(0, None, False, False)]
 Fraction = Annotated[float, Strict(), _interval(0, 1, False, False)]
 Damping = Annotated[float, Strict(), _interval(0, 1, True, False)]
-Count = Annotated[int, Strict(), _interval(1, None, False, False)]
-CountOrZero = Annotated[int, Strict(), _interval(0, None, False, False)]
+MAX_COUNT = 2**63 - 1
+"""Largest count, seed or number of steps: a 64-bit integer, what numpy's arrays, the run
+folder's files and JSON readers hold. Far beyond any memory's herd, it keeps the arithmetic
+done with counts (room, memory, angles between robots) within a double."""
+Count = Annotated[int, Strict(), _interval(1, MAX_COUNT, False, False)]
+CountOrZero = Annotated[int, Strict(), _interval(0, MAX_COUNT, False, False)]
 MAX_COORDINATE = 1e7
 """Largest |x| or |y| of a point (m): 10 000 km, beyond any pasture, and small enough that
 products of coordinates (areas, squared distances) stay finite."""
@@ -80,6 +84,10 @@ Coordinate = Annotated[float, Strict(), _interval(-MAX_COORDINATE, MAX_COORDINAT
 Vec2 = tuple[Coordinate, Coordinate]
 Extent = Annotated[float, Strict(), _interval(0, MAX_COORDINATE, True, False)]
 """A map's width or height (m): no larger than the coordinates in it may be."""
+FAR_OUTSIDE = 10.0
+"""Map sizes (the larger side) a body may be outside the map. A start disc reaching farther is
+refused when the world is validated; a body that strays farther in a run is a fault
+(:mod:`herdphys.engine.metrics`)."""
 MIN_DT = 1e-6
 Name = Annotated[str, Strict(), Field(min_length=1)]
 
