@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import functools
 import io
 import math
 import string
@@ -61,9 +62,6 @@ FINDINGS = {
     "auto-substeps-unbounded": "contact mode, substeps auto: world.safe_substeps has no upper "
                                "bound (damping near 1, a huge noise_var, max_speed or dt, or a "
                                "tiny body radius ask for millions of substeps a step)",
-    "method3-tiny-theta1": "potential_field with a danger region lacking influence and k_obst "
-                           "and 0 < herd.model.theta1 < 1e-100: the derived constants overflow "
-                           "in fields.balancing_constant (OverflowError, even in check)",
 }
 """Findings inside the simulation step (not loading): excluded below where named."""
 
@@ -126,8 +124,8 @@ def _herd(draw: Any, width: float, height: float) -> Raw:
     herd: Raw = {"radius": radius, "mass": draw(_num(0.1, 10)),
                  # not near 1: FINDINGS["damping-near-one"], ["auto-substeps-unbounded"]
                  "model": {"damping": draw(_num(0.01, 0.99)),
-                           # 0, or not tiny: FINDINGS["method3-tiny-theta1"]
-                           "theta1": draw(st.one_of(st.just(0.0), _num(1e-9, 0.1))),
+                           "theta1": draw(st.one_of(st.just(0.0), _num(1e-9, 0.1),
+                                                    st.sampled_from([1e-300, 5e-324]))),
                            "theta2": draw(_num(0, 0.3)), "noise_var": draw(_num(0, 0.1))}}
     if draw(st.booleans()):
         step = 2.5 * radius   # a grid that fits: no overlap, no crowding
@@ -306,9 +304,9 @@ def corrupted_worlds(draw: Any) -> Raw:
 
 FULL_BASE = Path(__file__).resolve().parent.parent / "worlds" / "paper-unicycle-mud.yaml"
 FULL_SECTIONS: Raw = {
+    "time": {"substeps": 8},                 # a number: the check warns from it
     "physics": {"collisions": True, "broadphase": "hash", "hash_cell": 2.0},
     "herd": {"spacing": 1.6, "interaction": "approximate"},
-    "robots": {"drive": {"max_speed": 2.0}},
     "fences": [{"polyline": [[300, 20], [300, 60]], "thickness": 0.3}],
     "output": {"record_cows": {"every": 2}},
 }
@@ -320,10 +318,11 @@ FULL_CONTROLLERS: list[Raw] = [
 LAYERS = [{"name": "gentle", "braking": 0.2}, {"name": "unblock"}, {"name": "slide"}]
 
 
-def full_worlds() -> list[Raw]:
+@functools.cache
+def full_worlds() -> tuple[Raw, ...]:
     """Resolved worlds (every default written out) that give every numeric key of the schema
-    a value: the paper's map with box-shaped unicycle robots, mud, danger circles and a fence
-    in contact mode, every optional number set, each method under every layer."""
+    a value: the paper's map with box-shaped unicycle robots, mud, danger circles and a polygon
+    and a fence in contact mode, every optional number set, each method under every layer."""
     from herdphys.io.loading import dump_world
 
     base = yaml.safe_load(FULL_BASE.read_text())
@@ -339,25 +338,43 @@ def full_worlds() -> list[Raw]:
                               "influence": 40.0, "k_obst": 100.0})
         raw["controller"] = {**controller, "collision_aware": LAYERS}
         worlds.append(yaml.safe_load(dump_world(parse_world(raw, SOURCE))))
-    return worlds
+    return tuple(worlds)
 
 
-def extreme_cases(values: list[Any] = HUGE) -> list[tuple[str, Raw]]:
-    """Each of :func:`full_worlds` with one numeric key set to one of ``values`` (and moved
-    10^11 m): every numeric key of the schema at every extreme, labelled ``key = value``."""
-    cases = []
-    for world in full_worlds():
-        method = world["controller"]["method"]
+Extreme = tuple[int, tuple[Any, ...], Any]
+"""One of :func:`full_worlds` (its index), a numeric key's place in it, and a value for it."""
+
+
+@functools.cache
+def extremes() -> tuple[Extreme, ...]:
+    """Every numeric key of every :func:`full_worlds` world at every value of :data:`HUGE`,
+    and moved by :data:`OFFSET`."""
+    found = []
+    for i, world in enumerate(full_worlds()):
         for at in _places(world):
-            if not at or not _is_number(_parent(world, at)[at[-1]]):
-                continue
-            value = _parent(world, at)[at[-1]]
-            for extreme in [*values, value + OFFSET]:
-                case = copy.deepcopy(world)
-                _parent(case, at)[at[-1]] = extreme
-                label = ".".join(map(str, at))
-                cases.append((f"{method}: {label} = {str(extreme)[:24]}", case))
-    return cases
+            if at and _is_number(value := _parent(world, at)[at[-1]]):
+                found += [(i, at, extreme) for extreme in [*HUGE, value + OFFSET]]
+    return tuple(found)
+
+
+def extreme_world(case: Extreme) -> tuple[str, Raw]:
+    """The world of one of :func:`extremes`, and a label: ``method: key.path = value``."""
+    i, at, value = case
+    world = copy.deepcopy(full_worlds()[i])
+    _parent(world, at)[at[-1]] = value
+    label = ".".join(map(str, at))
+    return f"{world['controller']['method']}: {label} = {str(value)[:24]}", world
+
+
+def extreme_cases() -> st.SearchStrategy[Extreme]:
+    """One of :func:`extremes` (listed when first drawn from, not when imported)."""
+    return st.deferred(lambda: st.sampled_from(extremes()))
+
+
+def outcome_of_extreme(case: Extreme) -> str:
+    """``herdphys check`` of one of :func:`extremes` (see :func:`outcome_of_command`)."""
+    _, world = extreme_world(case)
+    return outcome_of_command(yaml.safe_dump(world).encode(), run=False)
 
 
 # -- odd YAML text --------------------------------------------------------------------------
@@ -432,8 +449,6 @@ def known_finding(world: Any) -> str | None:
     too big or too finely stepped to step here, as asked)."""
     if world.herd.size + world.robots.size > BIG_WORLD:
         return "long run"
-    if world.controller.method == "potential_field" and 0.0 < world.herd.model.theta1 < 1e-100:
-        return "method3-tiny-theta1"
     if world.physics.collisions and world.time.substeps == "auto":
         if world.herd.model.damping >= 1.0:
             return "auto-substeps-no-damping"

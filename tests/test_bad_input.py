@@ -64,6 +64,13 @@ CASES = [
      "robots.count: is 5 but positions has 1 entries"),
     ("no room for the herd", _set("herd.start.radius", 1),
      "herd.start.radius: cannot place 30 cows at least 1.5 m apart"),
+    ("herd started far off the map", _set("herd.start.radius", 1e11),
+     "herd.start.radius: 1e+11 m places cows more than 10 map sizes (6000 m) outside the "
+     "600 x 400 map; it may be at most 6000 m"),
+    ("robots started far off the map", _set("robots.start.radius", 1e11),
+     "robots.start.radius: 1e+11 m places robots more than 10 map sizes"),
+    ("herd beyond 64 bits", _set("herd.count", 10**400),
+     "herd.count: must be in [1, 9223372036854775807]"),
     ("no robots for a leader", _set("robots.count", 0),
      "robots.count: controller fixed_gain needs at least one robot"),
     ("path of one point", _set("path.waypoints", [[1, 1]]),

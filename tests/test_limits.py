@@ -63,16 +63,17 @@ def test_one_cow_always_fits_and_no_spacing_means_no_room_limit():
 
 
 def test_more_cows_than_the_memory_holds_are_refused_with_the_memory_they_need():
-    error = refusal("herd.count=1000000000", "herd.start.radius=100000", "herd.spacing=0")
+    error = refusal("herd.count=1000000000", "herd.spacing=0")   # no spacing: room for any
     assert error.key == "herd.count"
     assert "1000000000 cows need about 4.1 TB of memory to simulate" in error.message
     assert "available" in error.message
 
 
-def test_a_billion_robots_are_refused_too():
-    error = refusal("robots.count=1000000000", "robots.start.radius=1e9")
+def test_a_hundred_million_robots_are_refused_too():
+    # Their circle (1.6e7 m) needs the widest map a world may have to stay near it.
+    error = refusal("robots.count=100000000", "robots.start.radius=2e7", "map.width=1e7")
     assert error.key == "robots.count"
-    assert "1000000000 robots need about 4.1 TB of memory" in error.message
+    assert "100000000 robots need about 409.7 GB of memory" in error.message
 
 
 def test_a_billion_robots_in_the_default_disc_are_refused_for_room_first():
@@ -97,3 +98,55 @@ def test_check_answers_a_huge_herd_at_once_with_one_line(capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2
     assert err == [err[0]] and "herd.count: cannot place 1000000000 cows" in err[0]
+
+
+def test_the_room_and_memory_arithmetic_takes_any_number_without_overflowing():
+    assert limits.placeable_count(1e300, 1.5) is None          # any herd fits
+    assert limits.placeable_count(25.0, 1e-300) is None
+    assert limits.placeable_count(25.0, 5e-324) is None        # half of it is no spacing
+    assert limits.radius_for(10**400, 1.5) == float("inf")
+    assert limits.size_text(10**400) == "1.8e+293 PB"          # the largest double's worth
+    assert limits.size_text(4.1e12) == "4.1 TB"
+
+
+@pytest.mark.parametrize(("override", "key", "says"), [
+    ("herd.start.radius=1e300", "herd.start.radius", "places cows more than 10 map sizes"),
+    ("herd.spacing=1e-300", None, None),                                   # valid: no room limit
+    (f"herd.count={10**400}", "herd.count", "must be in [1, 9223372036854775807]"),
+    (f"robots.count={2**63}", "robots.count", "must be in [0, 9223372036854775807]"),
+    ("herd.start.radius=1e11", "herd.start.radius", "(6000 m) outside the 600 x 400 map"),
+    ("robots.start.radius=1e11", "robots.start.radius", "places robots more than 10 map"),
+], ids=["huge disc", "tiny spacing", "huge herd", "robots past 64 bits", "herd 1e11 m out",
+        "robots 1e11 m out"])
+def test_check_answers_extreme_numbers_in_one_line_naming_the_key(capsys, override, key, says):
+    code = cli_main(["check", str(PAPER_WORLD), "--set", override])
+    out, err = capsys.readouterr()
+    if key is None:
+        assert code == 0 and out.startswith("ok: ")
+        return
+    assert code == 2, err
+    (line,) = err.strip().splitlines()
+    assert line.startswith(f"error: --set: {key}: ") and says in line
+
+
+def test_check_builds_no_simulation(monkeypatch, capsys):
+    from herdphys.engine import sim
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("check built a simulation")
+
+    monkeypatch.setattr(sim.Simulation, "__init__", refuse)
+    assert cli_main(["check", str(PAPER_WORLD), "--set", "physics.collisions=true"]) == 0
+    assert capsys.readouterr().out.startswith("ok: ")
+
+
+def test_a_disc_as_wide_as_ten_map_sizes_starts_and_a_wider_one_is_refused():
+    edge = {"count": 3, "start": {"center": [0, 0], "radius": 2000.0}, "spacing": 0.0}
+    world = parse_world(minimal_world(herd=edge), "w.yaml")    # 10 x 200 m: the limit
+    from herdphys.engine.sim import Simulation
+
+    Simulation(world, "w.yaml", jit=False)                     # no fault at step 0
+    edge["start"]["radius"] = 2000.5
+    with pytest.raises(WorldError, match=r"herd.start.radius: 2000.5 m places cows more "
+                                         r"than 10 map sizes \(2000 m\)"):
+        parse_world(minimal_world(herd=edge), "w.yaml")

@@ -1,13 +1,16 @@
 """Fuzz world loading and the first steps with many generated worlds (the suite runs a few).
 
-    python tools/fuzz.py --examples 2000 [--only valid corrupted text command] [--seed N]
+    python tools/fuzz.py --examples 2000 [--only valid corrupted text command extremes]
+        [--seed N]
     python tools/fuzz.py --findings --examples 500
 
 
 Each kind of input (see ``tests/fuzzing.py``) gets ``--examples`` examples: valid worlds,
-corrupted worlds, world files as odd text, and the command line on such files. Every outcome
-must be a run, one line per problem (exit 2) or a fault (exit 1). The first failure of a kind is
-shrunk by hypothesis to a small reproducer and printed; the tool exits 1 if any kind failed.
+corrupted worlds, world files as odd text, the command line on such files, and ``check`` of
+worlds with one numeric key (any key of the schema) at an extreme of floats or whole numbers.
+Every outcome must be a run, one line per problem (exit 2) or a fault (exit 1). The first
+failure of a kind is shrunk by hypothesis to a small reproducer and printed; the tool exits 1 if
+any kind failed.
 Without ``--seed`` every call tries new examples.
 
 ``--findings`` looks past the rule: it steps generated worlds (valid and corrupted) for longer and
@@ -32,7 +35,9 @@ from hypothesis import strategies as st
 from tests.fuzzing import (
     corrupted_worlds,
     expected_of_valid,
+    extreme_cases,
     outcome_of_command,
+    outcome_of_extreme,
     outcome_of_file,
     outcome_of_world,
     simulation_findings,
@@ -45,6 +50,7 @@ KINDS = {
     "corrupted": (corrupted_worlds, outcome_of_world),
     "text": (yaml_texts, outcome_of_file),
     "command": (yaml_texts, lambda data: outcome_of_command(data, run=True)),
+    "extremes": (extreme_cases, outcome_of_extreme),
 }
 
 

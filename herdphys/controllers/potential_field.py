@@ -152,10 +152,15 @@ class PotentialFieldSpec(ControllerSpec):
                          else "only inside it")
                 out.append(
                     f"danger[{i}] ({region.name}): Method 3 holds the herd centre back "
-                    f"{where}, less than the herd's expected radius {radius:.0f} m, so cows "
+                    f"{where}, less than the herd's expected radius {_metres(radius)}, so cows "
                     f"will stray in; leave danger[{i}].influence and k_obst unset (and "
                     "controller.k_obst, clearance, reach auto) for a field made for this herd")
         return out
+
+
+def _metres(x: float) -> str:
+    """A length for a message: whole metres, in powers of ten beyond a million."""
+    return f"{x:.0f} m" if abs(x) < 1e6 else f"{x:.3g} m"
 
 
 class PotentialField(Controller):

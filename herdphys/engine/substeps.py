@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 
 from herdphys.model.herd import stationary_speed_spread
-from herdphys.schema.world import World
+from herdphys.schema.world import MAX_COUNT, World
 
 
 def substeps(world: World) -> int:
@@ -82,7 +82,10 @@ def safe_substeps(world: World) -> SubstepNeed:
                       robot_r + min(fence, cow_r, robot_r if robots > 1 else math.inf)))
     best = SubstepNeed(MIN_CONTACT_SUBSTEPS, "cows", cow_speed, needs[0][2])
     for body, speed, obstacle in needs:
-        k = math.ceil(speed * world.time.dt / (SAFE_TRAVEL * obstacle) - 1e-9)
+        travel = SAFE_TRAVEL * obstacle
+        ratio = speed * world.time.dt / travel if travel > 0.0 else math.inf
+        # Beyond a count no world may give (extreme numbers), the need is that count.
+        k = math.ceil(ratio - 1e-9) if ratio < MAX_COUNT else MAX_COUNT
         if k > best.substeps:
             best = SubstepNeed(k, body, speed, obstacle)
     return best

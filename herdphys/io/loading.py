@@ -733,11 +733,14 @@ def _check_consistency(world: World, add: Callable[[Loc, str], None]) -> None:
         inside(("robots", "positions", i), p)
     # A start disc about a centre in the map keeps every body it places within ``far`` of it.
     far = FAR_OUTSIDE * max(width, height)
-    for section, spec, bodies, placed in (("herd", world.herd, "cows", 1),
-                                          ("robots", world.robots, "robots", 2)):
-        if spec.start is not None and spec.size >= placed and spec.start.radius > far:
+    herd, robots = world.herd, world.robots
+    for section, disc, bodies in (
+            ("herd", herd.start if herd.positions is None else None, "cows"),
+            ("robots", robots.start if robots.positions is None and robots.size > 1 else None,
+             "robots")):   # a lone robot stands at the centre
+        if disc is not None and disc.radius > far:
             add((section, "start", "radius"),
-                f"{spec.start.radius:g} m places {bodies} more than {FAR_OUTSIDE:g} map sizes "
+                f"{disc.radius:g} m places {bodies} more than {FAR_OUTSIDE:g} map sizes "
                 f"({far:g} m) outside the {width:g} x {height:g} map; it may be at most "
                 f"{far:g} m")
     if world.path is not None:

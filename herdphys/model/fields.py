@@ -103,7 +103,9 @@ def balancing_constant(size: float, balance: float, influence: float, pull: floa
     from the region's edge (``size``) to ``r``."""
     if balance >= influence:
         balance = 0.5 * (max(size, 0.0) + influence)
-    return pull * balance ** 3 * influence / (influence - balance)
+    # Products, not powers: constants beyond a double become inf (a fault in the run, refused
+    # nowhere), never an OverflowError.
+    return pull * balance * balance * balance * influence / (influence - balance)
 
 
 @njit(cache=True)
@@ -300,7 +302,7 @@ class Field:
             lo, hi = 0.0, r
             for _ in range(60):
                 mid = 0.5 * (lo + hi)
-                if k * (1.0 / mid - 1.0 / r) / (mid * mid) > pull:
+                if k * (r - mid) > pull * mid * mid * mid * r:   # k (1/d - 1/r) / d^2 > pull
                     lo = mid
                 else:
                     hi = mid

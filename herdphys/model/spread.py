@@ -47,9 +47,10 @@ reach 4.3 m, 100 reach 8.3 m, 300 reach 14.9 m with 0.75 m cows)."""
 def noise_length(world: World) -> float:
     """``lam = sigma^2 / (2 (1 - a) theta1)``: the length over which a cow's density falls by e."""
     model = world.herd.model
-    if model.theta1 == 0.0 or model.damping == 1.0:
+    pull = 2.0 * (1.0 - model.damping) * model.theta1
+    if pull == 0.0:
         return math.inf          # nothing pulls a cow back, or nothing slows it down
-    return model.noise_var / (2.0 * (1.0 - model.damping) * model.theta1)
+    return model.noise_var / pull
 
 
 def expected_herd_radius(world: World) -> float:

@@ -127,7 +127,8 @@ class PhysicsSpec(Section):
     elasticity: Fraction = 0.0
     collision_slop: NonNegative = 0.01
     """Allowed overlap in metres before contacts push back (pymunk's default 0.1 suits pixels)."""
-    iterations: Count = 10
+    iterations: Annotated[int, Strict(), _interval(1, 2**31 - 1, False, False)] = 10
+    """Contact solver iterations per substep (pymunk's ``Space.iterations``, a C int)."""
     broadphase: Literal["tree", "hash"] = "tree"
     """How pymunk finds the pairs that may touch: its bounding-box tree, or a spatial hash of
     equal cells, faster for packed herds of about 10 000 bodies (docs/scale.md)."""
