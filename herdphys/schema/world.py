@@ -40,19 +40,21 @@ if TYPE_CHECKING:
     from herdphys.schema.fields import FieldConstants
 
 
-def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
-              ) -> AfterValidator:
-    """A check that a number lies in an interval, with the interval in the error message."""
-    return AfterValidator(Interval(lo, hi, lo_open, hi_open))
+def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool,
+              ceiling: int | None = None) -> AfterValidator:
+    """A check that a number lies in an interval, with the interval in the error message;
+    ``ceiling`` is a machine's limit beyond it, named only to a value that passes it."""
+    return AfterValidator(Interval(lo, hi, lo_open, hi_open, ceiling))
 
 
 class Interval:
     """The check behind :func:`_interval`; ``rule`` (``">= 1"``, ``"in (0, 1]"``) says what it
     allows, so a message about a value that may be one of several kinds can say so."""
 
-    def __init__(self, lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
-                 ) -> None:
+    def __init__(self, lo: float | None, hi: float | None, lo_open: bool, hi_open: bool,
+                 ceiling: int | None = None) -> None:
         self.lo, self.hi, self.lo_open, self.hi_open = lo, hi, lo_open, hi_open
+        self.ceiling = ceiling
         left = "(" if lo_open else "["
         right = ")" if hi_open else "]"
         if lo is not None and hi is not None:
@@ -69,6 +71,8 @@ class Interval:
         above = hi is not None and (value >= hi if self.hi_open else value > hi)
         if below or above:
             raise ValueError(f"must be {self.rule}")
+        if self.ceiling is not None and value > self.ceiling:
+            raise ValueError(f"must be at most {self.ceiling} (a 64-bit whole number)")
         return value
 
 
@@ -81,8 +85,12 @@ Positive = Annotated[float, Strict(), _interval(0, None, True, False)]
 NonNegative = Annotated[float, Strict(), _interval(0, None, False, False)]
 Fraction = Annotated[float, Strict(), _interval(0, 1, False, False)]
 Damping = Annotated[float, Strict(), _interval(0, 1, True, False)]
-Count = Annotated[int, Strict(), _interval(1, None, False, False)]
-CountOrZero = Annotated[int, Strict(), _interval(0, None, False, False)]
+MAX_COUNT = 2**63 - 1
+"""Largest count, seed or number of steps: a 64-bit integer, what numpy's arrays, the run
+folder's files and JSON readers hold. Far beyond any memory's herd, it keeps the arithmetic
+done with counts (room, memory, angles between robots) within a double."""
+Count = Annotated[int, Strict(), _interval(1, None, False, False, ceiling=MAX_COUNT)]
+CountOrZero = Annotated[int, Strict(), _interval(0, None, False, False, ceiling=MAX_COUNT)]
 MAX_COORDINATE = 1e7
 """Largest |x| or |y| of a point (m): 10 000 km, beyond any pasture, and small enough that
 products of coordinates (areas, squared distances) stay finite."""
@@ -90,6 +98,10 @@ Coordinate = Annotated[float, Strict(), _interval(-MAX_COORDINATE, MAX_COORDINAT
 Vec2 = tuple[Coordinate, Coordinate]
 Extent = Annotated[float, Strict(), _interval(0, MAX_COORDINATE, True, False)]
 """A map's width or height (m): no larger than the coordinates in it may be."""
+FAR_OUTSIDE = 10.0
+"""Map sizes (the larger side) a body may be outside the map. A start disc reaching farther is
+refused when the world is validated; a body that strays farther in a run is a fault
+(:mod:`herdphys.engine.metrics`)."""
 MIN_DT = 1e-6
 Name = Annotated[str, Strict(), Field(min_length=1)]
 
@@ -129,7 +141,8 @@ class PhysicsSpec(Section):
     elasticity: Fraction = 0.0
     collision_slop: NonNegative = 0.01
     """Allowed overlap in metres before contacts push back (pymunk's default 0.1 suits pixels)."""
-    iterations: Count = 10
+    iterations: Annotated[int, Strict(), _interval(1, 2**31 - 1, False, False)] = 10
+    """Contact solver iterations per substep (pymunk's ``Space.iterations``, a C int)."""
     broadphase: Literal["tree", "hash"] = "tree"
     """How pymunk finds the pairs that may touch: its bounding-box tree, or a spatial hash of
     equal cells, faster for packed herds of about 10 000 bodies (docs/scale.md)."""
@@ -753,6 +766,18 @@ def _points_outside_map(world: World) -> Iterator[tuple[Loc, str]]:
     for loc, (x, y) in points:
         if not (0.0 <= x <= width and 0.0 <= y <= height):
             yield loc, f"({x:g}, {y:g}) is outside the {width:g} x {height:g} map"
+    # A start disc about a centre in the map keeps every body it places within ``far`` of it.
+    far = FAR_OUTSIDE * max(width, height)
+    herd, robots = world.herd, world.robots
+    for section, disc, bodies in (
+            ("herd", herd.start if herd.positions is None else None, "cows"),
+            ("robots", robots.start if robots.positions is None and robots.size > 1 else None,
+             "robots")):   # a lone robot stands at the centre
+        if disc is not None and disc.radius > far:
+            yield ((section, "start", "radius"),
+                   f"{disc.radius:g} m places {bodies} more than {FAR_OUTSIDE:g} map sizes "
+                   f"({far:g} m) outside the {width:g} x {height:g} map; it may be at most "
+                   f"{far:g} m")
 
 
 def _danger_names(world: World) -> Iterator[tuple[Loc, str]]:
