@@ -67,3 +67,173 @@ def test_a_cow_apart_for_less_than_the_patience_is_not_left_behind_and_one_apart
         split.observe(strayed, 10.0)                 # 110 s apart
     assert split.summary() == {"cows_left_behind": 1, "longest_apart": 110.0,
                                "cows_apart_at_end": 1}
+
+
+# --- The grid against the pair loop it replaced -------------------------------------------
+
+
+def _crosses_reference(ax, ay, bx, by, segments):
+    for k in range(segments.shape[0]):
+        cx, cy, dx, dy = segments[k, 0], segments[k, 1], segments[k, 2], segments[k, 3]
+        d1 = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+        d2 = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax)
+        d3 = (dx - cx) * (ay - cy) - (dy - cy) * (ax - cx)
+        d4 = (dx - cx) * (by - cy) - (dy - cy) * (bx - cx)
+        if d1 * d2 < 0.0 and d3 * d4 < 0.0:
+            return True
+    return False
+
+
+def main_group_reference(cows, link, segments, member):
+    """The O(m^2) pair loop main_group was until it moved to a grid, kept as it was."""
+    m = cows.shape[0]
+    parent = np.arange(m)
+    link2 = link * link
+    for i in range(m):
+        xi = cows[i, 0]
+        yi = cows[i, 1]
+        for j in range(i + 1, m):
+            dx = cows[j, 0] - xi
+            dy = cows[j, 1] - yi
+            if dx * dx + dy * dy >= link2:
+                continue
+            ri = i
+            while parent[ri] != ri:
+                parent[ri] = parent[parent[ri]]
+                ri = parent[ri]
+            rj = j
+            while parent[rj] != rj:
+                parent[rj] = parent[parent[rj]]
+                rj = parent[rj]
+            if ri == rj:
+                continue
+            if segments.shape[0] and _crosses_reference(xi, yi, cows[j, 0], cows[j, 1],
+                                                        segments):
+                continue
+            parent[max(ri, rj)] = min(ri, rj)
+    sizes = np.zeros(m, dtype=np.int64)
+    for i in range(m):
+        r = i
+        while parent[r] != r:
+            r = parent[r]
+        parent[i] = r
+        sizes[r] += 1
+    if m == 0:
+        return 0
+    biggest = int(np.argmax(sizes))
+    for i in range(m):
+        member[i] = parent[i] == biggest
+    return m - int(sizes[biggest])
+
+
+@pytest.fixture(scope="module")
+def reference():
+    """The pair loop, compiled (herds of thousands are compared) and cached like a kernel."""
+    import numba
+
+    from herdphys.model import kernels
+
+    kernels.compile_kernels()
+    crosses = globals()["_crosses_reference"]
+    if not isinstance(crosses, numba.core.dispatcher.Dispatcher):
+        globals()["_crosses_reference"] = numba.njit(cache=True)(crosses)
+    return numba.njit(cache=True)(main_group_reference)
+
+
+def same_groups(reference, cows, link, segments=None) -> None:
+    cows = np.ascontiguousarray(cows, dtype=np.float64).reshape(-1, 2)
+    segments = np.ascontiguousarray(
+        np.zeros((0, 4)) if segments is None else segments, dtype=np.float64).reshape(-1, 4)
+    old = np.ones(len(cows), dtype=bool)
+    new = np.ones(len(cows), dtype=bool)
+    expected = reference(cows, link, segments, old)
+    assert main_group(cows, link, segments, new) == expected
+    assert np.array_equal(new, old)
+
+
+def random_fences(rng, count: int, low: float, high: float) -> np.ndarray:
+    """Loose segments, or one polyline (its segments share ends), across the herd's box."""
+    if rng.random() < 0.5:
+        return rng.uniform(low, high, (count, 4))
+    points = rng.uniform(low, high, (count + 1, 2))
+    return np.c_[points[:-1], points[1:]]
+
+
+def test_the_grid_finds_the_pair_loops_groups_on_random_herds_with_and_without_fences(reference):
+    rng = np.random.default_rng(20260101)
+    for trial in range(1000):
+        m = int(rng.integers(0, 300)) if trial % 100 else int(rng.integers(1000, 3000))
+        link = float(rng.uniform(0.5, 40.0))
+        spread = float(rng.choice([0.05, 0.5, 2.0, 6.0])) * link      # one cell to many
+        centre = rng.uniform(-1e3, 1e3)
+        cows = rng.normal(centre, spread, (m, 2))
+        if trial % 5 == 0:                   # clumps, gaps near the link distance
+            cows += np.round(rng.uniform(0, 3, (m, 2))) * link * rng.uniform(0.9, 1.1)
+        fences = None
+        if trial % 2:
+            fences = random_fences(rng, int(rng.integers(1, 8)), centre - 3 * spread,
+                                   centre + 3 * spread + 3 * link)
+        same_groups(reference, cows, link, fences)
+
+
+def test_the_edge_cases_the_grid_must_not_miss(reference):
+    link = 10.0
+    fence = np.array([[5.0, -100.0, 5.0, 100.0]])
+    same_groups(reference, np.zeros((0, 2)), link)                     # no cows
+    same_groups(reference, [[3.0, 4.0]], link, fence)                  # one
+    same_groups(reference, [[1.0, 1.0]] * 7, link)                     # all on one spot
+    rng = np.random.default_rng(7)
+    cell = rng.uniform(0.0, 6.0, (200, 2))                             # all in one cell
+    same_groups(reference, cell, link)
+    same_groups(reference, cell, link, np.array([[3.0, -1.0, 3.0, 7.0]]))      # cut in two
+    same_groups(reference, cell, link, np.array([[3.0, -1.0, 3.0, 3.0]]))      # a fence's end
+    # Exactly the link distance apart: not linked; a hair nearer: linked.
+    for spacing in (link, np.nextafter(link, 0.0), link / np.sqrt(2.0), 0.1 * link):
+        lattice = np.array([[i * spacing, j * spacing] for i in range(12) for j in range(12)])
+        same_groups(reference, lattice, link)
+        same_groups(reference, lattice + 1e6, link)
+        same_groups(reference, lattice, link, np.array([[0.0, 2.5 * spacing,
+                                                          20 * spacing, 2.5 * spacing]]))
+    # Cows on a fence's line (its side left to rounding), on its extension, at its ends.
+    t = rng.uniform(-1.0, 2.0, 300)
+    a, b = np.array([0.3, 0.7]), np.array([17.1, 9.3])
+    on_line = a + t[:, None] * (b - a) + rng.normal(0.0, 1e-9, (300, 1)) * [1.0, -1.0]
+    same_groups(reference, on_line, link, np.array([[*a, *b]]))
+    same_groups(reference, np.vstack([on_line, cell]), link, np.array([[*a, *b], [*b, 30, 0]]))
+    grid_on_fence = np.array([[i * 2.5, y] for y in (50.0, 47.5) for i in range(40)])
+    same_groups(reference, grid_on_fence, link, np.array([[10.0, 50.0, 60.0, 50.0]]))
+    # More fence segments in one cell than a group's code holds: a zigzag of 80.
+    zig = np.array([[i * 0.07, (i % 2) * 0.5, (i + 1) * 0.07, ((i + 1) % 2) * 0.5]
+                    for i in range(80)]) + np.array([1.0, 3.0, 1.0, 3.0])
+    same_groups(reference, cell, link, zig)
+    same_groups(reference, cell, link, np.array([[2.0, 2.0, 2.0, 2.0]]))   # a fence of length 0
+    # Link distances the pair loop takes as they come: none, negative, endless.
+    for odd in (0.0, -link, np.inf, 1e200):
+        same_groups(reference, cell * 10.0, odd)
+        same_groups(reference, cell * 10.0, odd, fence)
+
+
+def test_the_grid_finds_the_pair_loops_groups_on_the_shipped_worlds(reference):
+    from herdphys.engine.sim import Simulation
+    from herdphys.io.loading import load_world
+    from herdphys.model.split import holding_fences
+    from tests.conftest import WORLDS
+
+    rng = np.random.default_rng(3)
+    for path in sorted(WORLDS.glob("*.yaml")):
+        for contact in ("false", "true"):
+            w = load_world(path, [f"physics.collisions={contact}"])
+            link, fences = link_distance(w), holding_fences(w)
+            herds = [Simulation(w).state.cows]
+            corners = [p for fence in w.fences for p in fence.points] or [w.herd.start.center]
+            for x, y in corners:         # herds about each fence's ends and bends
+                for spread in (0.2, 1.0):
+                    herds.append(rng.normal((x, y), spread * link, (300, 2)))
+            for cows in herds:
+                same_groups(reference, cows, link, fences)
+
+
+def test_a_herd_with_a_position_that_is_not_a_number_is_refused():
+    cows = np.array([[0.0, 0.0], [np.nan, 1.0]])
+    with pytest.raises(ValueError, match="finite"):
+        main_group(cows, 10.0, np.zeros((0, 4)), np.ones(2, dtype=bool))
