@@ -2,7 +2,7 @@
 
     python tools/bench_scale.py [--cows 300 1000 3000 10000 30000 100000]
                                 [--modes paper contact] [--seconds 4] [--exact-max 30000]
-                                [--theta 0.6]
+                                [--theta 0.6] [--record-every 1]
 
 Each world is the paper world (Method 1, robots, path) with ``--cows`` cows in a start disc
 grown to keep the paper's density (25 m for 30 cows), no goal, on a map large enough to hold
@@ -12,6 +12,14 @@ force and noise, pymunk (8 substeps in contact mode), metrics. Steps per measure
 to take about ``--seconds``; the best of 3 measurements is kept below 10 000 cows, of 2 below
 100 000 and 1 above, so the whole table takes minutes. The exact kernel is measured up to
 ``--exact-max`` cows (at 100 000 it would take about 90 s a step).
+
+With ``--record-every N`` the world records every ``N`` steps (``output.record_every``) and
+the loop keeps a row of the state when one is due, as a run does (the rows are dropped again:
+only their cost is measured); the metrics then group the herd (the split,
+:mod:`herdphys.model.split`) at every recorded step too, so ``--record-every 1`` is the cost of
+a run recorded for a video. The table then adds the split's time per call on the state the
+measurement ended in and its share of the approximate step (the goal: under a tenth). Without
+it, a row is recorded every 1 000 steps, as before.
 
 Then the growth exponent ``k`` of the time per step, ``t ~ m^k``, fitted by least squares on
 log-log from 1 000 cows up, and the goals: at 3 000 cows in paper mode the approximation at
@@ -31,13 +39,17 @@ import numpy as np
 
 from herdphys.engine.sim import Simulation
 from herdphys.io.loading import load_world
+from herdphys.io.record import Recorder
+from herdphys.model.split import HerdSplit, main_group
 from herdphys.schema.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 WORLD = ROOT / "worlds" / "paper-fixed-gain.yaml"
+QUIET_RECORDING = 1000
 
 
-def scaled_world(cows: int, mode: str, interaction: str, theta: float, steps: int) -> World:
+def scaled_world(cows: int, mode: str, interaction: str, theta: float, steps: int,
+                 record_every: int = QUIET_RECORDING) -> World:
     """The paper world with ``cows`` cows at the paper's start density and no goal."""
     radius = 25.0 * math.sqrt(cows / 30.0)
     overrides = [
@@ -49,21 +61,40 @@ def scaled_world(cows: int, mode: str, interaction: str, theta: float, steps: in
         f"time.duration={steps}",
         "map.width=100000",
         "map.height=100000",
-        "output.record_every=1000",
+        f"output.record_every={record_every}",
     ]
     return load_world(WORLD, overrides).model_copy(update={"goal": None})
 
 
-def measure(world: World, steps: int) -> tuple[float, float]:
-    """(build seconds, seconds per step) of one simulation of ``world``."""
+def measure(world: World, steps: int, record: bool = False) -> tuple[float, float, Simulation]:
+    """(build seconds, seconds per step, the simulation) of one simulation of ``world``;
+    ``record``: keep a row when one is due, as :func:`herdphys.run.run_world` does."""
     start = time.perf_counter()
     sim = Simulation(world)
     built = time.perf_counter() - start
+    recorder = Recorder(sim) if record else None
+    every = world.output.record_every
     sim.step()                                    # kernels loaded, caches warm
     start = time.perf_counter()
     for _ in range(steps):
         sim.step()
-    return built, (time.perf_counter() - start) / steps
+        if recorder is not None and sim.state.step % every == 0:
+            recorder.record()
+            recorder.rows.clear()                 # the time of a row, not its memory
+    return built, (time.perf_counter() - start) / steps, sim
+
+
+def split_seconds(sim: Simulation) -> float:
+    """Seconds per call of the herd's grouping on the simulation's state (best of a few)."""
+    split = HerdSplit.from_world(sim.world)
+    member = np.ones(sim.m, dtype=np.bool_)
+    cows = np.ascontiguousarray(sim.state.cows)
+    best = math.inf
+    for _ in range(5):
+        start = time.perf_counter()
+        main_group(cows, split.link, split.segments, member)
+        best = min(best, time.perf_counter() - start)
+    return best
 
 
 def guess_seconds_per_step(cows: int, mode: str, interaction: str) -> float:
@@ -77,9 +108,9 @@ def repeats_for(cows: int) -> int:
     return 3 if cows < 10_000 else 2 if cows < 100_000 else 1
 
 
-def herd_centre_after(cows: int, mode: str, interaction: str, theta: float, steps: int
-                      ) -> np.ndarray:
-    sim = Simulation(scaled_world(cows, mode, interaction, theta, steps))
+def herd_centre_after(cows: int, mode: str, interaction: str, theta: float, steps: int,
+                      record_every: int = QUIET_RECORDING) -> np.ndarray:
+    sim = Simulation(scaled_world(cows, mode, interaction, theta, steps, record_every))
     for _ in range(steps):
         sim.step()
     return sim.state.cows.mean(axis=0)
@@ -105,37 +136,47 @@ def main() -> int:
     parser.add_argument("--exact-max", type=int, default=30_000,
                         help="largest herd the exact kernel is measured at")
     parser.add_argument("--theta", type=float, default=0.6)   # the world default
+    parser.add_argument("--record-every", type=int, default=None,
+                        help="record a row every N steps (1: as for a video)")
     args = parser.parse_args()
+    record = args.record_every is not None
+    every = args.record_every if record else QUIET_RECORDING
 
     measure(scaled_world(30, "paper", "approximate", args.theta, 3), 2)   # numba caches loaded
     measure(scaled_world(30, "contact", "approximate", args.theta, 3), 2)
 
     print(f"{'mode':<8} {'cows':>7} {'exact steps/s':>14} {'approx steps/s':>15} "
-          f"{'speed-up':>9} {'build s':>8}", flush=True)
+          f"{'speed-up':>9} {'build s':>8}" + (f" {'split ms':>9} {'of step':>8}" if record
+                                               else ""), flush=True)
     table: dict[tuple[str, str], list[tuple[int, float]]] = {}
     for mode in args.modes:
         for cows in args.cows:
             row: dict[str, float] = {}
             built = math.nan
+            split = math.inf
             for interaction in ("exact", "approximate"):
                 if interaction == "exact" and cows > args.exact_max:
                     continue
                 steps = max(1, min(2000, round(
                     args.seconds / guess_seconds_per_step(cows, mode, interaction))))
-                world = scaled_world(cows, mode, interaction, args.theta, steps + 1)
+                world = scaled_world(cows, mode, interaction, args.theta, steps + 1, every)
                 best = math.inf
                 for _ in range(repeats_for(cows)):
-                    build, per_step = measure(world, steps)
+                    build, per_step, sim = measure(world, steps, record)
                     best = min(best, per_step)
                     if interaction == "approximate":
                         built = build if math.isnan(built) else min(built, build)
+                        if record:
+                            split = min(split, split_seconds(sim))
                 row[interaction] = best
                 table.setdefault((mode, interaction), []).append((cows, best))
             exact = f"{1.0 / row['exact']:14.2f}" if "exact" in row else f"{'-':>14}"
             ratio = (f"{row['exact'] / row['approximate']:8.1f}x" if "exact" in row
                      else f"{'-':>9}")
+            shares = (f" {split * 1e3:9.3f} {split / row['approximate']:8.1%}" if record
+                      else "")
             print(f"{mode:<8} {cows:>7} {exact} {1.0 / row['approximate']:15.2f} {ratio} "
-                  f"{built:8.2f}", flush=True)
+                  f"{built:8.2f}{shares}", flush=True)
 
     print()
     for (mode, interaction), rows in table.items():
@@ -146,7 +187,7 @@ def main() -> int:
 
     if "paper" in args.modes:
         print()
-        steps60 = [herd_centre_after(3000, "paper", kind, args.theta, 60)
+        steps60 = [herd_centre_after(3000, "paper", kind, args.theta, 60, every)
                    for kind in ("exact", "approximate")]
         shift = float(np.hypot(*(steps60[0] - steps60[1])))
         paper = dict(table.get(("paper", "exact"), []))
