@@ -38,6 +38,11 @@ SHARP_TURN_DEG = 60.0
 BEFORE_TURN, AFTER_TURN = 10.0, 40.0
 STRAIGHT_CLEARANCE, START_SKIP, END_SKIP = 60.0, 100.0, 20.0
 _CHUNK = 256
+"""Rows compared at once, at most: their pairs of cows are arrays of (rows, m, m)."""
+_CHUNK_PAIRS = 1 << 22
+"""Pairs of cows per block, at most (about 100 MB of arrays): fewer rows at once for a large
+herd, whose every row has m^2 pairs (256 rows of 3 000 cows would need 37 GB); herds of up
+to 128 cows keep blocks of 256 rows, and so the same sums."""
 
 
 def trajectory_metrics(world: World, arrays: Mapping[str, np.ndarray],
@@ -109,8 +114,9 @@ def herd_shape(cows: np.ndarray, radius: float) -> dict[str, float | None]:
     nearest_sum = 0.0
     touching = overlapping = 0
     eye = np.eye(cows.shape[1], dtype=bool)
-    for start in range(0, len(cows), _CHUNK):
-        block = cows[start:start + _CHUNK]
+    chunk = max(1, min(_CHUNK, _CHUNK_PAIRS // cows.shape[1] ** 2))
+    for start in range(0, len(cows), chunk):
+        block = cows[start:start + chunk]
         gaps = block[:, :, None, :] - block[:, None, :, :]
         dist = np.hypot(gaps[..., 0], gaps[..., 1])
         dist[:, eye] = np.inf
