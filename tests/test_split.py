@@ -207,6 +207,19 @@ def test_the_edge_cases_the_grid_must_not_miss(reference):
                     for i in range(80)]) + np.array([1.0, 3.0, 1.0, 3.0])
     same_groups(reference, cell, link, zig)
     same_groups(reference, cell, link, np.array([[2.0, 2.0, 2.0, 2.0]]))   # a fence of length 0
+    # A cell crossed by three fences each way: sixteen groups in it.
+    lattice_fences = np.array([[x, -1.0, x, 7.0] for x in (1.5, 3.0, 4.5)]
+                              + [[-1.0, y, 7.0, y] for y in (1.5, 3.0, 4.5)])
+    same_groups(reference, cell, link, lattice_fences)
+    same_groups(reference, cell, link, lattice_fences[:4])
+    # Cows stacked on spots either side of a fence that ends a hair past them: parts that
+    # cannot be halved.
+    end = np.array([[3.0, -50.0, 3.0, 1.002]])
+    spots = np.repeat([[2.0, 1.0], [4.0, 1.0]], 20, axis=0)
+    same_groups(reference, spots, link, end)
+    hair = np.nextafter(2.0, 3.0)
+    same_groups(reference, np.repeat([[2.0, 1.0], [hair, 1.0], [4.0, 1.0], [4.0, 1.0]], 10,
+                                     axis=0), link, end)
     # Link distances the pair loop takes as they come: none, negative, endless.
     for odd in (0.0, -link, np.inf, 1e200):
         same_groups(reference, cell * 10.0, odd)

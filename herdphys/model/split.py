@@ -66,12 +66,16 @@ of one cell are nearer than ``link`` also after rounding (cell indices are exact
 MAX_CELLS = 1e7
 """The most cells the herd may span along an axis (about 2e8 m at a 30 m link distance)."""
 FENCE_MARGIN = 1e-3
-"""A fence counts as touching a box when it comes this share of the link distance near it:
-wider than any rounding, so that a fence that does not touch a box decides nothing inside it."""
+"""A fence counts as meeting a region when it comes this share of the link distance near it:
+far wider than any rounding, so that what a fence does not meet, it decides nothing in."""
 NEAR_LINE = 1e-6
 """A cow nearer than this share of the link distance to a fence's line (the line, not only the
 fence) is compared pair by pair: which side of the fence it is on is then left to the exact
 test's rounding, which the shortcuts do not guess."""
+LEAF_PAIRS = 64
+"""Two parts of groups with this many pairs or fewer are compared pair by pair, not split."""
+STACK = 256
+"""Depth of the stack of part pairs still to compare (each split halves a part's box)."""
 
 
 @njit(cache=True)
@@ -86,31 +90,87 @@ def _side(ax: float, ay: float, segments: np.ndarray, k: int) -> float:
 
 
 @njit(cache=True)
-def _clip(segments: np.ndarray, k: int, x0: float, y0: float, x1: float, y1: float) -> int:
-    """Whether fence segment ``k`` meets the box: 0 no, 1 it crosses the box from side to side
-    (its line's chord through the box lies within the segment), 2 it ends inside the box."""
+def _box_polygon(x0: float, y0: float, x1: float, y1: float, poly: np.ndarray) -> int:
+    poly[0, 0] = x0
+    poly[0, 1] = y0
+    poly[1, 0] = x1
+    poly[1, 1] = y0
+    poly[2, 0] = x1
+    poly[2, 1] = y1
+    poly[3, 0] = x0
+    poly[3, 1] = y1
+    return 4
+
+
+@njit(cache=True)
+def _hull(boxes: np.ndarray, margin: float, poly: np.ndarray) -> int:
+    """The convex hull, counter-clockwise into ``poly`` (8, 2), of two boxes (2, 4)
+    ``(x0, y0, x1, y1)`` widened by ``margin``: where a link between them lies. Returns its
+    number of corners (monotone chain over the boxes' eight corners)."""
+    points = np.empty((8, 2))
+    for b in range(2):
+        x0 = boxes[b, 0] - margin
+        y0 = boxes[b, 1] - margin
+        x1 = boxes[b, 2] + margin
+        y1 = boxes[b, 3] + margin
+        _box_polygon(x0, y0, x1, y1, points[4 * b:4 * b + 4])
+    for i in range(1, 8):                        # insertion sort by (x, y)
+        px = points[i, 0]
+        py = points[i, 1]
+        j = i - 1
+        while j >= 0 and (points[j, 0] > px or (points[j, 0] == px and points[j, 1] > py)):
+            points[j + 1, 0] = points[j, 0]
+            points[j + 1, 1] = points[j, 1]
+            j -= 1
+        points[j + 1, 0] = px
+        points[j + 1, 1] = py
+    chain = np.empty((17, 2))
+    n = 0
+    for sweep in range(2):                       # lower hull left to right, upper back
+        base = n
+        for r in range(8):
+            i = r if sweep == 0 else 7 - r
+            while n - base >= 2 and (
+                    (chain[n - 1, 0] - chain[n - 2, 0]) * (points[i, 1] - chain[n - 2, 1])
+                    - (chain[n - 1, 1] - chain[n - 2, 1]) * (points[i, 0] - chain[n - 2, 0])
+                    <= 0.0):
+                n -= 1
+            chain[n, 0] = points[i, 0]
+            chain[n, 1] = points[i, 1]
+            n += 1
+        n -= 1                                   # each half's last point starts the other
+    for i in range(n):
+        poly[i, 0] = chain[i, 0]
+        poly[i, 1] = chain[i, 1]
+    return n
+
+
+@njit(cache=True)
+def _meets(poly: np.ndarray, corners: int, segments: np.ndarray, k: int) -> int:
+    """Whether fence segment ``k`` meets the convex polygon (counter-clockwise): 0 no, 1 it
+    crosses it from side to side (its line's chord through the polygon lies within the
+    segment), 2 it ends inside (Cyrus-Beck clipping of its line)."""
     cx = segments[k, 0]
     cy = segments[k, 1]
     ux = segments[k, 2] - cx
     uy = segments[k, 3] - cy
     t0 = -np.inf
     t1 = np.inf
-    if ux == 0.0:
-        if cx < x0 or cx > x1:
-            return 0
-    else:
-        ta = (x0 - cx) / ux
-        tb = (x1 - cx) / ux
-        t0 = max(t0, min(ta, tb))
-        t1 = min(t1, max(ta, tb))
-    if uy == 0.0:
-        if cy < y0 or cy > y1:
-            return 0
-    else:
-        ta = (y0 - cy) / uy
-        tb = (y1 - cy) / uy
-        t0 = max(t0, min(ta, tb))
-        t1 = min(t1, max(ta, tb))
+    for e in range(corners):
+        vx = poly[e, 0]
+        vy = poly[e, 1]
+        f = (e + 1) % corners
+        ex = poly[f, 0] - vx
+        ey = poly[f, 1] - vy
+        inside = ex * (cy - vy) - ey * (cx - vx)     # >= 0: c is on the polygon's side
+        rate = ex * uy - ey * ux
+        if rate == 0.0:
+            if inside < 0.0:
+                return 0
+        elif rate > 0.0:
+            t0 = max(t0, -inside / rate)
+        else:
+            t1 = min(t1, -inside / rate)
     if t0 > t1 or t1 < 0.0 or t0 > 1.0:
         return 0
     return 1 if t0 > 0.0 and t1 < 1.0 else 2
@@ -145,18 +205,21 @@ def _lookup(keys: np.ndarray, cells: np.ndarray, mask: int, qx: int, qy: int) ->
 
 
 @njit(cache=True)
-def _search(cows: np.ndarray, link2: float, segments: np.ndarray, parent: np.ndarray,
-            members: np.ndarray, groups: np.ndarray, boxes: np.ndarray, g1: int, g2: int,
-            fence_test: bool) -> None:
-    """Join groups g1 and g2 (each one component already) if any of their pairs is a link:
-    closer than the link distance and, with ``fence_test``, crossing no fence (the exact
-    test, lower cow first, as the pair loop made it). Cows of g1 farther than the link
-    distance from g2's bounding box are skipped (with a margin for rounding)."""
-    bx0 = boxes[g2, 0]
-    by0 = boxes[g2, 1]
-    bx1 = boxes[g2, 2]
-    by1 = boxes[g2, 3]
-    for p in range(groups[g1, 0], groups[g1, 1]):
+def _pairs(cows: np.ndarray, link2: float, segments: np.ndarray, parent: np.ndarray,
+           members: np.ndarray, lo1: int, hi1: int, lo2: int, hi2: int, box2: np.ndarray,
+           fence_test: bool, budget: int) -> int:
+    """Look for a link between cows ``members[lo1:hi1]`` and ``members[lo2:hi2]`` pair by
+    pair, as the pair loop made it: closer than the link distance and, with ``fence_test``,
+    crossing no fence (:func:`_crosses`, lower cow first). Joins the first found and returns
+    1; 0 if there is none; -1 if ``budget`` pairs (0: no limit) went by without one. Cows of
+    the first part farther than the link distance from ``box2``, the second's bounding box,
+    are skipped (with a margin for rounding)."""
+    bx0 = box2[0]
+    by0 = box2[1]
+    bx1 = box2[2]
+    by1 = box2[3]
+    tried = 0
+    for p in range(lo1, hi1):
         i = members[p]
         xi = cows[i, 0]
         yi = cows[i, 1]
@@ -164,7 +227,10 @@ def _search(cows: np.ndarray, link2: float, segments: np.ndarray, parent: np.nda
         ey = max(by0 - yi, yi - by1, 0.0)
         if (ex * ex + ey * ey) * (1.0 - 1e-9) >= link2:
             continue
-        for q in range(groups[g2, 0], groups[g2, 1]):
+        for q in range(lo2, hi2):
+            tried += 1
+            if budget and tried > budget:
+                return -1
             j = members[q]
             dx = cows[j, 0] - xi
             dy = cows[j, 1] - yi
@@ -176,7 +242,132 @@ def _search(cows: np.ndarray, link2: float, segments: np.ndarray, parent: np.nda
                 if _crosses(cows[lo, 0], cows[lo, 1], cows[hi, 0], cows[hi, 1], segments):
                     continue
             _join(parent, i, j)
+            return 1
+    return 0
+
+
+@njit(cache=True)
+def _part_box(cows: np.ndarray, members: np.ndarray, lo: int, hi: int, out: np.ndarray) -> None:
+    out[0] = np.inf
+    out[1] = np.inf
+    out[2] = -np.inf
+    out[3] = -np.inf
+    for p in range(lo, hi):
+        i = members[p]
+        out[0] = min(out[0], cows[i, 0])
+        out[1] = min(out[1], cows[i, 1])
+        out[2] = max(out[2], cows[i, 0])
+        out[3] = max(out[3], cows[i, 1])
+
+
+@njit(cache=True)
+def _resolve(cows: np.ndarray, link2: float, segments: np.ndarray, live: np.ndarray,
+             margin: float, parent: np.ndarray, members: np.ndarray, first: np.ndarray,
+             second: np.ndarray, first_box: np.ndarray, second_box: np.ndarray,
+             ranges: np.ndarray, boxes: np.ndarray, poly: np.ndarray) -> None:
+    """Join two groups (each one component, none of its cows near a fence's line), given as
+    ``first`` and ``second`` ``(lo, hi)`` in ``members`` with their bounding boxes, if any of
+    their pairs is a link.
+
+    A pair of parts (first the groups themselves) is settled by its bounding boxes where it
+    can be: farther apart than the link distance everywhere, no link; a fence crossing their
+    hull from side to side with the parts on its two sides, no link (it crosses every pair);
+    nearer than the link distance everywhere and no fence ending in their hull, a link. Else
+    a few pairs are tried, and if none links, the part with the larger box is halved and each
+    half compared (a dual tree): the pairs put to the test one by one are those near where a
+    fence ends and those near the link distance. ``ranges`` (STACK, 4), ``boxes``
+    (STACK, 2, 4) and ``poly`` (8, 2) are scratch."""
+    fences = live.shape[0]
+    top = 0
+    ranges[0, 0] = first[0]
+    ranges[0, 1] = first[1]
+    ranges[0, 2] = second[0]
+    ranges[0, 3] = second[1]
+    boxes[0, 0] = first_box
+    boxes[0, 1] = second_box
+    top = 1
+    while top:
+        top -= 1
+        lo1 = ranges[top, 0]
+        hi1 = ranges[top, 1]
+        lo2 = ranges[top, 2]
+        hi2 = ranges[top, 3]
+        box = boxes[top]
+        gx = max(box[1, 0] - box[0, 2], box[0, 0] - box[1, 2], 0.0)
+        gy = max(box[1, 1] - box[0, 3], box[0, 1] - box[1, 3], 0.0)
+        if (gx * gx + gy * gy) * (1.0 - 1e-9) >= link2:
+            continue
+        fence_test = False
+        if fences:
+            corners = _hull(box, margin, poly)
+            a = members[lo1]
+            b = members[lo2]
+            parted = False
+            for f in range(fences):
+                k = live[f]
+                how = _meets(poly, corners, segments, k)
+                if how == 1:
+                    if ((_side(cows[a, 0], cows[a, 1], segments, k) > 0.0)
+                            != (_side(cows[b, 0], cows[b, 1], segments, k) > 0.0)):
+                        parted = True
+                        break
+                elif how == 2:
+                    fence_test = True
+            if parted:
+                continue
+        if not fence_test:
+            wx = max(box[0, 2] - box[1, 0], box[1, 2] - box[0, 0])
+            wy = max(box[0, 3] - box[1, 1], box[1, 3] - box[0, 1])
+            if (wx * wx + wy * wy) * (1.0 + 1e-9) < link2:
+                _join(parent, members[lo1], members[lo2])
+                return
+        n1 = hi1 - lo1
+        n2 = hi2 - lo2
+        leaf = n1 * n2 <= LEAF_PAIRS
+        found = _pairs(cows, link2, segments, parent, members, lo1, hi1, lo2, hi2, box[1],
+                       fence_test, 0 if leaf else 2 * (n1 + n2) + 16)
+        if found == 1:
             return
+        if found == 0:
+            continue
+        e1 = max(box[0, 2] - box[0, 0], box[0, 3] - box[0, 1])
+        e2 = max(box[1, 2] - box[1, 0], box[1, 3] - box[1, 1])
+        if e1 == 0.0 and e2 == 0.0:
+            continue                  # each part on one spot: every pair is the pair tried
+        part = 0 if e1 >= e2 else 1
+        axis = 0 if box[part, 2] - box[part, 0] >= box[part, 3] - box[part, 1] else 1
+        mid = 0.5 * (box[part, axis] + box[part, axis + 2])
+        lo = lo1 if part == 0 else lo2
+        hi = hi1 if part == 0 else hi2
+        i = lo
+        j = hi - 1
+        while i <= j:
+            if cows[members[i], axis] < mid:
+                i += 1
+            else:
+                swap = members[i]
+                members[i] = members[j]
+                members[j] = swap
+                j -= 1
+        cut = i
+        if cut in (lo, hi) or top + 2 > ranges.shape[0]:
+            if _pairs(cows, link2, segments, parent, members, lo1, hi1, lo2, hi2, box[1],
+                      fence_test, 0) == 1:
+                return
+            continue
+        other = box[1 - part].copy()
+        for half in range(2):
+            t = top + half
+            ranges[t, 0] = lo1
+            ranges[t, 1] = hi1
+            ranges[t, 2] = lo2
+            ranges[t, 3] = hi2
+            ranges[t, 2 * part] = lo if half == 0 else cut
+            ranges[t, 2 * part + 1] = cut if half == 0 else hi
+            boxes[t, 1 - part] = other
+            _part_box(cows, members, ranges[t, 2 * part], ranges[t, 2 * part + 1],
+                      boxes[t, part])
+        top += 2
 
 
 @njit(cache=True)
@@ -204,7 +395,8 @@ def _link_cows(cows: np.ndarray, link: float, segments: np.ndarray, parent: np.n
     if extent / side > MAX_CELLS:
         raise ValueError("herd split: the herd spans too many link distances")
 
-    # The cells the cows are in: an open-addressing table of (qx, qy) -> cell id.
+    # The cells the cows are in: an open-addressing table of (qx, qy) -> cell id, and the
+    # cows sorted by cell (counting sort).
     size = 2
     while size < 2 * m:
         size *= 2
@@ -252,65 +444,53 @@ def _link_cows(cows: np.ndarray, link: float, segments: np.ndarray, parent: np.n
     live = live[:fences]
     margin = FENCE_MARGIN * grid
     near = np.zeros(m, dtype=np.bool_)
-    if fences:
-        tolerance = np.empty(fences)
-        for f in range(fences):
-            k = live[f]
-            tolerance[f] = NEAR_LINE * grid * (abs(segments[k, 2] - segments[k, 0])
-                                               + abs(segments[k, 3] - segments[k, 1]))
+    for f in range(fences):
+        k = live[f]
+        tolerance = NEAR_LINE * grid * (abs(segments[k, 2] - segments[k, 0])
+                                        + abs(segments[k, 3] - segments[k, 1]))
         for i in range(m):
-            for f in range(fences):
-                if abs(_side(cows[i, 0], cows[i, 1], segments, live[f])) <= tolerance[f]:
-                    near[i] = True
-                    break
+            if abs(_side(cows[i, 0], cows[i, 1], segments, k)) <= tolerance:
+                near[i] = True
 
-    # The fences touching each cell (its box widened by the margin), and whether one ends
-    # inside it.
+    # The fences meeting each cell (its box widened by the margin).
+    poly = np.empty((8, 2))
     touch_start = np.zeros(cells + 1, dtype=np.int64)
-    complex_cell = np.zeros(cells, dtype=np.bool_)
+    touching = np.empty(0, dtype=np.int64)
     if fences:
-        for c in range(cells):
-            x0 = xmin + cell_q[c, 0] * side - margin
-            y0 = ymin + cell_q[c, 1] * side - margin
-            x1 = xmin + (cell_q[c, 0] + 1) * side + margin
-            y1 = ymin + (cell_q[c, 1] + 1) * side + margin
-            for f in range(fences):
-                how = _clip(segments, live[f], x0, y0, x1, y1)
-                if how:
-                    touch_start[c + 1] += 1
-                    if how == 2:
-                        complex_cell[c] = True
-        for c in range(cells):
-            touch_start[c + 1] += touch_start[c]
-    touching = np.empty(touch_start[cells], dtype=np.int64)
-    if fences:
-        for c in range(cells):
-            x0 = xmin + cell_q[c, 0] * side - margin
-            y0 = ymin + cell_q[c, 1] * side - margin
-            x1 = xmin + (cell_q[c, 0] + 1) * side + margin
-            y1 = ymin + (cell_q[c, 1] + 1) * side + margin
-            n = touch_start[c]
-            for f in range(fences):
-                if _clip(segments, live[f], x0, y0, x1, y1):
-                    touching[n] = live[f]
-                    n += 1
+        for sweep in range(2):                   # count, then list
+            n = 0
+            for c in range(cells):
+                touch_start[c] = n
+                corners = _box_polygon(xmin + cell_q[c, 0] * side - margin,
+                                       ymin + cell_q[c, 1] * side - margin,
+                                       xmin + (cell_q[c, 0] + 1) * side + margin,
+                                       ymin + (cell_q[c, 1] + 1) * side + margin, poly)
+                for f in range(fences):
+                    if _meets(poly, corners, segments, live[f]):
+                        if sweep:
+                            touching[n] = live[f]
+                        n += 1
+            touch_start[cells] = n
+            if sweep == 0:
+                touching = np.empty(n, dtype=np.int64)
 
-    # Groups: in each cell, the cows on the same side of every fence touching it (all pairs
-    # of a cell are closer than the link distance, and no fence parts them: a clique), and
-    # each cow near a fence's line on its own. groups[g] = (first, end) in members, the
-    # cow ids arranged by group; boxes[g] = the group's bounding box.
+    # Groups: in each cell, the cows on the same side of every fence meeting it (all pairs of
+    # a cell are closer than the link distance and no fence parts them: a clique), and each
+    # cow near a fence's line on its own. groups[g] = (first, end) in members, the cow ids
+    # arranged by group.
     members = np.empty(m, dtype=np.int64)
     groups = np.empty((m, 2), dtype=np.int64)
     single = np.zeros(m, dtype=np.bool_)
     cell_groups = np.empty(cells + 1, dtype=np.int64)
     codes = np.empty(m, dtype=np.int64)
+    kind_codes = np.empty(9, dtype=np.int64)
     spot = 0
     count = 0
     for c in range(cells):
         cell_groups[c] = count
         t0 = touch_start[c]
         t1 = touch_start[c + 1]
-        sided = fences > 0 and t1 - t0 <= 62
+        sided = t1 - t0 <= 62
         n = 0
         for p in range(start[c], start[c + 1]):
             i = order[p]
@@ -323,12 +503,19 @@ def _link_cows(cows: np.ndarray, link: float, segments: np.ndarray, parent: np.n
             members[spot + n] = i
             codes[n] = code
             n += 1
-        mixed = False
-        for r in range(1, n):
-            if codes[r] != codes[0]:
-                mixed = True
-                break
-        if mixed:                         # a fence crosses the cell: one group per side
+        kinds = 0                         # the distinct codes, in order of appearance
+        for r in range(n):
+            seen = False
+            for q in range(kinds):
+                if kind_codes[q] == codes[r]:
+                    seen = True
+                    break
+            if not seen:
+                kind_codes[kinds] = codes[r]
+                kinds += 1
+                if kinds == kind_codes.shape[0]:
+                    break
+        if kinds == kind_codes.shape[0]:  # many sides: sorted by code
             run = members[spot:spot + n].copy()
             ranked = np.argsort(codes[:n], kind="mergesort")
             first = 0
@@ -339,6 +526,17 @@ def _link_cows(cows: np.ndarray, link: float, segments: np.ndarray, parent: np.n
                     groups[count, 1] = spot + r + 1
                     count += 1
                     first = r + 1
+        elif kinds > 1:                   # a fence crosses the cell: one group per side
+            run = members[spot:spot + n].copy()
+            at = spot
+            for q in range(kinds):
+                groups[count, 0] = at
+                for r in range(n):
+                    if codes[r] == kind_codes[q]:
+                        members[at] = run[r]
+                        at += 1
+                groups[count, 1] = at
+                count += 1
         elif n:
             groups[count, 0] = spot
             groups[count, 1] = spot + n
@@ -355,93 +553,50 @@ def _link_cows(cows: np.ndarray, link: float, segments: np.ndarray, parent: np.n
                     count += 1
                     spot += 1
     cell_groups[cells] = count
-    boxes = np.empty((count, 4))
+    group_boxes = np.empty((count, 4))
     for g in range(count):
-        boxes[g, 0] = np.inf
-        boxes[g, 1] = np.inf
-        boxes[g, 2] = -np.inf
-        boxes[g, 3] = -np.inf
-        for p in range(groups[g, 0], groups[g, 1]):
-            i = members[p]
-            boxes[g, 0] = min(boxes[g, 0], cows[i, 0])
-            boxes[g, 1] = min(boxes[g, 1], cows[i, 1])
-            boxes[g, 2] = max(boxes[g, 2], cows[i, 0])
-            boxes[g, 3] = max(boxes[g, 3], cows[i, 1])
+        first = members[groups[g, 0]]
+        for p in range(groups[g, 0] + 1, groups[g, 1]):
+            _join(parent, first, members[p])
+        _part_box(cows, members, groups[g, 0], groups[g, 1], group_boxes[g])
 
-    # Within a cell: each group joined; two groups of a cell meet only where a cow is near a
-    # fence's line or a fence ends in the cell (else a fence crossing the cell parts them).
-    for c in range(cells):
-        for g in range(cell_groups[c], cell_groups[c + 1]):
-            first = members[groups[g, 0]]
-            for p in range(groups[g, 0] + 1, groups[g, 1]):
-                _join(parent, first, members[p])
-        for g in range(cell_groups[c], cell_groups[c + 1]):
-            for h in range(g + 1, cell_groups[c + 1]):
-                if (single[g] or single[h] or complex_cell[c]) and _root(
-                        parent, members[groups[g, 0]]) != _root(parent, members[groups[h, 0]]):
-                    _search(cows, link2, segments, parent, members, groups, boxes, g, h, True)
-
-    # Between cells: a link spans at most two cells along an axis. Neighbours first, so
-    # that most farther pairs of cells are joined already.
-    offsets = np.array([[1, -1], [1, 0], [1, 1], [0, 1],
+    # Pairs of groups: of one cell (parted by a fence, or a cow near a fence's line), then of
+    # neighbouring cells, then of cells two apart (a link spans at most two cells along an
+    # axis): by then most are joined already.
+    offsets = np.array([[0, 0], [1, -1], [1, 0], [1, 1], [0, 1],
                         [2, -2], [2, -1], [2, 0], [2, 1], [2, 2], [1, -2], [1, 2], [0, 2]])
-    box_fences = np.empty(fences, dtype=np.int64)
+    ranges = np.empty((STACK, 4), dtype=np.int64)
+    boxes = np.empty((STACK, 2, 4))
+    test_all = segments.shape[0] > 0
     for o in range(offsets.shape[0]):
         for c in range(cells):
-            d, _ = _lookup(keys, slots, mask, cell_q[c, 0] + offsets[o, 0],
-                           cell_q[c, 1] + offsets[o, 1])
-            if d < 0:
-                continue
+            if o == 0:
+                d = c
+            else:
+                d, _ = _lookup(keys, slots, mask, cell_q[c, 0] + offsets[o, 0],
+                               cell_q[c, 1] + offsets[o, 1])
+                if d < 0:
+                    continue
             g0 = cell_groups[c]
             g1 = cell_groups[c + 1]
             h0 = cell_groups[d]
             h1 = cell_groups[d + 1]
-            root = _root(parent, members[groups[g0, 0]])
-            apart = False
-            for g in range(g0 + 1, g1):
-                if _root(parent, members[groups[g, 0]]) != root:
-                    apart = True
-            for h in range(h0, h1):
-                if _root(parent, members[groups[h, 0]]) != root:
-                    apart = True
-            if not apart:
+            if o == 0 and g1 - g0 == 1:
                 continue
-            # The fences touching the two cells' box (a link between them lies inside it).
-            in_box = 0
-            crossed = False
-            if fences:
-                x0 = xmin + min(cell_q[c, 0], cell_q[d, 0]) * side - margin
-                y0 = ymin + min(cell_q[c, 1], cell_q[d, 1]) * side - margin
-                x1 = xmin + (max(cell_q[c, 0], cell_q[d, 0]) + 1) * side + margin
-                y1 = ymin + (max(cell_q[c, 1], cell_q[d, 1]) + 1) * side + margin
-                for f in range(fences):
-                    how = _clip(segments, live[f], x0, y0, x1, y1)
-                    if how:
-                        box_fences[in_box] = live[f]
-                        in_box += 1
-                        if how == 2:
-                            crossed = True      # a fence ends in the box: test every pair
             for g in range(g0, g1):
-                for h in range(h0, h1):
+                for h in range(h0 if o else g + 1, h1):
                     a = members[groups[g, 0]]
                     b = members[groups[h, 0]]
                     if _root(parent, a) == _root(parent, b):
                         continue
-                    test = single[g] or single[h] or crossed
-                    if not test:
-                        # Every fence in the box crosses it from side to side, and each group
-                        # is on one side of each: groups on the same sides meet by distance
-                        # alone, groups on opposite sides of one never.
-                        same = True
-                        for t in range(in_box):
-                            sa = _side(cows[a, 0], cows[a, 1], segments, box_fences[t]) > 0.0
-                            sb = _side(cows[b, 0], cows[b, 1], segments, box_fences[t]) > 0.0
-                            if sa != sb:
-                                same = False
-                                break
-                        if not same:
-                            continue
-                    _search(cows, link2, segments, parent, members, groups, boxes, g, h, test)
+                    if single[g] or single[h]:
+                        _pairs(cows, link2, segments, parent, members, groups[g, 0],
+                               groups[g, 1], groups[h, 0], groups[h, 1], group_boxes[h],
+                               test_all, 0)
+                    else:
+                        _resolve(cows, link2, segments, live, margin, parent, members,
+                                 groups[g], groups[h], group_boxes[g], group_boxes[h],
+                                 ranges, boxes, poly)
 
 
 @njit(cache=True)
