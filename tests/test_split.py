@@ -207,6 +207,20 @@ def test_the_edge_cases_the_grid_must_not_miss(reference):
                     for i in range(80)]) + np.array([1.0, 3.0, 1.0, 3.0])
     same_groups(reference, cell, link, zig)
     same_groups(reference, cell, link, np.array([[2.0, 2.0, 2.0, 2.0]]))   # a fence of length 0
+    # A spot of cows and a ring of them at the link distance (every pair decided by
+    # rounding), two clumps a hair farther apart than it, and a herd parted by a fence that
+    # ends beside it.
+    angle = rng.uniform(0.0, 2.0 * np.pi, 300)
+    ring = np.c_[np.cos(angle), np.sin(angle)] * link * rng.choice([1.0 - 1e-15, 1.0, 1.0 + 1e-15],
+                                                                  (300, 1))
+    same_groups(reference, np.r_[np.zeros((100, 2)), ring], link)
+    disc = rng.uniform(-1.0, 1.0, (400, 2)) * 0.2 * link
+    gap = (0.4 * link + link * 1.0001) / np.sqrt(2.0)
+    same_groups(reference, np.r_[disc, disc + gap], link)
+    strips = np.c_[np.r_[-rng.uniform(0.1, 0.3, 200), rng.uniform(0.1, 0.3, 200)],
+                   rng.uniform(0.0, 4.0, 400)]
+    for top in (4.5, 2.0):                       # past the strips' end, or within them
+        same_groups(reference, strips, link, np.array([[0.0, -100.0, 0.0, top]]))
     # A cell crossed by three fences each way: sixteen groups in it.
     lattice_fences = np.array([[x, -1.0, x, 7.0] for x in (1.5, 3.0, 4.5)]
                               + [[-1.0, y, 7.0, y] for y in (1.5, 3.0, 4.5)])

@@ -321,11 +321,14 @@ def _resolve(cows: np.ndarray, link2: float, segments: np.ndarray, live: np.ndar
             if (wx * wx + wy * wy) * (1.0 + 1e-9) < link2:
                 _join(parent, members[lo1], members[lo2])
                 return
-        n1 = hi1 - lo1
-        n2 = hi2 - lo2
-        leaf = n1 * n2 <= LEAF_PAIRS
+        if not fence_test:            # a part on one spot: one of its cows stands for all
+            if box[0, 0] == box[0, 2] and box[0, 1] == box[0, 3]:
+                hi1 = lo1 + 1
+            if box[1, 0] == box[1, 2] and box[1, 1] == box[1, 3]:
+                hi2 = lo2 + 1
+        leaf = (hi1 - lo1) * (hi2 - lo2) <= LEAF_PAIRS
         found = _pairs(cows, link2, segments, parent, members, lo1, hi1, lo2, hi2, box[1],
-                       fence_test, 0 if leaf else 2 * (n1 + n2) + 16)
+                       fence_test, 0 if leaf else LEAF_PAIRS)
         if found == 1:
             return
         if found == 0:
