@@ -126,9 +126,8 @@ def main_group_reference(cows, link, segments, member):
     return m - int(sizes[biggest])
 
 
-@pytest.fixture(scope="module")
-def reference():
-    """The pair loop, compiled (herds of thousands are compared) and cached like a kernel."""
+def compiled_reference():
+    """The pair loop, compiled and cached like a kernel (tools/bench_scale.py times it too)."""
     import numba
 
     from herdphys.model import kernels
@@ -138,6 +137,12 @@ def reference():
     if not isinstance(crosses, numba.core.dispatcher.Dispatcher):
         globals()["_crosses_reference"] = numba.njit(cache=True)(crosses)
     return numba.njit(cache=True)(main_group_reference)
+
+
+@pytest.fixture(scope="module")
+def reference():
+    """The pair loop, compiled: herds of thousands are compared."""
+    return compiled_reference()
 
 
 def same_groups(reference, cows, link, segments=None) -> None:

@@ -2,7 +2,7 @@
 
     python tools/bench_scale.py [--cows 300 1000 3000 10000 30000 100000]
                                 [--modes paper contact] [--seconds 4] [--exact-max 30000]
-                                [--theta 0.6] [--record-every 1]
+                                [--theta 0.6] [--record-every 1 [--pair-loop]]
 
 Each world is the paper world (Method 1, robots, path) with ``--cows`` cows in a start disc
 grown to keep the paper's density (25 m for 30 cows), no goal, on a map large enough to hold
@@ -19,7 +19,9 @@ only their cost is measured); the metrics then group the herd (the split,
 :mod:`herdphys.model.split`) at every recorded step too, so ``--record-every 1`` is the cost of
 a run recorded for a video. The table then adds the split's time per call on the state the
 measurement ended in and its share of the approximate step (the goal: under a tenth). Without
-it, a row is recorded every 1 000 steps, as before.
+it, a row is recorded every 1 000 steps, as before. ``--pair-loop`` measures each row a second
+time with the split as it was, every pair of cows compared (the reference
+``tests/test_split.py`` keeps), the two alternating so that a neighbour's load falls on both.
 
 Then the growth exponent ``k`` of the time per step, ``t ~ m^k``, fitted by least squares on
 log-log from 1 000 cows up, and the goals: at 3 000 cows in paper mode the approximation at
@@ -40,12 +42,15 @@ import numpy as np
 from herdphys.engine.sim import Simulation
 from herdphys.io.loading import load_world
 from herdphys.io.record import Recorder
-from herdphys.model.split import HerdSplit, main_group
+from herdphys.model import split as split_module
+from herdphys.model.split import HerdSplit
 from herdphys.schema.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 WORLD = ROOT / "worlds" / "paper-fixed-gain.yaml"
 QUIET_RECORDING = 1000
+PAIR_LOOP_COST = 2.5e-9
+"""Seconds per pair of cows of the split's old pair loop (2 cores), to size its measurements."""
 
 
 def scaled_world(cows: int, mode: str, interaction: str, theta: float, steps: int,
@@ -92,7 +97,7 @@ def split_seconds(sim: Simulation) -> float:
     best = math.inf
     for _ in range(5):
         start = time.perf_counter()
-        main_group(cows, split.link, split.segments, member)
+        split_module.main_group(cows, split.link, split.segments, member)
         best = min(best, time.perf_counter() - start)
     return best
 
@@ -138,45 +143,62 @@ def main() -> int:
     parser.add_argument("--theta", type=float, default=0.6)   # the world default
     parser.add_argument("--record-every", type=int, default=None,
                         help="record a row every N steps (1: as for a video)")
+    parser.add_argument("--pair-loop", action="store_true",
+                        help="also measure with the split's old pair loop, interleaved")
     args = parser.parse_args()
     record = args.record_every is not None
     every = args.record_every if record else QUIET_RECORDING
+    splits = {"grid": split_module.main_group}
+    if args.pair_loop:
+        sys.path.insert(0, str(ROOT))
+        from tests.test_split import compiled_reference
+
+        splits["pairs"] = compiled_reference()
 
     measure(scaled_world(30, "paper", "approximate", args.theta, 3), 2)   # numba caches loaded
     measure(scaled_world(30, "contact", "approximate", args.theta, 3), 2)
 
     print(f"{'mode':<8} {'cows':>7} {'exact steps/s':>14} {'approx steps/s':>15} "
           f"{'speed-up':>9} {'build s':>8}" + (f" {'split ms':>9} {'of step':>8}" if record
-                                               else ""), flush=True)
+                                               else "")
+          + (f" {'split':>6}" if args.pair_loop else ""), flush=True)
     table: dict[tuple[str, str], list[tuple[int, float]]] = {}
     for mode in args.modes:
         for cows in args.cows:
-            row: dict[str, float] = {}
+            rows: dict[str, dict[str, float]] = {name: {} for name in splits}
             built = math.nan
-            split = math.inf
+            split = dict.fromkeys(splits, math.inf)
             for interaction in ("exact", "approximate"):
                 if interaction == "exact" and cows > args.exact_max:
                     continue
-                steps = max(1, min(2000, round(
-                    args.seconds / guess_seconds_per_step(cows, mode, interaction))))
-                world = scaled_world(cows, mode, interaction, args.theta, steps + 1, every)
-                best = math.inf
                 for _ in range(repeats_for(cows)):
-                    build, per_step, sim = measure(world, steps, record)
-                    best = min(best, per_step)
-                    if interaction == "approximate":
-                        built = build if math.isnan(built) else min(built, build)
-                        if record:
-                            split = min(split, split_seconds(sim))
-                row[interaction] = best
-                table.setdefault((mode, interaction), []).append((cows, best))
-            exact = f"{1.0 / row['exact']:14.2f}" if "exact" in row else f"{'-':>14}"
-            ratio = (f"{row['exact'] / row['approximate']:8.1f}x" if "exact" in row
-                     else f"{'-':>9}")
-            shares = (f" {split * 1e3:9.3f} {split / row['approximate']:8.1%}" if record
-                      else "")
-            print(f"{mode:<8} {cows:>7} {exact} {1.0 / row['approximate']:15.2f} {ratio} "
-                  f"{built:8.2f}{shares}", flush=True)
+                    for name, grouping in splits.items():
+                        guess = guess_seconds_per_step(cows, mode, interaction)
+                        if name == "pairs":
+                            guess += PAIR_LOOP_COST * cows * cows / every
+                        steps = max(1, min(2000, round(args.seconds / guess)))
+                        world = scaled_world(cows, mode, interaction, args.theta, steps + 1,
+                                             every)
+                        split_module.main_group = grouping
+                        build, per_step, sim = measure(world, steps, record)
+                        row = rows[name]
+                        row[interaction] = min(row.get(interaction, math.inf), per_step)
+                        if interaction == "approximate":
+                            built = build if math.isnan(built) else min(built, build)
+                            if record:
+                                split[name] = min(split[name], split_seconds(sim))
+                split_module.main_group = splits["grid"]
+                table.setdefault((mode, interaction), []).append(
+                    (cows, rows["grid"][interaction]))
+            for name, row in rows.items():
+                exact = f"{1.0 / row['exact']:14.2f}" if "exact" in row else f"{'-':>14}"
+                ratio = (f"{row['exact'] / row['approximate']:8.1f}x" if "exact" in row
+                         else f"{'-':>9}")
+                shares = (f" {split[name] * 1e3:9.3f} {split[name] / row['approximate']:8.1%}"
+                          if record else "")
+                label = f" {name:>6}" if args.pair_loop else ""
+                print(f"{mode:<8} {cows:>7} {exact} {1.0 / row['approximate']:15.2f} {ratio} "
+                      f"{built:8.2f}{shares}{label}", flush=True)
 
     print()
     for (mode, interaction), rows in table.items():

@@ -611,13 +611,16 @@ def main_group(cows: np.ndarray, link: float, segments: np.ndarray, member: np.n
     cow's body keeps its centre off a fence, so a link that crosses one crosses its line);
     none in paper mode.
 
-    The groups are those of the pair loop (every pair closer than ``link`` and crossing no
-    fence, by :func:`_crosses`) to the bit, found on a grid in O(m) for a herd with no fence
-    near it instead of O(m^2). The grid's cells have side ``link / sqrt(2)``, so the cows of
-    a cell are one clique unless a fence crosses the cell; then the cows on each side of it
-    are. Cliques of cells up to two apart are joined by one link found between them (the first
-    pair tried mostly). Only where a fence ends (or a polyline bends) inside a cell, or a cow
-    sits on a fence's line to within rounding, are pairs put to the fence test one by one.
+    The groups are those of the pair loop it replaced (every pair closer than ``link`` and
+    crossing no fence by :func:`_crosses`; ``tests/test_split.py`` keeps it and compares) to
+    the bit, in about O(m) time instead of O(m^2): the metric runs at every recorded step, and
+    a video records every step. The cows are put on a grid of cells of side
+    ``link / sqrt(2)``, so all pairs of a cell are links (a clique) unless a fence meets the
+    cell; then the cows on each side of every fence meeting it are. Groups of cells up to two
+    apart are compared by :func:`_resolve`, whose bounding-box and hull tests settle most
+    pairs of groups at once; the fence test is left to each pair only near where a fence ends
+    or bends, and for the rare cow within rounding of a fence's line. Positions must be
+    finite (a simulation faults before a state that is not).
     """
     m = cows.shape[0]
     parent = np.arange(m)
