@@ -275,10 +275,10 @@ def _resolve(cows: np.ndarray, link2: float, segments: np.ndarray, live: np.ndar
     nearer than the link distance everywhere and no fence ending in their hull, a link. Else
     a few pairs are tried, and if none links, the part with the larger box is halved and each
     half compared (a dual tree): the pairs put to the test one by one are those near where a
-    fence ends and those near the link distance. ``ranges`` (STACK, 4), ``boxes``
-    (STACK, 2, 4) and ``poly`` (8, 2) are scratch."""
+    fence ends and those near the link distance. Where no fence is tested, one cow of a part
+    on one spot stands for all (their pairs are the same numbers). ``ranges`` (STACK, 4),
+    ``boxes`` (STACK, 2, 4) and ``poly`` (8, 2) are scratch."""
     fences = live.shape[0]
-    top = 0
     ranges[0, 0] = first[0]
     ranges[0, 1] = first[1]
     ranges[0, 2] = second[0]
