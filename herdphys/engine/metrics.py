@@ -628,7 +628,8 @@ class Tally:
         self.time_to_goal: float | None = None
         self.split: HerdSplit | None = HerdSplit.from_world(world)
         """Whether the herd holds together (:mod:`herdphys.model.split`), observed every
-        ``split_every`` steps: grouping the cows costs about a herd-force pass."""
+        ``split_every`` steps (the recording's), as the metric is defined; on its grid it
+        costs a small share of a step at any herd size (docs/scale.md)."""
         self.split_every = world.output.record_every
 
     @property
