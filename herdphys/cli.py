@@ -45,6 +45,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every command, or of ``command`` alone: a run of one command reads no
+    other's arguments, and each subparser argparse builds costs a few milliseconds of start."""
     parser = _Parser(
         prog="herdphys",
         description="Robots leading a herd of cows in a 2-D physics engine.",
@@ -55,13 +57,14 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
                         help="print the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, (module, help_text) in COMMANDS.items():
+        if command is not None and command != name:
+            continue
         p = sub.add_parser(name, help=help_text, description=help_text)
-        if command is None or command == name:
-            importlib.import_module(module).add_arguments(p)
-            p.add_argument("--plugin", action="append", default=[], metavar="FILE_OR_MODULE",
-                           dest="plugins",
-                           help="a Python file or module that registers controllers or layers "
-                                "(repeatable); named on screen before it is imported")
+        importlib.import_module(module).add_arguments(p)
+        p.add_argument("--plugin", action="append", default=[], metavar="FILE_OR_MODULE",
+                       dest="plugins",
+                       help="a Python file or module that registers controllers or layers "
+                            "(repeatable); named on screen before it is imported")
     return parser
 
 
