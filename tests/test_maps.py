@@ -47,6 +47,16 @@ def test_a_generated_world_is_planned_on_load_and_keeps_the_default_clearance(tm
     assert world.path.waypoints[-1] == world.goal.center
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_generated_path_and_its_ends_keep_the_clearance_from_the_maps_edge(seed):
+    world = random_map(MapOptions(seed=seed)).world
+    planned = world.path.planned
+    w, h = world.map.width, world.map.height
+    assert min(min(x, y, w - x, h - y) for x, y in world.path.waypoints) \
+        >= planned.plan.clearance
+    assert planned.edge_clearance >= planned.plan.clearance
+
+
 def test_generated_maps_mix_circles_and_polygons_of_varied_sizes():
     kinds, sizes = set(), []
     for seed in range(4):
@@ -86,6 +96,7 @@ def test_the_method_option_chooses_the_controller(tmp_path):
     (["--size", "600by400"], "--size 600by400: must be WIDTHxHEIGHT in metres"),
     (["--regions", "40", "--size", "200x200"], "no solvable map with 40 regions on 200 x 200 m"),
     (["--seed", "-1"], "--seed -1: must be >= 0"),
+    (["--size", "150x150"], "--size 150x150: the start and the goal keep 76.2 m from every edge"),
 ])
 def test_bad_map_options_are_one_line(tmp_path, capsys, args, message):
     out = tmp_path / "world.yaml"

@@ -25,14 +25,14 @@ TRIANGLE = {"name": "T", "polygon": [[230.0, 0.0], [270.0, 0.0], [250.0, 120.0]]
 
 
 def field(**sections: Any) -> dict[str, Any]:
-    """A 400 x 200 m field: the herd at (30, 100), the goal at (370, 100), a small herd."""
+    """A 400 x 200 m field: the herd at (50, 100), the goal at (350, 100), a small herd."""
     raw = minimal_world(
         map={"width": 400.0, "height": 200.0},
-        herd={"count": 6, "start": {"center": [30.0, 100.0], "radius": 5.0}},
-        robots={"count": 1, "start": {"center": [40.0, 100.0], "radius": 0.0}},
+        herd={"count": 6, "start": {"center": [50.0, 100.0], "radius": 5.0}},
+        robots={"count": 1, "start": {"center": [60.0, 100.0], "radius": 0.0}},
         path={"plan": {"clearance": 25.0}, "bound": 10.0},
         danger=[CIRCLE, TRIANGLE],
-        goal={"center": [370.0, 100.0], "radius": 10.0},
+        goal={"center": [350.0, 100.0], "radius": 10.0},
         controller={"method": "fixed_gain"},
     )
     raw.update(sections)
@@ -48,18 +48,74 @@ def distance_to(region: dict[str, Any], line: LineString) -> float:
 def test_a_planned_path_runs_from_the_herd_start_to_the_goal_and_keeps_its_clearance():
     world = parse_world(field(), "field.yaml")
     points = world.path.waypoints
-    assert points[0] == (30.0, 100.0) and points[-1] == (370.0, 100.0)
+    assert points[0] == (50.0, 100.0) and points[-1] == (350.0, 100.0)
     line = LineString(points)
     for region in (CIRCLE, TRIANGLE):
         assert distance_to(region, line) >= 25.0
-    assert all(0 <= x <= 400 and 0 <= y <= 200 for x, y in points)
+    assert edge_distance(points, 400.0, 200.0) >= 25.0
     assert world.path.planned.clearance >= 25.0
     assert world.path.planned.length == pytest.approx(line.length, abs=0.01)
 
 
+def edge_distance(points: list[tuple[float, float]], width: float, height: float) -> float:
+    return min(min(x, y, width - x, height - y) for x, y in points)
+
+
+def test_the_path_keeps_its_clearance_from_the_maps_edge_and_goes_the_long_way_if_it_must():
+    """Under the disc the gap to the south edge is 35 m: short, but it holds no path that keeps
+    25 m from both. The path goes over the disc instead."""
+    disc = {"name": "D", "circle": {"center": [200.0, 75.0], "radius": 40.0}}
+    raw = field(danger=[disc], herd={"count": 6, "start": {"center": [50.0, 30.0],
+                                                          "radius": 5.0}},
+                robots={"count": 1, "start": {"center": [60.0, 30.0], "radius": 0.0}},
+                goal={"center": [350.0, 30.0], "radius": 10.0})
+    world = parse_world(raw, "field.yaml")
+    points = world.path.waypoints
+    assert edge_distance(points, 400.0, 200.0) >= 25.0
+    assert world.path.planned.edge_clearance >= 25.0
+    assert max(y for _, y in points) > 75.0 + 40.0 + 25.0 - 0.01     # over the disc's top
+    assert distance_to(disc, LineString(points)) >= 25.0
+
+
+def test_a_start_within_the_clearance_of_the_edge_is_named_with_the_clearance_that_works():
+    raw = field(herd={"count": 6, "start": {"center": [20.0, 100.0], "radius": 5.0}},
+                robots={"count": 1, "start": {"center": [30.0, 100.0], "radius": 0.0}})
+    with pytest.raises(WorldError) as caught:
+        parse_world(raw, "field.yaml")
+    message = str(caught.value)
+    assert message.startswith("field.yaml: path.plan: no path from the herd start (20, 100) to "
+                              "the goal (350, 100) keeps 25 m from danger and the map's edge: "
+                              "the herd start is 20 m from the map's edge; the largest "
+                              "clearance that works is ")
+    workable = float(message.split("works is ")[1].split(" m")[0])
+    assert 19.0 < workable < 20.0
+    raw["path"] = {"plan": {"clearance": workable}, "bound": 10.0}
+    planned = parse_world(raw, "field.yaml").path.planned
+    assert planned.edge_clearance >= workable and planned.clearance >= workable
+
+
+def test_the_shipped_s_bends_keep_their_clearance_from_the_maps_edge_in_both_modes():
+    """planned-s-edge.yaml: the short way runs under D2, 36 m from the south edge; the planned
+    path goes over D2, as far from the edge as from the regions."""
+    for name in ("planned-s-edge.yaml", "planned-s-bend.yaml"):
+        for contact in ("false", "true"):
+            world = load_world(Path(__file__).parent.parent / "worlds" / name,
+                               [f"physics.collisions={contact}"])
+            planned = world.path.planned
+            asked = planned.plan.clearance
+            assert edge_distance(world.path.waypoints, world.map.width,
+                                 world.map.height) >= asked
+            assert planned.edge_clearance >= asked and planned.clearance >= asked
+            if name == "planned-s-edge.yaml":
+                d2 = Polygon(world.danger[1].polygon)
+                line = LineString(world.path.waypoints)
+                beside = line.intersection(Polygon([(395, 0), (425, 0), (425, 400), (395, 400)]))
+                assert beside.bounds[1] > d2.bounds[3]        # over D2, not under it
+
+
 def test_the_straight_line_is_the_plan_when_nothing_is_in_the_way():
     world = parse_world(field(danger=[]), "field.yaml")
-    assert world.path.waypoints == [(30.0, 100.0), (370.0, 100.0)]
+    assert world.path.waypoints == [(50.0, 100.0), (350.0, 100.0)]
     assert world.path.planned.clearance is None and world.path.planned.tightest_turn is None
 
 
@@ -67,7 +123,7 @@ def test_the_planned_path_is_the_shortest_way_around():
     """Around one disc the shortest path is two tangents and an arc of radius r + c."""
     world = parse_world(field(danger=[CIRCLE]), "field.yaml")
     r = 20.0 + 25.0
-    a, c = math.hypot(120.0, 0.0), math.hypot(220.0, 0.0)
+    a, c = math.hypot(100.0, 0.0), math.hypot(200.0, 0.0)
     tangents = math.sqrt(a * a - r * r) + math.sqrt(c * c - r * r)
     arc = r * (math.pi - math.acos(r / a) - math.acos(r / c))
     assert world.path.planned.length == pytest.approx(tangents + arc, rel=3e-3)
@@ -115,7 +171,7 @@ def test_in_contact_mode_the_path_goes_through_the_fence_gate_and_keeps_clear_of
 
 def test_in_paper_mode_fences_do_not_bend_the_path():
     world = parse_world(field(danger=[], fences=GATED), "field.yaml")
-    assert world.path.waypoints == [(30.0, 100.0), (370.0, 100.0)]
+    assert world.path.waypoints == [(50.0, 100.0), (350.0, 100.0)]
 
 
 def test_a_gate_too_narrow_for_the_clearance_names_the_fence_clearance_that_fits():
@@ -124,9 +180,10 @@ def test_a_gate_too_narrow_for_the_clearance_names_the_fence_clearance_that_fits
     with pytest.raises(WorldError) as caught:
         parse_world(raw, "field.yaml")
     message = str(caught.value)
-    assert message.startswith("field.yaml: path.plan: no path from the herd start (30, 100)")
-    assert "keeps 40 m from fences; the largest fence clearance that works is " in message
-    workable = float(message.split("works is ")[1].split(" m")[0])
+    assert message.startswith("field.yaml: path.plan: no path from the herd start (50, 100)")
+    assert ("keeps 25 m from the map's edge and 40 m from fences; it works with clearance 25 m "
+            "and fence clearance ") in message
+    workable = float(message.split("fence clearance ")[1].split(" m")[0])
     # The gate is 60 m between posts 0.5 m thick: 29.5 m either side of its middle.
     assert 29.0 < workable <= 29.5
     assert message.endswith(f"(set path.plan.fence_clearance: {workable:g})")
@@ -138,8 +195,9 @@ def test_with_two_clearances_the_one_that_blocks_is_named():
                 path={"plan": {"clearance": 25.0, "fence_clearance": 40.0}, "bound": 10.0})
     with pytest.raises(WorldError) as caught:
         parse_world(raw, "field.yaml")
-    assert "keeps 25 m from danger and 40 m from fences; it works with clearance 25 m and " \
-        "fence clearance 29.3 m (set path.plan.fence_clearance: 29.3)" in str(caught.value)
+    assert "keeps 25 m from danger and the map's edge and 40 m from fences; it works with " \
+        "clearance 25 m and fence clearance 29.3 m (set path.plan.fence_clearance: 29.3)" \
+        in str(caught.value)
 
 
 def blocked(clearance: float) -> dict[str, Any]:
@@ -156,8 +214,9 @@ def test_a_blocked_goal_is_one_line_naming_path_plan_and_the_clearance_that_work
     err = capsys.readouterr().err
     assert code == 2
     assert err.count("\n") == 1 and "Traceback" not in err
-    assert err.startswith(f"error: {path}: path.plan: no path from the herd start (30, 100) "
-                          "to the goal (370, 100) keeps 45 m from danger; the largest "
+    assert err.startswith(f"error: {path}: path.plan: no path from the herd start (50, 100) "
+                          "to the goal (350, 100) keeps 45 m from danger and the map's edge; "
+                          "the largest "
                           "clearance that works is ")
     workable = float(err.split("works is ")[1].split(" m")[0])
     assert 29.0 < workable < 30.0          # the gap is 60 m wide
@@ -182,7 +241,7 @@ def test_a_plan_needs_a_goal():
 
 @pytest.mark.parametrize("path", [
     {"bound": 10.0},
-    {"waypoints": [[30, 100], [370, 100]], "plan": {}, "bound": 10.0},
+    {"waypoints": [[50, 100], [350, 100]], "plan": {}, "bound": 10.0},
 ])
 def test_a_path_has_exactly_one_of_waypoints_or_plan(path):
     with pytest.raises(WorldError, match="path: give exactly one of waypoints or plan"):
@@ -229,16 +288,16 @@ def test_the_plan_command_prints_the_plan_and_draws_it(write_world, tmp_path, ca
     assert f"clearance from danger: {world.path.planned.clearance:.2f} m (asked 25 m)" in printed
     assert "planning time: " in printed
     assert f"waypoints ({len(world.path.waypoints)}):" in printed
-    assert "  [30, 100]" in printed and "  [370, 100]" in printed
+    assert "  [50, 100]" in printed and "  [350, 100]" in printed
     assert out.read_bytes().startswith(b"\x89PNG")
 
 
 def test_the_plan_command_measures_a_path_drawn_by_hand(write_world, capsys):
-    raw = field(path={"waypoints": [[30, 100], [150, 170], [370, 100]], "bound": 10.0})
+    raw = field(path={"waypoints": [[50, 100], [150, 170], [350, 100]], "bound": 10.0})
     assert cli.main(["plan", str(write_world(raw))]) == 0
     printed = capsys.readouterr().out
     assert "path: drawn by hand (path.waypoints)" in printed
-    line = LineString([(30, 100), (150, 170), (370, 100)])
+    line = LineString([(50, 100), (150, 170), (350, 100)])
     kept = min(distance_to(CIRCLE, line), distance_to(TRIANGLE, line))
     assert f"clearance from danger: {kept:.2f} m" in printed
     assert "tightest turn: a sharp corner" in printed

@@ -1,10 +1,10 @@
 """``herdphys plan WORLD [--out plan.png]``: plan a world's path and show it, without running.
 
-Prints the waypoints, the path's length, the clearance it keeps from danger (and from fences
-in contact mode), its tightest turn and the planning time; ``--out`` draws it (PNG or SVG). A
-world with ``path.waypoints`` (drawn by hand, or planned earlier and recorded) is measured as
-it stands. No feasible path is the loader's one-line error naming ``path.plan``, exit 2.
-"""
+Prints the waypoints, the path's length, the clearance it keeps from danger, from the map's
+edge (and from fences in contact mode), its tightest turn and the planning time; ``--out``
+draws it (PNG or SVG). A world with ``path.waypoints`` (drawn by hand, or planned earlier and
+recorded) is measured as it stands. No feasible path is the loader's one-line error naming
+``path.plan``, exit 2. """
 
 from __future__ import annotations
 
@@ -77,7 +77,9 @@ def planned_lines(result: Any, given: Any, bound: float) -> list[str]:
              + (f" ({spec.iterations} iterations)" if spec.iterations else ""),
              f"length: {result.length:.1f} m",
              _clearance_line("clearance from danger", result.clearance, spec.clearance,
-                             default)]
+                             default),
+             _clearance_line("clearance from the map's edge", result.edge_clearance,
+                             spec.clearance, ": the danger clearance")]
     if result.fence_clearance is not None:
         lines.append(_clearance_line("clearance from fences", result.fence_clearance,
                                      spec.fence_clearance,
@@ -97,11 +99,13 @@ def measured_lines(world: Any) -> list[str]:
     path = world.path
     points = path.waypoints
     length = sum(math.dist(a, b) for a, b in itertools.pairwise(points))
-    danger, fence = obs.measured_clearance(obs.Obstacles.from_world(world), points)
+    field = obs.Obstacles.from_world(world)
+    danger, fence = obs.measured_clearance(field, points)
     made = (f"planned earlier with method {path.planned.plan.method} (path.planned)"
             if path.planned is not None else "drawn by hand (path.waypoints)")
     lines = [f"path: {made}", f"length: {length:.1f} m",
-             f"clearance from danger: {_m(danger)}"]
+             f"clearance from danger: {_m(danger)}",
+             f"clearance from the map's edge: {_m(obs.edge_clearance(field, points))}"]
     if fence is not None:
         lines.append(f"clearance from fences: {_m(fence)}")
     turn = tightest_turn(points)

@@ -1,10 +1,11 @@
 """Generated fields: random but solvable worlds, the same bytes for the same seed.
 
 A generated world has a start and a goal at opposite ends of the map (which end is which, and
-which way up, is random), danger regions between them of varied shapes and sizes (circles and
-star-shaped polygons of 3 to 7 corners), and optionally fences across the map, each with a
-gate. Its path is ``path: {plan: {}}``, so Methods 1 and 2 run on the planned path; it has a
-goal, so Method 3 runs too.
+which way up, is random), each farther from every edge than the planner's clearance (a planned
+path keeps it from the map's edge, so its ends must), danger regions between them of varied
+shapes and sizes (circles and star-shaped polygons of 3 to 7 corners), and optionally fences
+across the map, each with a gate. Its path is ``path: {plan: {}}``, so Methods 1 and 2 run on
+the planned path; it has a goal, so Method 3 runs too.
 
 Solvable means the planner finds a path with its default clearance in both modes (contact
 mode adds the fences and the cows' bodies, so it is the stricter). Candidates are drawn from
@@ -15,6 +16,7 @@ keep 5 m off every region.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -39,6 +41,9 @@ METHODS = ("fixed_gain", "adaptive_gain", "potential_field")
 ATTEMPTS = 500
 HERD_START_RADIUS = 20.0
 GOAL_RADIUS = 20.0
+END_ROOM = 1.0
+"""Metres beyond the default clearance (contact mode's, the larger) that the start and the goal
+keep from every edge, so that rounding their coordinates leaves them clear of it."""
 ROBOT_LEAD = 30.0
 """The robots start this far ahead of the herd along the planned path, as in the paper's map
 (on the path: a herd gathering round robots beside a bending path would start outside its
@@ -104,7 +109,9 @@ class GeneratedMap:
             f"# A generated field: {options.command()}",
             "# Solvable with the default clearance (the bound plus 1.5 times the herd's expected "
             f"radius, {planned.plan.clearance:g} m):",
-            f"# the planned path is {planned.length:.0f} m long and keeps {kept} from danger.",
+            f"# the planned path is {planned.length:.0f} m long and keeps {kept} from danger"
+            + (f" and {planned.edge_clearance:g} m from the map's edge."
+               if planned.edge_clearance is not None else "."),
             "# Run it: python -m herdphys THIS.yaml --headless; "
             "see the plan: python -m herdphys plan THIS.yaml",
         ]
@@ -147,11 +154,17 @@ def _check(options: MapOptions) -> None:
         raise MapError("--regions must be >= 0, --cows and --robots >= 1")
     if options.bound <= 0 or options.width < 100 or options.height < 100:
         raise MapError("--bound must be > 0 and --size at least 100x100")
+    room = _end_margin(options)
+    if min(options.width, options.height) <= 2.0 * room:
+        raise MapError(f"--size {options.width:g}x{options.height:g}: the start and the goal "
+                       f"keep {room:.1f} m from every edge (the planner's clearance), so the "
+                       f"map must be wider and higher than {2.0 * room:.0f} m; use a larger "
+                       "--size or a smaller --bound")
 
 
 def _candidate(rng: np.random.Generator, o: MapOptions) -> dict[str, Any] | None:
     w, h = o.width, o.height
-    margin = HERD_START_RADIUS + 10.0
+    margin = _end_margin(o)
     start = np.array([rng.uniform(margin, max(margin, 0.15 * w)),
                       rng.uniform(margin, h - margin)])
     goal = np.array([rng.uniform(min(w - margin, 0.85 * w), w - margin),
@@ -257,6 +270,12 @@ def _fences_cross_regions(fences: list[dict[str, Any]],
                for line in lines for centre, radius in circles)
 
 
+def _end_margin(o: MapOptions) -> float:
+    """How far the start and the goal keep from every edge: beyond the default clearance."""
+    return max(HERD_START_RADIUS + 10.0, o.bound + _herd_clearance(o) + END_ROOM)
+
+
+@functools.lru_cache(maxsize=16)
 def _herd_clearance(o: MapOptions) -> float:
     """The herd clearance the planner will use in contact mode (the larger of the two modes)."""
     from herdphys.model.spread import herd_clearance

@@ -1,12 +1,12 @@
 """Path planning: ``path: {plan: {...}, bound: d}`` becomes waypoints that keep out of danger.
 
 The path runs from the herd's start centre to the goal centre and keeps at least a clearance
-from every danger region and, in contact mode, from every fence (through a fence's gaps, its
-thickness counted). The default clearance is the bound plus the herd's clearance, 1.5 times its
-expected radius (:func:`herdphys.model.spread.herd_clearance`): a herd whose centre stays within
-``d``
-of the path, and whose cows stray no farther than that from its centre, keeps every cow out of
-danger.
+from every danger region and from the map's edge and, in contact mode, a fence clearance from
+every fence (through a fence's gaps, its thickness counted). The default clearance is the bound
+plus the herd's clearance, 1.5 times its expected radius
+(:func:`herdphys.model.spread.herd_clearance`): a herd whose centre stays within ``d`` of the
+path, and whose cows stray no farther than that from its centre, keeps every cow out of danger
+and on the map (the edge is drawn, not a wall: nothing else keeps a cow on it).
 
 Steps: inflate the obstacles and take the free space (:mod:`.obstacles`), find a path in it
 (:mod:`.visibility`, the default, or :mod:`.sampling`'s RRT*), round its corners
@@ -56,6 +56,8 @@ class PlanResult:
     clearance: float | None
     """Measured least distance to a danger region (None without regions)."""
     fence_clearance: float | None
+    edge_clearance: float
+    """Measured least distance to the map's edge."""
     length: float
     tightest_turn: float | None
     seconds: float
@@ -66,6 +68,7 @@ class PlanResult:
                            clearance=None if self.clearance is None else _mm(self.clearance),
                            fence_clearance=(None if self.fence_clearance is None
                                             else _mm(self.fence_clearance)),
+                           edge_clearance=_mm(self.edge_clearance),
                            length=_mm(self.length),
                            tightest_turn=(None if self.tightest_turn is None
                                           else _mm(self.tightest_turn)))
@@ -141,7 +144,8 @@ def plan_path(world: World) -> PlanResult:
     return PlanResult(
         waypoints=waypoints, plan=spec, herd_radius=radius,
         clearance=danger if math.isfinite(danger) else None,
-        fence_clearance=fence, length=length, tightest_turn=tightest_turn(waypoints),
+        fence_clearance=fence, edge_clearance=obs.edge_clearance(field, waypoints),
+        length=length, tightest_turn=tightest_turn(waypoints),
         seconds=time.perf_counter() - began)
 
 
@@ -154,34 +158,32 @@ def planned_world(world: World, result: PlanResult) -> World:
 
 def _no_path_message(field: obs.Obstacles, start: tuple[float, float],
                      goal: tuple[float, float], clearance: float, fence_clearance: float) -> str:
-    """Why there is no path, and the largest clearance that would have given one.
+    """Why there is no path, and the largest clearance that would have worked.
 
-    With one number in play (no fences, no regions, or the fence clearance equal to the
-    danger clearance, as by default) that number is searched. With two different ones, the
-    one that blocks is searched with the other kept; if both block, both shrink together."""
+    The danger clearance is always in play (the map's edge keeps it, regions or not). With
+    one number in play (no fences, or the fence clearance equal to the danger clearance, as by
+    default) that number is searched. With two different ones, the one that blocks is searched
+    with the other kept; if both block, both shrink together. A start or goal that lies within
+    a clearance of an obstacle (often the map's edge) is named: no path can start there."""
     ends = f"from the herd start {_xy(start)} to the goal {_xy(goal)}"
-    kept = []
-    if field.regions:
-        kept.append(f"{clearance:g} m from danger")
+    kept = [f"{clearance:g} m from {'danger and ' if field.regions else ''}{obs.EDGE}"]
     if field.fences:
         kept.append(f"{fence_clearance:g} m from fences")
-    keeps = f"keeps {' and '.join(kept)}" if kept else "exists"
+    keeps = f"keeps {' and '.join(kept)}"
     if not obs.connected(field, start, goal, 0.0, 0.0):
         for name, point in (("herd start", start), ("goal", goal)):
             what = field.blocking(point, 0.0, 0.0)
             if what is not None:
-                return f"no path {ends}: the {name} is inside {what}"
+                where = f"on or beyond {what}" if what == obs.EDGE else f"inside {what}"
+                return f"no path {ends}: the {name} is {where}"
         return f"no path {ends} even touching the obstacles: fences or regions close it off"
-    one = not field.fences or not field.regions or fence_clearance == clearance
-    if one:
+    why = _ends_too_near(field, start, goal, clearance, fence_clearance)
+    if not field.fences or fence_clearance == clearance:
         scale = obs.largest_workable(field, start, goal, clearance, fence_clearance)
         assert scale is not None
-        key = "fence_clearance" if not field.regions else "clearance"
-        asked = fence_clearance if not field.regions else clearance
-        workable = _floor(scale * asked)
-        label = "fence clearance" if not field.regions else "clearance"
-        return (f"no path {ends} {keeps}; the largest {label} that works is {workable:g} m "
-                f"(set path.plan.{key}: {workable:g})")
+        workable = _floor(scale * clearance)
+        return (f"no path {ends} {keeps}{why}; the largest clearance that works is "
+                f"{workable:g} m (set path.plan.clearance: {workable:g})")
     fences_only = obs.connected(field, start, goal, clearance, 0.0)
     danger_only = obs.connected(field, start, goal, 0.0, fence_clearance)
     scale = obs.largest_workable(field, start, goal, clearance, fence_clearance,
@@ -194,8 +196,20 @@ def _no_path_message(field: obs.Obstacles, start: tuple[float, float],
         changes.append(f"path.plan.clearance: {danger:g}")
     if not danger_only:
         changes.append(f"path.plan.fence_clearance: {fence:g}")
-    return (f"no path {ends} {keeps}; it works with clearance {danger:g} m and fence "
+    return (f"no path {ends} {keeps}{why}; it works with clearance {danger:g} m and fence "
             f"clearance {fence:g} m (set {' and '.join(changes)})")
+
+
+def _ends_too_near(field: obs.Obstacles, start: tuple[float, float], goal: tuple[float, float],
+                   clearance: float, fence_clearance: float) -> str:
+    """``": the goal is 50 m from the map's edge"``, for the start and the goal that lie within
+    a clearance of an obstacle; empty if neither does."""
+    parts = []
+    for name, point in (("herd start", start), ("goal", goal)):
+        near = field.closer_than(point, clearance, fence_clearance)
+        if near is not None:
+            parts.append(f"the {name} is {_floor(near[1]):g} m from {near[0]}")
+    return f": {' and '.join(parts)}" if parts else ""
 
 
 def _floor(x: float) -> float:

@@ -11,9 +11,16 @@ centre and radius, polygons and fence centre lines by shapely's distance), not f
 inflated polygons.
 
 Fences are obstacles only in contact mode (in paper mode cows pass through them); a fence is
-its centre line widened by half its thickness, so the thickness counts. The map's rectangle
-bounds the free space: a path stays on the map, but keeps no clearance from its edge (the
-edge is drawn, not a wall).
+its centre line widened by half its thickness, so the thickness counts.
+
+The map's edge keeps the danger clearance too: the free space is the map's rectangle shrunk by
+the clearance, minus the inflated obstacles. The edge is drawn, not a wall, so a herd led
+beside it walks off the map as readily as into a region; the danger clearance is the room a
+herd within its bounds needs either side of the path, whatever lies beyond. A start or goal
+within the clearance of the edge is then outside the free space, as one within the clearance
+of a region is, and the planner answers with the largest clearance that works (the shrunk
+rectangle grows back as the clearance shrinks, so bisection still finds the edge of
+feasibility).
 """
 
 from __future__ import annotations
@@ -41,6 +48,9 @@ MAX_STEP = math.radians(10.0)
 _CHORD = 1.0 / math.cos(MAX_STEP / 2.0)
 """Radius factor that puts the chords of arcs with steps up to :data:`MAX_STEP` on or outside
 the true circle."""
+
+EDGE = "the map's edge"
+"""What :meth:`Obstacles.blocking` names when the map's edge is what a point is too near."""
 
 MARGIN = 0.01
 """Metres added to every clearance while planning, so that rounding the waypoints to the
@@ -114,20 +124,40 @@ class Obstacles:
         parts += [f.inflated(fence_clearance + MARGIN) for f in self.fences]
         return shapely.unary_union(parts) if parts else Polygon()
 
+    def inside(self, clearance: float) -> Polygon:
+        """The map shrunk by ``clearance`` (plus :data:`MARGIN`): where a path keeps that much
+        from the edge (empty when the map is narrower than twice that)."""
+        x0, y0, x1, y1 = self.area.bounds
+        room = clearance + MARGIN
+        if x1 - x0 <= 2.0 * room or y1 - y0 <= 2.0 * room:
+            return Polygon()
+        return box(x0 + room, y0 + room, x1 - room, y1 - room)
+
     def free_space(self, clearance: float, fence_clearance: float) -> BaseGeometry:
-        """The part of the map a path keeping these clearances may use."""
-        return self.area.difference(self.inflated(clearance, fence_clearance))
+        """The part of the map a path keeping these clearances may use: ``clearance`` from
+        danger regions and the map's edge, ``fence_clearance`` from fences."""
+        return self.inside(clearance).difference(self.inflated(clearance, fence_clearance))
 
     def blocking(self, point: Sequence[float], clearance: float, fence_clearance: float
                  ) -> str | None:
-        """What keeps ``point`` out of the free space: a region's name, "a fence", or None."""
+        """What keeps ``point`` out of the free space: a region's name, "a fence",
+        :data:`EDGE`, or None."""
+        near = self.closer_than(point, clearance, fence_clearance)
+        return None if near is None else near[0]
+
+    def closer_than(self, point: Sequence[float], clearance: float, fence_clearance: float
+                    ) -> tuple[str, float] | None:
+        """The first obstacle whose clearance holds ``point`` ("danger region 'D1'", "a fence"
+        or :data:`EDGE`) and the point's distance from it; None if the point is free."""
         p = Point(point)
+        if not self.inside(clearance).contains(p):
+            return EDGE, float(self.area.exterior.distance(p)) if self.area.contains(p) else 0.0
         for r in self.regions:
             if r.inflated(clearance + MARGIN).contains(p):
-                return f"danger region '{r.name}'"
+                return f"danger region '{r.name}'", r.distance(p)
         for f in self.fences:
             if f.inflated(fence_clearance + MARGIN).contains(p):
-                return "a fence"
+                return "a fence", f.distance(p)
         return None
 
 
@@ -180,3 +210,11 @@ def measured_clearance(obstacles: Obstacles, points: Sequence[Sequence[float]]
     danger = min((r.distance(line) for r in obstacles.regions), default=math.inf)
     fence = min((f.distance(line) for f in obstacles.fences), default=None)
     return danger, fence
+
+
+def edge_clearance(obstacles: Obstacles, points: Sequence[Sequence[float]]) -> float:
+    """The least distance from the polyline to the map's edge; 0 where it leaves the map."""
+    line = LineString(points)
+    if not obstacles.area.covers(line):
+        return 0.0
+    return float(obstacles.area.exterior.distance(line))

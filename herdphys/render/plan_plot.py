@@ -1,8 +1,8 @@
 """The figure of a planned path: the map as the paper draws it, plus what the planner kept clear.
 
 On top of :func:`herdphys.render.plots.trajectory_figure` (map, path, bounds, danger, fences,
-goal) it outlines each obstacle grown by its clearance (the edge the path may touch) and marks
-the waypoints.
+goal) it outlines each obstacle grown by its clearance and the map shrunk by it (the edges the
+path may touch), and marks the waypoints.
 """
 
 from __future__ import annotations
@@ -30,7 +30,8 @@ def plan_figure(world: World, clearance: float | None, fence_clearance: float | 
     if clearance is not None:
         grown = field.inflated(clearance, fence_clearance if fence_clearance is not None
                                else clearance)
-        for part in getattr(grown, "geoms", [grown]):
+        inside = field.inside(clearance)
+        for part in [*getattr(grown, "geoms", [grown]), *([] if inside.is_empty else [inside])]:
             for ring in [part.exterior, *part.interiors]:
                 xy = np.asarray(ring.coords)
                 ax.plot(xy[:, 0], xy[:, 1], ls=":", lw=0.9, color=outline, zorder=2,

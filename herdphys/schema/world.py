@@ -335,8 +335,8 @@ class PlanSpec(Section):
     """``visibility``: the shortest path around the inflated obstacles; ``rrt_star``: OMPL's
     sampling-based RRT* (the ``planning`` extra: OMPL 2)."""
     clearance: NonNegative | None = None
-    """Least distance (m) from the path to any danger region; default the bound plus the herd's
-    expected radius."""
+    """Least distance (m) from the path to any danger region and to the map's edge; default the
+    bound plus 1.5 times the herd's expected radius."""
     fence_clearance: NonNegative | None = None
     """Least distance (m) from the path to a fence's side, in contact mode; default
     ``clearance``."""
@@ -371,6 +371,9 @@ class PlannedSpec(Section):
     """Measured least distance (m) from the path to a danger region (none without regions)."""
     fence_clearance: NonNegative | None = None
     """Measured least distance (m) from the path to a fence's side (contact mode with fences)."""
+    edge_clearance: NonNegative | None = None
+    """Measured least distance (m) from the path to the map's edge (none in worlds planned
+    before the edge kept a clearance)."""
     length: NonNegative
     tightest_turn: NonNegative | None = None
     """Smallest turn radius (m) along the path; none for a straight path."""
