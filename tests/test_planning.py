@@ -95,7 +95,7 @@ def test_a_start_within_the_clearance_of_the_edge_is_named_with_the_clearance_th
 
 
 def test_the_shipped_s_bends_keep_their_clearance_from_the_maps_edge_in_both_modes():
-    """planned-s-edge.yaml: the short way runs under D2, 36 m from the south edge; the planned
+    """planned-s-edge.yaml: the short way runs under D2, 6 m from the south edge; the planned
     path goes over D2, as far from the edge as from the regions."""
     for name in ("planned-s-edge.yaml", "planned-s-bend.yaml"):
         for contact in ("false", "true"):
