@@ -118,9 +118,8 @@ def main() -> None:
             "shapely+networkx": lambda p=piece, s=start, g=goal: shortest_path(p, s, g),
         }
         if args.rrt_star:
-            size = (world.map.width, world.map.height)
-            runs["rrt_star"] = lambda p=piece, s=start, g=goal, a=size, w=world: rrt_star_path(
-                p, a, s, g, 5000, w.seed)
+            runs["rrt_star"] = lambda p=piece, s=start, g=goal, w=world: rrt_star_path(
+                p, s, g, 5000, w.seed)
         for name in names:
             out, seconds, error = timed(runs[name])
             times[name].append(seconds)

@@ -22,8 +22,9 @@
 # - Five robots start 30 m ahead of A along the first leg, as in the paper's map.
 #
 # With the seed below, Methods 1 (k_L = 3) and 2 lead the herd to B with no cow entering a region
-# in both modes (closest cow about 35 m from a spur, largest deviation of the herd centre 23 m
-# of d = 30 m); Method 3 with its default constants lets cows into D1 and D2.
+# or leaving the map in both modes (closest cow 14 to 21 m from a region, largest deviation of
+# the herd centre 25 to 26 m of d = 30 m). Method 3 follows its field, not the path: in contact
+# mode it walks a fifth of its cow samples off the map, and in paper mode it stalls short of B.
 name: planned-s-bend
 seed: 0
 map: {width: 600, height: 400}

@@ -120,8 +120,7 @@ def plan_path(world: World) -> PlanResult:
         from herdphys.planning.sampling import rrt_star_path
 
         assert spec.iterations is not None
-        raw = rrt_star_path(piece, (world.map.width, world.map.height), start, goal,
-                            spec.iterations, world.seed)
+        raw = rrt_star_path(piece, start, goal, spec.iterations, world.seed)
         if raw is None:
             raise NoPath(f"rrt_star found no path in {spec.iterations} iterations, though one "
                          "exists; raise path.plan.iterations or use method visibility")

@@ -48,10 +48,12 @@ def available() -> bool:
     return True
 
 
-def rrt_star_path(piece: Polygon, area: tuple[float, float], start: Sequence[float],
-                  goal: Sequence[float], iterations: int, seed: int
-                  ) -> list[tuple[float, float]] | None:
-    """RRT* from start to goal inside ``piece`` on the map ``area`` (width, height)."""
+def rrt_star_path(piece: Polygon, start: Sequence[float], goal: Sequence[float],
+                  iterations: int, seed: int) -> list[tuple[float, float]] | None:
+    """RRT* from start to goal inside ``piece``.
+
+    States are drawn from the piece's bounding box, not the whole map: the free space keeps the
+    clearance from the map's edge, so a sample in that band could never be valid."""
     ob, og, ou = _ompl()
     ou.setLogLevel(ou.LOG_NONE)
     ou.RNG.setSeed(_ompl_seed(seed))
@@ -59,9 +61,10 @@ def rrt_star_path(piece: Polygon, area: tuple[float, float], start: Sequence[flo
 
     space = ob.RealVectorStateSpace(2)
     bounds = ob.RealVectorBounds(2)
-    for axis, size in enumerate(area):
-        bounds.setLow(axis, 0.0)
-        bounds.setHigh(axis, float(size))
+    x0, y0, x1, y1 = piece.bounds
+    for axis, (low, high) in enumerate(((x0, x1), (y0, y1))):
+        bounds.setLow(axis, float(low))
+        bounds.setHigh(axis, float(high))
     space.setBounds(bounds)
     setup = og.SimpleSetup(space)
     setup.setStateValidityChecker(
