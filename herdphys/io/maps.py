@@ -38,7 +38,9 @@ from herdphys.planning import obstacles as obs
 from herdphys.schema.world import World
 
 METHODS = ("fixed_gain", "adaptive_gain", "potential_field")
-ATTEMPTS = 500
+ATTEMPTS = 1000
+"""Candidates drawn before giving up. Dense maps need many: 12 regions and fences on 1200 x 800
+m took up to 589 once the path kept its clearance from the edge (docs/planning.md)."""
 HERD_START_RADIUS = 20.0
 GOAL_RADIUS = 20.0
 END_ROOM = 1.0
