@@ -16,30 +16,11 @@ See docs/rl.md.
 
 from __future__ import annotations
 
-import contextlib
-from collections.abc import Iterator
 from typing import Any
 
+from herdphys.envs.extra import INSTALL_HINT, rl_extra
+
 ENV_ID = "herdphys/Herding-v0"
-RL_PACKAGES = ("gymnasium", "pettingzoo")
-INSTALL_HINT = "pip install 'herdphys[rl]'"
-
-
-@contextlib.contextmanager
-def rl_extra() -> Iterator[None]:
-    """Imports of the ``rl`` extra's packages: one that is missing fails in one line that says
-    how to install it, as a ModuleNotFoundError still (``except ImportError`` goes on
-    working)."""
-    try:
-        yield
-    except ModuleNotFoundError as exc:
-        missing = (exc.name or "").partition(".")[0]
-        if missing not in RL_PACKAGES:
-            raise
-        raise ModuleNotFoundError(f"herdphys.envs needs {missing}: {INSTALL_HINT}",
-                                  name=exc.name) from None
-
-
 def _register() -> None:
     try:
         import gymnasium

@@ -17,7 +17,7 @@ from typing import Any, SupportsFloat, cast
 
 import numpy as np
 
-from herdphys.envs import rl_extra
+from herdphys.envs.extra import rl_extra
 
 with rl_extra():
     import gymnasium as gym

@@ -19,7 +19,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from herdphys.envs import rl_extra
+from herdphys.envs.extra import rl_extra
 
 with rl_extra():
     import gymnasium as gym

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from herdphys.envs import rl_extra
+from herdphys.envs.extra import rl_extra
 from herdphys.envs.observation import ObservationBuilder
 
 with rl_extra():
