@@ -69,7 +69,9 @@ def explode_on_second_seed(run):
 
 # The grid and the seeds
 
-def test_the_grid_expands_to_every_combination_times_every_seed():
+def test_the_grid_expands_to_every_combination_times_every_seed(monkeypatch):
+    # A sweep ships the plugins its process loaded; other tests' plugins are no part of it.
+    monkeypatch.setattr("herdphys.io.plugins._loaded", {})
     plan = plan_sweep(PAPER_WORLD, {"controller.k_L": [1, 2, 3], "physics.collisions": [False,
                                                                                        True]},
                       seeds=4, overrides=SHORT)
