@@ -51,8 +51,6 @@ FINDINGS = {
     "damping-near-one": "contact mode with herd.model.damping within a few ulp below 1 "
                         "(0.9999999999999999): physics.substep_force_scale rounds to 0, and "
                         "robots.drive_forces divides by it (ZeroDivisionError, or NaN)",
-    "huge-max-speed": "robots.drive.max_speed: 1e300: Simulation._observe_arguments squares "
-                      "10 * max_speed (OverflowError)",
     "method3-jump": "potential_field in paper mode: the leader is put on the field's line in "
                     "one step, (d n - p_fL) / dt, which the fault check can call a speed no "
                     "body reaches (small maps, short dt)",
@@ -68,6 +66,9 @@ FINDINGS = {
 BIG_WORLD = 5000
 """Cows and robots a world may have here to be placed and stepped: a bigger herd the limits
 let through is a long run, not a hang of loading (counts get huge values like any key)."""
+
+MEMORY = 8 << 30
+"""Bytes the limits check is told are available here (:func:`same_machine`)."""
 
 Raw = dict[str, Any]
 
@@ -467,6 +468,24 @@ def expected_of_valid(world: Raw) -> set[str]:
     return {"ran"}
 
 
+def same_machine(outcome: Callable[..., str]) -> Callable[..., str]:
+    """``outcome`` on a machine with :data:`MEMORY` available, whatever else runs on this one:
+    a world near the memory limit is then refused every time or never, so a failure found is
+    a failure reproduced."""
+    from herdphys.schema import limits
+
+    @functools.wraps(outcome)
+    def fixed(*args: Any, **kwargs: Any) -> str:
+        measured = limits.available_memory
+        limits.available_memory = lambda: MEMORY
+        try:
+            return outcome(*args, **kwargs)
+        finally:
+            limits.available_memory = measured
+
+    return fixed
+
+
 def built(world: Any, source: str) -> Any:
     """The simulation of a world that loaded. Whatever loads must build: a start the
     simulation refuses (a body already far off the map, a herd that cannot be placed) is bad
@@ -491,6 +510,7 @@ def _stepped(world: Any, source: str, steps: int) -> str:
     return "ran"
 
 
+@same_machine
 def outcome_of_world(world: Any, steps: int = STEPS) -> str:
     """Load a raw world, build it and step it: ``ran``, ``bad input`` or ``fault`` (else it
     raises)."""
@@ -504,6 +524,7 @@ def outcome_of_world(world: Any, steps: int = STEPS) -> str:
     return _stepped(loaded, SOURCE, steps)
 
 
+@same_machine
 def outcome_of_file(data: bytes, steps: int = STEPS) -> str:
     """Write ``data`` as a world file, load it and step it (as :func:`outcome_of_world`)."""
     with tempfile.TemporaryDirectory() as folder:
@@ -517,6 +538,7 @@ def outcome_of_file(data: bytes, steps: int = STEPS) -> str:
         return _stepped(loaded, str(path), steps)
 
 
+@same_machine
 def outcome_of_command(data: bytes, run: bool,
                        main: Callable[[list[str]], int] | None = None) -> str:
     """``herdphys check FILE`` in this process, then, with ``run``, the world built and (if it
@@ -577,6 +599,7 @@ FAST = 1000.0
 """m/s: no cow or farm robot comes near it."""
 
 
+@same_machine
 def simulation_findings(world: Raw, steps: int = 50) -> list[str]:
     """What a world that loads shows within ``steps`` steps that the rule above lets through:
     a body flung far beyond the map or faster than anything physical, or a metric that is not

@@ -70,7 +70,7 @@ CASES = [
     ("robots started far off the map", _set("robots.start.radius", 1e11),
      "robots.start.radius: 1e+11 m places robots more than 10 map sizes"),
     ("herd beyond 64 bits", _set("herd.count", 10**400),
-     "herd.count: must be in [1, 9223372036854775807]"),
+     "herd.count: must be at most 9223372036854775807 (2^63 - 1, a 64-bit integer)"),
     ("no robots for a leader", _set("robots.count", 0),
      "robots.count: controller fixed_gain needs at least one robot"),
     ("path of one point", _set("path.waypoints", [[1, 1]]),

@@ -112,8 +112,8 @@ def test_the_room_and_memory_arithmetic_takes_any_number_without_overflowing():
 @pytest.mark.parametrize(("override", "key", "says"), [
     ("herd.start.radius=1e300", "herd.start.radius", "places cows more than 10 map sizes"),
     ("herd.spacing=1e-300", None, None),                                   # valid: no room limit
-    (f"herd.count={10**400}", "herd.count", "must be in [1, 9223372036854775807]"),
-    (f"robots.count={2**63}", "robots.count", "must be in [0, 9223372036854775807]"),
+    (f"herd.count={10**400}", "herd.count", "must be at most 9223372036854775807 (2^63 - 1"),
+    (f"robots.count={2**63}", "robots.count", "must be at most 9223372036854775807 (2^63 - 1"),
     ("herd.start.radius=1e11", "herd.start.radius", "(6000 m) outside the 600 x 400 map"),
     ("robots.start.radius=1e11", "robots.start.radius", "places robots more than 10 map"),
 ], ids=["huge disc", "tiny spacing", "huge herd", "robots past 64 bits", "herd 1e11 m out",

@@ -201,7 +201,8 @@ class Simulation:
         params[P_COW_R] = world.herd.radius if self.mode.has_contacts else -1.0
         params[P_COW_V2] = MAX_COW_SPEED ** 2
         diagonal = float(np.hypot(geometry.width, geometry.height))
-        params[P_ROBOT_V2] = max(10.0 * world.robots.drive.max_speed, diagonal / self.dt) ** 2
+        robot_v = max(10.0 * world.robots.drive.max_speed, diagonal / self.dt)
+        params[P_ROBOT_V2] = robot_v * robot_v   # inf past a double, not an OverflowError
         far = FAR_OUTSIDE * max(geometry.width, geometry.height)
         params[P_X_LO], params[P_X_HI] = -far, geometry.width + far
         params[P_Y_LO], params[P_Y_HI] = -far, geometry.height + far

@@ -72,11 +72,27 @@ NonNegative = Annotated[float, Strict(), _interval(0, None, False, False)]
 Fraction = Annotated[float, Strict(), _interval(0, 1, False, False)]
 Damping = Annotated[float, Strict(), _interval(0, 1, True, False)]
 MAX_COUNT = 2**63 - 1
-"""Largest count, seed or number of steps: a 64-bit integer, what numpy's arrays, the run
+"""Largest count or seed: a 64-bit integer, what numpy's arrays, the run
 folder's files and JSON readers hold. Far beyond any memory's herd, it keeps the arithmetic
 done with counts (room, memory, angles between robots) within a double."""
-Count = Annotated[int, Strict(), _interval(1, MAX_COUNT, False, False)]
-CountOrZero = Annotated[int, Strict(), _interval(0, MAX_COUNT, False, False)]
+
+
+class AtMost:
+    """A machine's limit on a number (not a rule of the model, so kinds of values are described
+    without it: ``a whole number >= 1``); above it, the message names the limit."""
+
+    def __init__(self, hi: int, what: str) -> None:
+        self.hi, self.what = hi, what
+
+    def __call__(self, value: int) -> int:
+        if value > self.hi:
+            raise ValueError(f"must be at most {self.hi} ({self.what})")
+        return value
+
+
+_COUNT_LIMIT = AfterValidator(AtMost(MAX_COUNT, "2^63 - 1, a 64-bit integer"))
+Count = Annotated[int, Strict(), _interval(1, None, False, False), _COUNT_LIMIT]
+CountOrZero = Annotated[int, Strict(), _interval(0, None, False, False), _COUNT_LIMIT]
 MAX_COORDINATE = 1e7
 """Largest |x| or |y| of a point (m): 10 000 km, beyond any pasture, and small enough that
 products of coordinates (areas, squared distances) stay finite."""
@@ -127,7 +143,8 @@ class PhysicsSpec(Section):
     elasticity: Fraction = 0.0
     collision_slop: NonNegative = 0.01
     """Allowed overlap in metres before contacts push back (pymunk's default 0.1 suits pixels)."""
-    iterations: Annotated[int, Strict(), _interval(1, 2**31 - 1, False, False)] = 10
+    iterations: Annotated[int, Strict(), _interval(1, None, False, False),
+                          AfterValidator(AtMost(2**31 - 1, "2^31 - 1, pymunk's C int"))] = 10
     """Contact solver iterations per substep (pymunk's ``Space.iterations``, a C int)."""
     broadphase: Literal["tree", "hash"] = "tree"
     """How pymunk finds the pairs that may touch: its bounding-box tree, or a spatial hash of
