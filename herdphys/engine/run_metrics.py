@@ -138,7 +138,7 @@ class Metrics(Tally):
             params[PARAM.goal_r] = -1.0
         params[PARAM.cow_r] = world.herd.radius if self.contact else -1.0
         params[PARAM.cow_v2] = MAX_COW_SPEED ** 2
-        params[PARAM.robot_v2] = limits.robot_speed ** 2
+        params[PARAM.robot_v2] = limits.robot_speed * limits.robot_speed   # inf past a double
         params[PARAM.x_lo], params[PARAM.x_hi] = limits.x_lo, limits.x_hi
         params[PARAM.y_lo], params[PARAM.y_hi] = limits.y_lo, limits.y_hi
         params[PARAM.dt] = self.dt

@@ -40,21 +40,19 @@ if TYPE_CHECKING:
     from herdphys.schema.fields import FieldConstants
 
 
-def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool,
-              ceiling: int | None = None) -> AfterValidator:
-    """A check that a number lies in an interval, with the interval in the error message;
-    ``ceiling`` is a machine's limit beyond it, named only to a value that passes it."""
-    return AfterValidator(Interval(lo, hi, lo_open, hi_open, ceiling))
+def _interval(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
+              ) -> AfterValidator:
+    """A check that a number lies in an interval, with the interval in the error message."""
+    return AfterValidator(Interval(lo, hi, lo_open, hi_open))
 
 
 class Interval:
     """The check behind :func:`_interval`; ``rule`` (``">= 1"``, ``"in (0, 1]"``) says what it
     allows, so a message about a value that may be one of several kinds can say so."""
 
-    def __init__(self, lo: float | None, hi: float | None, lo_open: bool, hi_open: bool,
-                 ceiling: int | None = None) -> None:
+    def __init__(self, lo: float | None, hi: float | None, lo_open: bool, hi_open: bool
+                 ) -> None:
         self.lo, self.hi, self.lo_open, self.hi_open = lo, hi, lo_open, hi_open
-        self.ceiling = ceiling
         left = "(" if lo_open else "["
         right = ")" if hi_open else "]"
         if lo is not None and hi is not None:
@@ -71,8 +69,6 @@ class Interval:
         above = hi is not None and (value >= hi if self.hi_open else value > hi)
         if below or above:
             raise ValueError(f"must be {self.rule}")
-        if self.ceiling is not None and value > self.ceiling:
-            raise ValueError(f"must be at most {self.ceiling} (a 64-bit whole number)")
         return value
 
 
@@ -86,11 +82,27 @@ NonNegative = Annotated[float, Strict(), _interval(0, None, False, False)]
 Fraction = Annotated[float, Strict(), _interval(0, 1, False, False)]
 Damping = Annotated[float, Strict(), _interval(0, 1, True, False)]
 MAX_COUNT = 2**63 - 1
-"""Largest count, seed or number of steps: a 64-bit integer, what numpy's arrays, the run
+"""Largest count or seed: a 64-bit integer, what numpy's arrays, the run
 folder's files and JSON readers hold. Far beyond any memory's herd, it keeps the arithmetic
 done with counts (room, memory, angles between robots) within a double."""
-Count = Annotated[int, Strict(), _interval(1, None, False, False, ceiling=MAX_COUNT)]
-CountOrZero = Annotated[int, Strict(), _interval(0, None, False, False, ceiling=MAX_COUNT)]
+
+
+class AtMost:
+    """A machine's limit on a number (not a rule of the model, so kinds of values are described
+    without it: ``a whole number >= 1``); above it, the message names the limit."""
+
+    def __init__(self, hi: int, what: str) -> None:
+        self.hi, self.what = hi, what
+
+    def __call__(self, value: int) -> int:
+        if value > self.hi:
+            raise ValueError(f"must be at most {self.hi} ({self.what})")
+        return value
+
+
+_COUNT_LIMIT = AfterValidator(AtMost(MAX_COUNT, "2^63 - 1, a 64-bit integer"))
+Count = Annotated[int, Strict(), _interval(1, None, False, False), _COUNT_LIMIT]
+CountOrZero = Annotated[int, Strict(), _interval(0, None, False, False), _COUNT_LIMIT]
 MAX_COORDINATE = 1e7
 """Largest |x| or |y| of a point (m): 10 000 km, beyond any pasture, and small enough that
 products of coordinates (areas, squared distances) stay finite."""
@@ -141,7 +153,8 @@ class PhysicsSpec(Section):
     elasticity: Fraction = 0.0
     collision_slop: NonNegative = 0.01
     """Allowed overlap in metres before contacts push back (pymunk's default 0.1 suits pixels)."""
-    iterations: Annotated[int, Strict(), _interval(1, 2**31 - 1, False, False)] = 10
+    iterations: Annotated[int, Strict(), _interval(1, None, False, False),
+                          AfterValidator(AtMost(2**31 - 1, "2^31 - 1, pymunk's C int"))] = 10
     """Contact solver iterations per substep (pymunk's ``Space.iterations``, a C int)."""
     broadphase: Literal["tree", "hash"] = "tree"
     """How pymunk finds the pairs that may touch: its bounding-box tree, or a spatial hash of
