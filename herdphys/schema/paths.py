@@ -31,7 +31,7 @@ def shipped_worlds() -> Path:
     try:
         folder = importlib.resources.files("herdphys.worlds")
     except ModuleNotFoundError:   # a source tree on sys.path, not installed
-        return Path(__file__).resolve().parent.parent / "worlds"
+        return Path(__file__).resolve().parents[2] / "worlds"
     if isinstance(folder, Path):
         return folder
     return Path(str(folder))      # a zipped install has no folder: the lookups then fail
