@@ -50,3 +50,12 @@ def test_checking_a_world_does_not_import_numba():
                           text=True)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip().endswith("False")
+
+
+def test_a_kernel_defined_where_there_is_no_file_compiles_without_a_cache():
+    code = ("from herdphys.model import kernels\nkernels.compile_kernels()\n"
+            "@kernels.njit(cache=True)\ndef twice(x):\n    return 2 * x\nprint(twice(21))")
+    done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "42"

@@ -1,6 +1,6 @@
 """A metric plugin: the largest speed any cow reached in the run (m/s).
 
-    python -m herdphys worlds/paper-fixed-gain.yaml --headless \
+    python -m herdphys worlds/paper-fixed-gain.yaml --headless \\
         --plugin examples/plugins/max_cow_speed.py
 
 or name the file in a world's ``plugins:``. ``metrics.json`` (and each sweep's rows) then has
@@ -11,7 +11,21 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from herdphys.engine.metrics import MetricState, Reporter, register_metric
+from herdphys.model.kernels import njit
+
+
+@njit(cache=True)
+def fastest_squared(velocities: np.ndarray) -> float:
+    """The largest squared speed of the bodies whose velocities are given, (k, 2)."""
+    top = 0.0
+    for i in range(velocities.shape[0]):
+        vx = velocities[i, 0]
+        vy = velocities[i, 1]
+        top = max(top, vx * vx + vy * vy)
+    return top
 
 
 @register_metric
@@ -27,8 +41,7 @@ class MaxCowSpeed(Reporter):
         self.observe(state)
 
     def observe(self, state: MetricState) -> None:
-        v = state.cow_velocities            # (m, 2), m/s: a view, never written
-        fastest = float((v * v).sum(axis=1).max(initial=0.0))
+        fastest = fastest_squared(state.cow_velocities)   # (m, 2) m/s, a view: never written
         self.top_squared = max(self.top_squared, fastest)   # one square root, at the end
 
     def result(self) -> float:

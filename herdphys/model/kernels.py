@@ -48,7 +48,10 @@ class LazyKernel:
         return self._call(*args)
 
     def _compile(self, numba: Any) -> Any:
-        dispatcher = numba.njit(cache=True, parallel=self.parallel)(self.py_func)
+        try:
+            dispatcher = numba.njit(cache=True, parallel=self.parallel)(self.py_func)
+        except RuntimeError:   # no file to cache it beside (python -c): compiled per process
+            dispatcher = numba.njit(parallel=self.parallel)(self.py_func)
         self._call = dispatcher
         return dispatcher
 
