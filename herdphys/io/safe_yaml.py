@@ -28,7 +28,7 @@ class _UniqueKeyLoader(yaml.SafeLoader):
     """safe_load that rejects a key given twice in one mapping (YAML would keep the last)."""
 
 
-def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: bool = False
+def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False
                        ) -> dict[Any, Any]:
     seen: set[Any] = set()
     for key_node, _ in node.value:
@@ -43,15 +43,26 @@ def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: b
     return loader.construct_mapping(node, deep=deep)
 
 
-_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
-                                 _construct_mapping)
+_FastLoader: Any = None
+"""The same loader on libyaml's parser (when PyYAML was built with it): the pure-Python scanner
+takes several milliseconds over a world file, a noticeable share of ``check``'s start."""
+if yaml.__with_libyaml__:
 
-# YAML 1.1 (PyYAML) reads 1e6 and 3E-2 as text; as in YAML 1.2 and JSON they are numbers here.
-_UniqueKeyLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-    list("-+0123456789"),
-)
+    class _FastUniqueKeyLoader(yaml.CSafeLoader):
+        """:class:`_UniqueKeyLoader` on libyaml's parser."""
+
+    _FastLoader = _FastUniqueKeyLoader
+
+for _loader in (_UniqueKeyLoader, _FastLoader):
+    if _loader is None:
+        continue
+    _loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+    # YAML 1.1 (PyYAML) reads 1e6 and 3E-2 as text; as in YAML 1.2 and JSON they are numbers.
+    _loader.add_implicit_resolver(
+        "tag:yaml.org,2002:float",
+        re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+        list("-+0123456789"),
+    )
 
 
 MAX_DEPTH = 32
@@ -62,7 +73,7 @@ MAX_VALUES = 2_000_000
 
 def read_yaml(text: str, source: str) -> Any:
     try:
-        data = yaml.load(text, Loader=_UniqueKeyLoader)
+        data = _load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
@@ -72,6 +83,23 @@ def read_yaml(text: str, source: str) -> Any:
         raise WorldError(source, None, f"nested more than {MAX_DEPTH} levels deep") from None
     _check_shape(data, source)
     return data
+
+
+PYYAML_ONLY = ("\t", "?", "!", "\ufeff")
+"""Characters around which libyaml reads what PyYAML refuses or reads otherwise (a tab as a
+space, ``?`` inside a flow scalar, a bare ``!`` tag, a byte-order mark past the start): a
+text with any of them is read by PyYAML's parser alone, so that it loads as it always did."""
+
+
+def _load(text: str) -> Any:
+    """The text's data, read by libyaml's parser if there is one; a text it refuses is read
+    again by PyYAML's own, so that every problem is worded (and found) as PyYAML words it."""
+    if _FastLoader is not None and not any(char in text for char in PYYAML_ONLY):
+        try:
+            return yaml.load(text, Loader=_FastLoader)
+        except (yaml.YAMLError, RecursionError):
+            pass
+    return yaml.load(text, Loader=_UniqueKeyLoader)
 
 
 def _check_shape(data: Any, source: str) -> None:
