@@ -32,6 +32,7 @@ import io
 import math
 import string
 import tempfile
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -572,8 +573,13 @@ def outcome_of_command(data: bytes, run: bool,
 
 
 def _call(main: Callable[[list[str]], int], args: list[str]) -> tuple[int, str]:
+    """Exit code and stderr of ``main(args)``. Python's warnings (numpy's ``RuntimeWarning``,
+    say) are shown every time, not once per place as a fresh process would: a stray line on
+    stderr then fails the example every time it is tried, not only the first."""
     err = io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()), \
+            warnings.catch_warnings():
+        warnings.simplefilter("always")
         code = main(args)
     return code, err.getvalue()
 
