@@ -16,9 +16,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.1.0"
-"""The one place the version is written (pyproject.toml reads it from here): asking the
-installed package's metadata for it costs an import of importlib.metadata at every start."""
+from herdphys.schema.version import __version__
 
 _PUBLIC = {
     "World": "herdphys.schema.world",

@@ -71,7 +71,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
 
 
 def version_text() -> str:
-    from herdphys import __version__
+    from herdphys.schema.version import __version__
 
     return f"herdphys {__version__}"
 

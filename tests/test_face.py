@@ -56,7 +56,7 @@ def test_all_dir_and_the_names_for_type_checkers_say_the_same():
     typed = {alias.name: node.module for node in ast.walk(tree)
              if isinstance(node, ast.ImportFrom) for alias in node.names
              if node.module and node.module.startswith("herdphys.")}
-    assert typed == herdphys._PUBLIC
+    assert typed == {**herdphys._PUBLIC, "__version__": "herdphys.schema.version"}
 
 
 def test_an_unknown_name_is_an_attribute_error():

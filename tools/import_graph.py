@@ -33,15 +33,12 @@ def modules(root: Path = ROOT) -> dict[str, Path]:
     return found
 
 
-def imports(name: str, path: Path, known: Iterable[str], typing_too: bool = True) -> set[str]:
-    """The package's modules that ``name`` imports, resolved to the nearest known module;
-    ``typing_too=False`` leaves out the imports under ``if TYPE_CHECKING:``."""
+def imports(name: str, path: Path, known: Iterable[str]) -> set[str]:
+    """The package's modules that ``name`` imports, resolved to the nearest known module."""
     known = set(known)
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found: set[str] = set()
     tree = ast.parse(path.read_text(), str(path))
-    if not typing_too:
-        tree.body = [node for node in tree.body if not _is_type_checking_block(node)]
     for node in ast.walk(tree):
         targets: list[str] = []
         if isinstance(node, ast.Import):
@@ -58,11 +55,6 @@ def imports(name: str, path: Path, known: Iterable[str], typing_too: bool = True
             if target and target != name:
                 found.add(target)
     return found
-
-
-def _is_type_checking_block(node: ast.stmt) -> bool:
-    return (isinstance(node, ast.If) and isinstance(node.test, ast.Name)
-            and node.test.id == "TYPE_CHECKING")
 
 
 def part_of(module: str) -> str:
@@ -120,12 +112,10 @@ def circles(edges: dict[str, set[str]]) -> list[list[str]]:
 def graph(root: Path = ROOT) -> tuple[dict[str, set[str]], dict[str, set[str]]]:
     """(module edges, part edges). The package's own ``__init__`` (its lazy face) is left out of
     the part graph: it names everything, and imports nothing until asked. In the module graph
-    its imports for type checkers (under ``TYPE_CHECKING``) are left out too, for the same
-    reason (modules that read ``herdphys.__version__`` would otherwise close a circle through
-    it); an import it makes when it runs still counts."""
+    it counts like any module, its imports for type checkers included, so no module may import
+    the face (the version is read from :mod:`herdphys.schema.version`)."""
     mods = modules(root)
-    edges = {name: imports(name, path, mods, typing_too=name != PACKAGE)
-             for name, path in mods.items()}
+    edges = {name: imports(name, path, mods) for name, path in mods.items()}
     parts: dict[str, set[str]] = {}
     for name, targets in edges.items():
         if name == PACKAGE:

@@ -19,6 +19,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from herdphys.experiments.methods import collisions_override
 from herdphys.schema.errors import UsageError
 from herdphys.schema.paths import find_world
 
@@ -115,7 +116,7 @@ def load_worlds(args: argparse.Namespace) -> dict[int, Any]:
                          "give them by robots.count and robots.start, not robots.positions")
     fixed = ["controller={method: hold}"]
     if args.mode is not None:
-        fixed.append(f"physics.collisions={'true' if args.mode == 'contact' else 'false'}")
+        fixed.append(collisions_override(args.mode))
     return {n: load_world(args.world, [*args.overrides, *fixed, f"robots.count={n}"],
                           args.seed)
             for n in sorted(leaders)}

@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 from herdphys.schema.errors import UsageError
+from herdphys.schema.world import MODE_HAS_CONTACTS
 
 KINDS = ("random",)
 
@@ -63,7 +64,7 @@ def main(args: argparse.Namespace) -> int:
         options = MapOptions(seed=args.seed, regions=args.regions, fences=args.fences,
                              width=width, height=height, method=args.method, cows=args.cows,
                              robots=args.robots, bound=float(args.bound),
-                             contact=None if args.mode is None else args.mode == "contact")
+                             contact=None if args.mode is None else MODE_HAS_CONTACTS[args.mode])
         made = random_map(options)
     except MapError as exc:
         raise UsageError(str(exc)) from None

@@ -196,7 +196,7 @@ class Calibration:
         return [c for c in self.curves if not c.reached_stop]
 
     def to_json(self) -> dict[str, Any]:
-        from herdphys import __version__
+        from herdphys.schema.version import __version__
 
         slope, intercept, r2 = self.fit()
         far_field = self.theta1 / (self.cows * (1.0 - self.damping))

@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from herdphys import __version__
 from herdphys.experiments.columns import TIMING
 from herdphys.experiments.plan import Axis, SweepPlan, check_seeds, plan_world, shown_path
 from herdphys.experiments.results import TEXT_COLUMNS
@@ -35,6 +34,7 @@ from herdphys.experiments.variants import (
 from herdphys.io import plugins
 from herdphys.io.loading import SET_SOURCE, parse_world, read_world_file, read_yaml
 from herdphys.schema.errors import Problem, UsageError, WorldError
+from herdphys.schema.version import __version__
 
 VARIANT_KEY = "variant"
 """The sweeps' one axis: the variant's name (its ``--set`` assignments make the world)."""

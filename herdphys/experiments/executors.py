@@ -29,9 +29,9 @@ import threading
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol, TypeVar
 
-from herdphys import __version__
 from herdphys.experiments.lifeline import die_with_parent
 from herdphys.schema.errors import HerdphysError, UsageError
+from herdphys.schema.version import __version__
 
 T = TypeVar("T")
 Finished = tuple[Any, Any, BaseException | None]
@@ -184,9 +184,9 @@ def _sigint_ignored() -> Iterator[None]:
 
 def _herdphys_version() -> str:
     """Run on each Dask worker: which herdphys it imports."""
-    import herdphys
+    from herdphys.schema import version
 
-    return herdphys.__version__
+    return version.__version__
 
 
 class DaskExecutor:

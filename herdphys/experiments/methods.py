@@ -12,6 +12,7 @@ from pathlib import Path
 
 from herdphys.schema.errors import UsageError
 from herdphys.schema.paths import shipped_worlds
+from herdphys.schema.world import MODE_HAS_CONTACTS
 
 FIXED_GAIN = "paper-fixed-gain.yaml"
 ADAPTIVE_GAIN = "paper-adaptive-gain.yaml"
@@ -55,7 +56,7 @@ def collisions_override(mode: str) -> str:
     """The ``--set`` that puts a world in ``mode`` (paper: point masses; contact: bodies)."""
     if mode not in MODES:
         raise ValueError(f"mode {mode!r}: expected one of {MODES}")
-    return f"physics.collisions={'true' if mode == 'contact' else 'false'}"
+    return f"physics.collisions={'true' if MODE_HAS_CONTACTS[mode] else 'false'}"
 
 
 def with_mode(setup: Setup, mode: str) -> Setup:

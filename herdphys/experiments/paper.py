@@ -224,12 +224,12 @@ def run_paper(plan: PaperPlan, out: Path, executor: Executor, *, progress: bool 
     ``report.md`` and ``report.json`` are not written here: :func:`write_report` does that,
     last.
     """
-    from herdphys import __version__
     from herdphys.experiments import findings
     from herdphys.experiments.calibration import calibrate, curves_csv
     from herdphys.experiments.calibration_plots import write_figures
     from herdphys.experiments.study import run_study, table_rows
     from herdphys.io.record import atomic_write_text, write_json
+    from herdphys.schema.version import __version__
 
     settings = plan.settings
     say = log or (lambda text: None)

@@ -29,7 +29,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from herdphys import __version__
 from herdphys.experiments.columns import TIMING
 from herdphys.experiments.executors import Executor, check_executor_spec, make_executor
 from herdphys.experiments.plan import Axis, GridInput, RunSpec, SweepPlan, plan_sweep
@@ -45,6 +44,7 @@ from herdphys.experiments.results import (
 )
 from herdphys.io.record import write_json
 from herdphys.schema.errors import UsageError
+from herdphys.schema.version import __version__
 
 SWEEP_FILE = "sweep.json"
 RESULTS_FILE = "results.csv"

@@ -39,6 +39,7 @@ from herdphys.io import plugins
 from herdphys.io.loading import read_yaml
 from herdphys.schema.errors import Problem, UsageError, WorldError
 from herdphys.schema.paths import SHIPPED_PREFIXES, shipped_worlds
+from herdphys.schema.world import MODE_HAS_CONTACTS
 
 STUDIES_PACKAGE = "herdphys.experiments"
 STUDIES_FOLDER = "studies"
@@ -404,7 +405,8 @@ def _random_worlds(spec: RandomMaps, where: str, problems: list[Problem]) -> lis
             options = MapOptions(seed=spec.seed + k, regions=spec.regions, fences=spec.fences,
                                  width=width, height=height, method=spec.method,
                                  cows=spec.cows, robots=spec.robots, bound=spec.bound,
-                                 contact=None if spec.mode is None else spec.mode == "contact")
+                                 contact=None if spec.mode is None
+                                 else MODE_HAS_CONTACTS[spec.mode])
             made = random_map(options)
         except MapError as exc:
             problems.append(Problem(where, None, str(exc).replace("--", "random.")))

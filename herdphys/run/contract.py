@@ -21,9 +21,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from herdphys import __version__
 from herdphys.engine.sim import Simulation
 from herdphys.schema.errors import SimulationError
+from herdphys.schema.version import __version__
 
 FAULT = "fault"
 INTERRUPTED = "interrupted"

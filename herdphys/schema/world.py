@@ -694,6 +694,11 @@ SECTIONS_ONLY = "herdphys.sections_only"
 sections against each other (the loader's stand-in for a controller that is wrong)."""
 
 
+MODE_HAS_CONTACTS = {"paper": False, "contact": True}
+"""The regimes by name, as a command's ``--mode`` or a file's ``mode:`` gives them: whether
+bodies touch (``physics.collisions``)."""
+
+
 class World(Section):
     """A whole world file, validated. Build a simulation from it with ``Simulation(world)``."""
 
