@@ -103,8 +103,7 @@ def balancing_constant(size: float, balance: float, influence: float, pull: floa
     from the region's edge (``size``) to ``r``."""
     if balance >= influence:
         balance = 0.5 * (max(size, 0.0) + influence)
-    # Products, not powers: constants beyond a double become inf (a fault in the run, refused
-    # nowhere), never an OverflowError.
+    # Products, not powers: constants beyond a double become inf, never an OverflowError.
     return pull * balance * balance * balance * influence / (influence - balance)
 
 
@@ -227,7 +226,16 @@ class Field:
         * ``influence`` ``r_i = s_i + clearance + reach``;
         * ``k_obst`` the constants' ``k_obst`` if given, else :func:`balancing_constant`: the
           repulsion equals the goal's pull at ``s_i + clearance`` from the centre.
+
+        Extreme numbers (a herd model that never walks, a region wider than a double) give
+        constants of inf or nan, quietly: the run then faults, and ``check`` prints no numpy
+        warning among its lines.
         """
+        with np.errstate(all="ignore"):
+            return cls._of_world(world)
+
+    @classmethod
+    def _of_world(cls, world: World) -> Field:
         from herdphys.model.geometry import Regions
 
         if world.goal is None:
