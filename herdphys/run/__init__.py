@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from herdphys import __version__
 from herdphys.engine.sim import Simulation
 from herdphys.io.loading import dump_world
@@ -79,23 +81,27 @@ def run_world(
     """When the first step ended, and at which step: the first one pays for loading the
     compiled kernels, which steps_per_second leaves out."""
     try:
-        keep_going = notify() if recorder is not None else True
-        if not keep_going:
-            end_reason = "stopped"
-        step = sim.step
-        while keep_going and not sim.goal_reached and sim.state.step < max_steps:
-            step()
-            n = sim.state.step
-            if warm is None:
-                warm = (time.perf_counter(), n)
-            if recorder is not None and n % every == 0 and not notify():
+        # A state that stops being physical is the step's own check to judge (a fault, one
+        # line); numpy's float warnings on the way there would print lines of their own, and
+        # only when the kernels run as plain Python (compiled, they never warn).
+        with np.errstate(all="ignore"):
+            keep_going = notify() if recorder is not None else True
+            if not keep_going:
                 end_reason = "stopped"
-                break
-            if progress is not None and n % 256 == 0:
-                progress(n)
-        else:
-            if sim.goal_reached:
-                end_reason = "goal"
+            step = sim.step
+            while keep_going and not sim.goal_reached and sim.state.step < max_steps:
+                step()
+                n = sim.state.step
+                if warm is None:
+                    warm = (time.perf_counter(), n)
+                if recorder is not None and n % every == 0 and not notify():
+                    end_reason = "stopped"
+                    break
+                if progress is not None and n % 256 == 0:
+                    progress(n)
+            else:
+                if sim.goal_reached:
+                    end_reason = "goal"
     except KeyboardInterrupt:
         interrupted = True
         end_reason = "interrupted"
