@@ -37,6 +37,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 from hypothesis import strategies as st
 
@@ -504,8 +505,9 @@ def _stepped(world: Any, source: str, steps: int) -> str:
         return "known finding"
     simulation = built(world, source)
     try:
-        for _ in range(steps):
-            simulation.step()
+        with np.errstate(all="ignore"):   # as herdphys.run steps
+            for _ in range(steps):
+                simulation.step()
     except SimulationError:
         return "fault"
     return "ran"
@@ -610,7 +612,6 @@ def simulation_findings(world: Raw, steps: int = 50) -> list[str]:
     """What a world that loads shows within ``steps`` steps that the rule above lets through:
     a body flung far beyond the map or faster than anything physical, or a metric that is not
     a number, without a fault. (Judging those is the simulation's job; this only finds them.)"""
-    import numpy as np
 
     from herdphys.engine.sim import Simulation
 
