@@ -269,3 +269,14 @@ def test_a_herd_with_a_position_that_is_not_a_number_is_refused():
     cows = np.array([[0.0, 0.0], [np.nan, 1.0]])
     with pytest.raises(ValueError, match="finite"):
         main_group(cows, 10.0, np.zeros((0, 4)), np.ones(2, dtype=bool))
+
+
+def test_a_herd_too_wide_for_the_grid_is_swept_with_the_pair_loops_groups(reference):
+    rng = np.random.default_rng(7)
+    cows = rng.uniform(0.0, 1e7, (300, 2))
+    cows[1] = cows[0] + (1e-10, 0.0)                # one pair within a link of 1e-9 m
+    cows[3] = cows[2] + (0.0, 2e-9)                 # one pair just beyond it
+    same_groups(reference, cows, 1e-9)
+    fence = np.array([[cows[0, 0] + 5e-11, cows[0, 1] - 1.0, cows[0, 0] + 5e-11,
+                       cows[0, 1] + 1.0]])
+    same_groups(reference, cows, 1e-9, fence)      # the fence parts the close pair

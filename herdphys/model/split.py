@@ -374,6 +374,36 @@ def _resolve(cows: np.ndarray, link2: float, segments: np.ndarray, live: np.ndar
 
 
 @njit(cache=True)
+def _sweep_link(cows: np.ndarray, link2: float, segments: np.ndarray, parent: np.ndarray
+                ) -> None:
+    """Single linkage by a sweep along x, for a herd too wide for the grid (a link distance
+    tiny against the herd, as extreme worlds have): each cow meets only the cows within the
+    link distance of it in x, so the pairs tested are those the grid would test, and the
+    groups are the pair loop's."""
+    m = cows.shape[0]
+    order = np.argsort(cows[:, 0].copy(), kind="mergesort")
+    fence_test = segments.shape[0] > 0
+    for a in range(m):
+        i = order[a]
+        xi = cows[i, 0]
+        yi = cows[i, 1]
+        for b in range(a + 1, m):
+            j = order[b]
+            dx = cows[j, 0] - xi
+            if dx * dx >= link2:          # sorted by x: every later cow is as far or farther
+                break
+            dy = cows[j, 1] - yi
+            if dx * dx + dy * dy >= link2:
+                continue
+            if fence_test:
+                lo = min(i, j)
+                hi = max(i, j)
+                if _crosses(cows[lo, 0], cows[lo, 1], cows[hi, 0], cows[hi, 1], segments):
+                    continue
+            _join(parent, i, j)
+
+
+@njit(cache=True)
 def _link_cows(cows: np.ndarray, link: float, segments: np.ndarray, parent: np.ndarray
                ) -> None:
     """Join in ``parent`` the cows that single linkage joins (see :func:`main_group`)."""
@@ -395,8 +425,9 @@ def _link_cows(cows: np.ndarray, link: float, segments: np.ndarray, parent: np.n
     extent = max(xmax - xmin, ymax - ymin)
     grid = min(abs(link), 2.0 * extent + 1.0)    # a herd narrower than the link: one cell
     side = grid / math.sqrt(2.0) * (1.0 - CELL_SHRINK)
-    if extent / side > MAX_CELLS:
-        raise ValueError("herd split: the herd spans too many link distances")
+    if not extent / side <= MAX_CELLS:   # cells past a 64-bit index: sweep instead
+        _sweep_link(cows, link2, segments, parent)
+        return
 
     # The cells the cows are in: an open-addressing table of (qx, qy) -> cell id, and the
     # cows sorted by cell (counting sort).

@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from herdphys.engine.sim import Simulation
 from herdphys.io.loading import dump_world
 from herdphys.io.record import Recorder, atomic_write_text, prepare_run_folder, write_json
@@ -79,17 +81,21 @@ def run_world(
     """When the first step ended, and at which step: the first one pays for loading the
     compiled kernels, which steps_per_second leaves out."""
     try:
-        stopped = recorder is not None and not notify()
-        step = sim.step
-        while not stopped and not sim.goal_reached and sim.state.step < max_steps:
-            step()
-            n = sim.state.step
-            if warm is None:
-                warm = (time.perf_counter(), n)
-            if recorder is not None and n % every == 0 and not notify():
-                stopped = True
-            if progress is not None and n % 256 == 0:
-                progress(n)
+        # A state that stops being physical is the step's own check to judge (a fault, one
+        # line); numpy's float warnings on the way there would print lines of their own, and
+        # only when the kernels run as plain Python (compiled, they never warn).
+        with np.errstate(all="ignore"):
+            stopped = recorder is not None and not notify()
+            step = sim.step
+            while not stopped and not sim.goal_reached and sim.state.step < max_steps:
+                step()
+                n = sim.state.step
+                if warm is None:
+                    warm = (time.perf_counter(), n)
+                if recorder is not None and n % every == 0 and not notify():
+                    stopped = True
+                if progress is not None and n % 256 == 0:
+                    progress(n)
     except KeyboardInterrupt:
         interrupted = True
     except SimulationError as exc:
