@@ -6,12 +6,14 @@ Each command runs in a fresh interpreter, best of ``--repeats``, interleaved wit
 ``python -c "import numpy, pymunk, yaml"`` so that a neighbour's load falls on both alike. The
 targets: ``check`` within 2x the bare import, a short run within 3x, and ``import herdphys``
 (its public names, each imported when first used) next to nothing. ``--only`` times the cases
-whose names contain one of the words given (and the bare import), for a quicker look.
+whose names contain one of the words given (and the bare import), for a quicker look. Each
+command runs once untimed first, so that the timings are of starts with the bytecode cached.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import subprocess
 import sys
 import tempfile
@@ -19,11 +21,14 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+ENV = {key: value for key, value in os.environ.items() if key != "PYTHONDONTWRITEBYTECODE"}
+"""The commands' environment: with their bytecode cached, as an installed herdphys has it (an
+environment that forbids writing it would time the compiling of every module at every start)."""
 
 
 def timed(args: list[str]) -> float:
     start = time.perf_counter()
-    done = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
+    done = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, env=ENV)
     elapsed = time.perf_counter() - start
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(args)} failed: {done.stderr}")
@@ -58,6 +63,8 @@ def main() -> int:
         cases = {name: command for name, command in cases.items()
                  if name == bare_name or any(word in name for word in args.only)}
     best = {name: float("inf") for name in cases}
+    for command in cases.values():    # once untimed: every module's bytecode is written
+        timed(command)
     for _ in range(args.repeats):
         for name, command in cases.items():
             best[name] = min(best[name], timed(command))
