@@ -13,6 +13,7 @@ accelerations, so mass only matters for collisions).
 
 from __future__ import annotations
 
+import inspect
 import math
 from collections.abc import Iterator
 from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
@@ -60,6 +61,12 @@ class Interval:
         else:
             assert hi is not None
             self.rule = f"{'<' if hi_open else '<='} {_num(hi)}"
+
+    __signature__ = inspect.Signature(
+        [inspect.Parameter("value", inspect.Parameter.POSITIONAL_OR_KEYWORD)])
+    """``__call__``'s, given: pydantic asks each check whether it takes more than the value,
+    and working that out from ``__call__`` for every number field of every spec is a noticeable
+    share of start-up."""
 
     def __call__(self, value: float) -> float:
         lo, hi = self.lo, self.hi
