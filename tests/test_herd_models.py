@@ -31,10 +31,10 @@ STEPS = 40
 START = [[20.0, 20.0], [60.0, 30.0], [100.0, 150.0]]
 
 
-def pushed_world(contact: bool = False) -> dict:
+def pushed_world(contact: bool = False, dt: float = 1.0) -> dict:
     """Three cows far apart, no robots, pushed by the example's constant force."""
     return minimal_world(
-        time={"dt": 1.0, "duration": STEPS},
+        time={"dt": dt, "duration": STEPS * dt},
         physics={"collisions": contact},
         herd={"positions": START, "mass": MASS,
               "model": {"kind": "constant_push", "force": list(FORCE), "damping": DAMPING}},
@@ -52,22 +52,24 @@ def closed_form(steps: np.ndarray, dt: float = 1.0) -> tuple[np.ndarray, np.ndar
     return p, v
 
 
-def assert_moves_as_the_difference_equation(trajectory: dict[str, np.ndarray]) -> None:
+def assert_moves_as_the_difference_equation(trajectory: dict[str, np.ndarray],
+                                            dt: float = 1.0) -> None:
     steps = np.arange(STEPS + 1)
     assert np.array_equal(trajectory["step"], steps)
-    want_p, want_v = closed_form(steps)
+    want_p, want_v = closed_form(steps, dt)
     np.testing.assert_allclose(trajectory["cows"], want_p, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(trajectory["cow_velocities"], want_v, rtol=1e-12, atol=1e-12)
 
 
+@pytest.mark.parametrize("dt", [1.0, 0.5])
 def test_a_plugin_model_from_the_worlds_plugins_moves_the_herd_as_the_difference_equation(
-        write_world):
-    path = write_world({**pushed_world(), "plugins": [str(PLUGIN)]})
+        write_world, dt):
+    path = write_world({**pushed_world(dt=dt), "plugins": [str(PLUGIN)]})
     world = load_world(path)
     assert world.herd.model.kind == "constant_push" and world.herd.model.force == FORCE
     result = run_world(world, record=True)
     assert result.metrics["complete"]
-    assert_moves_as_the_difference_equation(result.recorder.arrays())
+    assert_moves_as_the_difference_equation(result.recorder.arrays(), dt)
 
 
 def test_a_plugin_model_from_the_command_line_moves_the_herd_the_same_way(write_world,

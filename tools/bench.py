@@ -46,7 +46,7 @@ def scaled_world(path: Path, cows: int, mode: str, steps: int) -> World:
 def bare_steps_per_second(world: World, steps: int) -> float:
     sim = Simulation(world)
     state, m, table, space = sim.state, sim.m, sim.regime.table, sim.space
-    model, scale = sim.herd_model, sim.substep_scale
+    model = sim.herd_model
     forces = sim.forces
     substeps = sim.regime.substeps
     h = world.time.dt / substeps
@@ -54,7 +54,7 @@ def bare_steps_per_second(world: World, steps: int) -> float:
     start = time.perf_counter()
     for _ in range(steps):
         table.read(state.positions, state.velocities)
-        model.applied_forces(state, forces[:m], scale)
+        model.applied_forces(state, forces[:m])
         if contact:
             table.write_forces(forces)
         else:

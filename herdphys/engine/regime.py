@@ -98,7 +98,9 @@ class PointMasses(Regime):
         for _ in range(self.substeps - 1):
             table.write_forces(forces)
             space.step(h)
-        self.read(state)
+        table.read(state.positions, state.velocities)   # self.read, inlined: the paper's hot path
+        if self._fences is not None and state.n:
+            state.robot_fence.update(self._fences, state.robots, self.robot_reach)
 
 
 class RigidBodies(Regime):

@@ -112,6 +112,7 @@ class Simulation:
                                                   substeps(world))
         self.space = self.regime.space
         self.ground = Ground(world, n, self.regime.substeps)
+        self._on_terrain = self.ground.has_terrain
         self.dynamics: Dynamics = dynamics_class(world.robots.dynamics)(
             world, self.regime, self.ground)
         self.state = SimState(m, n, self.geometry)
@@ -120,9 +121,9 @@ class Simulation:
 
         model = world.herd.model
         self.theta1, self.theta2 = model.theta1, model.theta2
-        self.herd_model: HerdModel = build_herd_model(world, self.rng)
         self.substep_scale = substep_force_scale(model.damping, self.regime.substeps)
         """What the herd force is multiplied by so that the substeps add it whole."""
+        self.herd_model: HerdModel = build_herd_model(world, self.rng, self.substep_scale)
         self.commands = np.zeros((n, 2))
         self.forces = np.zeros((m + n, 2))
         self._cow_forces = self.forces[:m]
@@ -171,10 +172,11 @@ class Simulation:
             raise self._controller_error("command", exc) from exc
         forces = self.forces
         metrics = self.metrics
-        closest = self.herd_model.applied_forces(state, self._cow_forces, self.substep_scale)
+        closest = self.herd_model.applied_forces(state, self._cow_forces)
         if closest < metrics.min_cow_distance:   # Metrics.see_closest_cows, inlined: hot
             metrics.min_cow_distance = closest
-        self.ground.apply(state, forces)
+        if self._on_terrain:
+            self.ground.apply(state, forces)
         self.regime.advance(state, self.dynamics, self.commands, forces)
         state.step += 1
         state.t = state.step * self.dt

@@ -52,6 +52,9 @@ class HerdContext:
     world: World
     rng: np.random.Generator
     """The run's one generator (the cows' placement drew from it first): a model's noise."""
+    substep_scale: float = 1.0
+    """What the engine multiplies the forces by before pymunk gets them, so that the step's
+    substeps add the whole ``F * dt / mass`` to a velocity (1 with one substep)."""
 
     @property
     def cows(self) -> int:
@@ -90,15 +93,14 @@ class HerdModel:
         kernel that visits pairs has it for free), else None: the engine measures it."""
         raise NotImplementedError
 
-    def applied_forces(self, state: SimState, out: np.ndarray, substep_scale: float
-                       ) -> float:
-        """What the engine calls: :meth:`forces` times ``substep_scale`` (the factor that
-        makes the step's substeps add the whole ``F * dt / mass`` to a velocity), and the
-        closest cow distance. A model whose kernel can fold the factor into its own
+    def applied_forces(self, state: SimState, out: np.ndarray) -> float:
+        """What the engine calls each step: :meth:`forces` times ``context.substep_scale``,
+        and the closest cow distance. A model whose kernel can fold the factor into its own
         arithmetic overrides this (the Schwager model does, so its bits are the paper's)."""
         closest = self.forces(state, out)
-        if substep_scale != 1.0:
-            out *= substep_scale
+        scale = self.context.substep_scale
+        if scale != 1.0:
+            out *= scale
         return closest_distance(state.cows) if closest is None else closest
 
     @classmethod
@@ -135,7 +137,8 @@ def herd_model_class(spec: HerdModelSpec) -> type[HerdModel]:
     return model
 
 
-def build_herd_model(world: World, rng: np.random.Generator) -> HerdModel:
+def build_herd_model(world: World, rng: np.random.Generator, substep_scale: float = 1.0
+                     ) -> HerdModel:
     """The world's herd model, ready for its first step."""
     spec = world.herd.model
-    return herd_model_class(spec)(spec, HerdContext(world, rng))
+    return herd_model_class(spec)(spec, HerdContext(world, rng, substep_scale))

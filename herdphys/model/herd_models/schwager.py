@@ -35,19 +35,22 @@ class Schwager(HerdModel):
         self.theta2 = spec.theta2
         self.noise = NoiseSource(context.rng, context.cows, spec.noise_var)
         self.kernel: HerdKernel = herd_kernel(context.world.herd)
-        self.mass = context.mass
-        self.dt = context.dt
+        self.newtons_per_dv = context.mass / context.dt
+        """Turns ``F_i`` (a velocity change per step) into a force."""
+        self.applied_per_dv = context.mass * context.substep_scale / context.dt
+        """The same, times the engine's substep factor: what pymunk gets."""
 
     def forces(self, state: SimState, out: np.ndarray) -> float:
-        return self.applied_forces(state, out, 1.0)
+        noise = self.noise
+        return self.kernel(state.cows, state.robots, self.theta1, self.theta2, noise.draw(),
+                           noise.sigma, self.newtons_per_dv, out)
 
-    def applied_forces(self, state: SimState, out: np.ndarray, substep_scale: float
-                       ) -> float:
+    def applied_forces(self, state: SimState, out: np.ndarray) -> float:
         """One kernel call: the noise drawn, the force scaled to pymunk's in the same
         multiplication, the closest pair measured."""
         noise = self.noise
         return self.kernel(state.cows, state.robots, self.theta1, self.theta2, noise.draw(),
-                           noise.sigma, self.mass * substep_scale / self.dt, out)
+                           noise.sigma, self.applied_per_dv, out)
 
     @classmethod
     def lone_cow_speed(cls, world: World) -> float:
