@@ -147,3 +147,41 @@ def test_the_bulk_reader_reads_what_pymunk_batch_reads():
     assert len(want_i) >= 3
     np.testing.assert_array_equal(ints, want_i)
     np.testing.assert_array_equal(floats, want_f)
+
+
+def test_contacts_come_in_pair_order_whatever_order_pymunk_gives_the_arbiters():
+    """pymunk's arbiter order follows memory addresses; the sensor's order is its own."""
+    from herdphys.engine import contacts as sensor_module
+
+    world = parse_world(minimal_world(          # followers crowding the robot that leads them
+        physics={"collisions": True}, time={"dt": 1.0, "duration": 400},
+        herd={"count": 30, "start": {"center": [100, 100], "radius": 12},
+              "model": {"kind": "strombom"}, "robots_as": {"mixed": {"followers": 1.0}}},
+        robots={"count": 1, "start": {"center": [85, 100], "radius": 0}},
+        map={"width": 300, "height": 200}, goal={"center": [280, 100], "radius": 10},
+        controller={"method": "lead_herd"}), "crowd")
+    sim = Simulation(world)
+    while len(sim.state.contacts) < 6 and sim.state.step < 400:
+        sim.step()
+    sensor = sim.regime._sensor
+    raw_ints, raw_floats = (np.array(x) for x in sensor._reader.read())
+    assert (raw_ints[:, sensor._iparams[sensor_module.I_COLS + 2]] > 0).sum() >= 6
+
+    def hand_over(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        ints = np.zeros_like(sensor.contacts._ints)
+        floats = np.zeros_like(sensor.contacts._floats)
+        events, tally = np.zeros(sensor_module.N_EVENTS), np.zeros(1, dtype=np.int64)
+        assert sensor_module.read_pairs(
+            raw_ints[rows], raw_floats[rows], sensor._bodies, sensor._iparams.copy(), ints,
+            floats, sensor._keys.copy(), sensor._cow_stamp.copy(), events, tally, 0, 0, 0.0)
+        return ints[: tally[0]], floats[: tally[0]], events
+
+    ints, floats, events = hand_over(np.arange(len(raw_ints)))
+    keys = [tuple(row) for row in ints[:, [2, 0, 3, 1]]]       # kind a, a, kind b, b
+    assert keys == sorted(keys)
+    for seed in range(3):
+        shuffled = np.random.default_rng(seed).permutation(len(raw_ints))
+        other_ints, other_floats, other_events = hand_over(shuffled)
+        assert np.array_equal(other_ints, ints)
+        assert np.array_equal(other_floats, floats)
+        assert np.array_equal(other_events, events)      # the push, summed in that order

@@ -6,6 +6,12 @@ and one compiled call maps the bodies to (kind, index), orders each pair by kind
 :class:`~herdphys.model.state.Contacts`), marks the pairs that were not touching at the end of the
 step before (``new``) and counts the step's events. No Python runs per contact.
 
+pymunk hands the arbiters over in an order that follows memory addresses, so it differs from
+process to process. The pairs are therefore sorted by their key (kind and index of the first
+body, then of the second) before anything reads them, and every float summed over contacts
+(here, in a layer, in a plugin) is summed in that order: the same world and seed give the same
+bits in every process.
+
 The one exception is the moment a robot touches a cow, which pymunk reports with a ``begin``
 callback (for robot-cow pairs only, so it runs once per contact begun, not per contact per
 step): it is the only moment the closing speed can be measured exactly, before the collision is
@@ -63,6 +69,40 @@ def _known(sorted_keys: np.ndarray, count: int, key: int) -> bool:
         return False
     i = np.searchsorted(sorted_keys[:count], key)
     return bool(i < count and sorted_keys[i] == key)
+
+
+@njit(cache=True)
+def _before(floats: np.ndarray, i: int, j: int) -> bool:
+    """Whether row i's normal and impulse sort before row j's (ties of one pair key)."""
+    for c in range(floats.shape[1]):
+        if floats[i, c] != floats[j, c]:
+            return bool(floats[i, c] < floats[j, c])
+    return False
+
+
+@njit(cache=True)
+def _pair_order(keys: np.ndarray, floats: np.ndarray) -> np.ndarray:
+    """The rows in order of pair key, ties (one pair, two arbiters) by normal and impulse.
+
+    Independent of the order the rows came in, so the same contacts give the same order in
+    every process. O(k log k) for k pairs; a tie run is a handful of rows at most.
+    """
+    order = np.argsort(keys, kind="mergesort")
+    k = keys.shape[0]
+    start = 0
+    while start < k:
+        end = start + 1
+        while end < k and keys[order[end]] == keys[order[start]]:
+            end += 1
+        for i in range(start + 1, end):          # insertion sort of the tie run
+            row = order[i]
+            j = i - 1
+            while j >= start and _before(floats, row, order[j]):
+                order[j + 1] = order[j]
+                j -= 1
+            order[j + 1] = row
+        start = end
+    return order
 
 
 # Slots of read_pairs' integer parameters and tally.
@@ -137,31 +177,40 @@ def read_pairs(raw_ints: np.ndarray, raw_floats: np.ndarray, bodies: np.ndarray,
         if cb < ca:
             ca, cb = cb, ca
             nx, ny, jx, jy = -nx, -ny, -jx, -jy
-        ka = ca >> _INDEX_BITS
-        kb = cb >> _INDEX_BITS
-        a = ca & mask
         key = (ca << _CODE_BITS) | cb
-        new = not _known(prev_keys, end_count, key)
-        out_ints[n_all, 0] = a
+        out_ints[n_all, 0] = ca & mask
         out_ints[n_all, 1] = cb & mask
-        out_ints[n_all, 2] = ka
-        out_ints[n_all, 3] = kb
-        out_ints[n_all, 4] = 1 if new else 0
+        out_ints[n_all, 2] = ca >> _INDEX_BITS
+        out_ints[n_all, 3] = cb >> _INDEX_BITS
+        out_ints[n_all, 4] = 0 if _known(prev_keys, end_count, key) else 1
         out_floats[n_all, 0] = nx
         out_floats[n_all, 1] = ny
         out_floats[n_all, 2] = jx
         out_floats[n_all, 3] = jy
         scratch[n_all] = key
         n_all += 1
+    # pymunk hands the arbiters over in an order that follows memory addresses, which differ
+    # between processes: put the pairs in an order of their own (by pair key) before anything,
+    # a float sum here or in a controller, reads them.
+    order = _pair_order(scratch[:n_all], out_floats[:n_all])
+    out_ints[:n_all] = out_ints[:n_all][order]
+    out_floats[:n_all] = out_floats[:n_all][order]
+    # Two arbiters can join one pair (a robot at a fence's corner): the keys need not be unique.
+    prev_keys[:n_all] = scratch[:n_all][order]
+    for r in range(n_all):
+        a = out_ints[r, 0]
+        ka = out_ints[r, 2]
+        kb = out_ints[r, 3]
+        new = out_ints[r, 4] == 1
         if ka == COW and kb == ROBOT:
+            jx = out_floats[r, 2]
+            jy = out_floats[r, 3]
             events[PUSH] += math.sqrt(jx * jx + jy * jy) * substeps
         elif ka == ROBOT and kb == FENCE and new:
             events[BEGUN_ROBOT_FENCE] += 1.0
         elif ka == COW and kb == FENCE and cow_stamp[a] != stamp:
             cow_stamp[a] = stamp
             events[COWS_ON_FENCES] += 1.0
-    # Two arbiters can join one pair (a robot at a fence's corner): the keys need not be unique.
-    prev_keys[:n_all] = np.sort(scratch[:n_all])
     tally[T_PAIRS] = n_all
     return True
 

@@ -41,7 +41,9 @@ class Contacts:
     """Touching pairs of bodies at the end of the last step, as arrays of one row per pair.
 
     Each pair is ordered by kind, cow < robot < fence (and by index within a kind), so that
-    robot-cow contacts are the rows with ``kind_a == COW`` and ``kind_b == ROBOT``:
+    robot-cow contacts are the rows with ``kind_a == COW`` and ``kind_b == ROBOT``; the rows
+    are sorted by (``kind_a``, ``a``, ``kind_b``, ``b``), an order that does not depend on the
+    process (sum over them in it and the sum is the same everywhere):
 
     * ``a``, ``b``: the bodies' indices within their kind (cow i, robot j, fence k of
       ``world.fences``);
