@@ -26,6 +26,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "sweep": ("herdphys.commands.sweep", "run a grid of world values times seeds, one table"),
     "calibrate": ("herdphys.commands.calibrate", "refit the herd prediction model v_n (paper V.A)"),
     "render": ("herdphys.commands.render", "render a saved run folder to video or PNG frames"),
+    "view": ("herdphys.commands.view",
+             "a saved run in the Rerun viewer: scrub, zoom, plots on one clock (viewer extra)"),
     "plot": ("herdphys.commands.plot", "the paper's figures for a run folder (PNG and SVG)"),
     "paper": ("herdphys.commands.paper", "regenerate the paper's figures and the collision study"),
     "compare": ("herdphys.commands.compare",

@@ -215,6 +215,42 @@ def read_pairs(raw_ints: np.ndarray, raw_floats: np.ndarray, bodies: np.ndarray,
     return True
 
 
+class ContactLog:
+    """Robot-cow contacts begun, one row each as pymunk reports them (``begin``): when, which
+    robot and cow, the robot's speed toward the cow, the impact impulse, whether it was a
+    strike, and where the two bodies were. Strikes between two recorded rows stay apart here,
+    at any ``record_every``.
+
+    Rows come in the order the contacts began within a substep's callbacks; :meth:`arrays`
+    sorts them by (time, robot, cow), an order that does not depend on the process.
+    """
+
+    COLUMNS: tuple[tuple[str, type], ...] = (
+        ("t", np.float64), ("robot", np.int32), ("cow", np.int32), ("speed", np.float64),
+        ("impulse", np.float64), ("strike", np.bool_), ("robot_x", np.float64),
+        ("robot_y", np.float64), ("cow_x", np.float64), ("cow_y", np.float64))
+    """``events.npz``'s arrays, in the order of a row, and their types."""
+
+    def __init__(self) -> None:
+        self._rows: list[tuple[float, int, int, float, float, bool, float, float, float,
+                               float]] = []
+
+    def __len__(self) -> int:
+        return len(self._rows)
+
+    def add(self, t: float, robot: int, cow: int, speed: float, impulse: float,
+            strike: bool, robot_x: float, robot_y: float, cow_x: float, cow_y: float) -> None:
+        self._rows.append((t, robot, cow, speed, impulse, strike, robot_x, robot_y, cow_x,
+                           cow_y))
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The rows as ``events.npz`` holds them, sorted by (time, robot, cow)."""
+        rows = sorted(self._rows)
+        columns = list(zip(*rows, strict=True)) if rows else [()] * len(self.COLUMNS)
+        return {name: np.array(values, dtype=dtype)
+                for (name, dtype), values in zip(self.COLUMNS, columns, strict=True)}
+
+
 class ContactSensor:
     """Reads a space's contacts and tallies each step's events (see the module's docs)."""
 
@@ -253,6 +289,9 @@ class ContactSensor:
         self.impact = 0.0
         self.now = 0.0
         """The time of the substep being stepped (the mode sets it): a strike's time."""
+        self.log: ContactLog | None = None
+        """Every robot-cow contact begun, as it happens (None: not kept; the recorder asks
+        for it, so that a run that records nothing keeps nothing)."""
         self._cow_of = {b.id: i for i, b in enumerate(cows)}
         self._robot_of = {b.id: i for i, b in enumerate(robots)}
         if cows and robots:
@@ -274,11 +313,18 @@ class ContactSensor:
         robot, cow = robot_shape.body, cow_shape.body
         assert robot is not None and cow is not None   # shapes of bodies in the space
         self.begun += 1
-        if robot.velocity.dot(normal) > self.strike_speed:
+        toward = robot.velocity.dot(normal)
+        struck = toward > self.strike_speed
+        if struck:
             self.strikes += 1
             self.last_strike[self._cow_of[cow.id]] = self.now
         closing = (robot.velocity - cow.velocity).dot(normal)
-        self.impact = max(self.impact, self._reduced_mass * closing)
+        impact = self._reduced_mass * closing
+        self.impact = max(self.impact, impact)
+        if self.log is not None:
+            rp, cp = robot.position, cow.position
+            self.log.add(self.now, self._robot_of[robot.id], self._cow_of[cow.id], toward,
+                         max(impact, 0.0), struck, rp.x, rp.y, cp.x, cp.y)
 
     def read(self) -> None:
         """Read every contact at the end of a step (see the module's docs)."""

@@ -727,6 +727,10 @@ class Tally:
         return int(self.floats[SLOT.robot_cow_strikes])
 
     @property
+    def flight_so_far(self) -> float:
+        return float(self.floats[SLOT.cow_flight_seconds])
+
+    @property
     def leader_blocked_so_far(self) -> float:
         return float(self.floats[SLOT.leader_blocked_seconds])
 

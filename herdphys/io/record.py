@@ -13,9 +13,17 @@ the last), one array per column of :class:`herdphys.schema.rows.Row` (``step``, 
 value (``gain``, ...), ``danger_names`` (k,) and ``telemetry_names``. With ``output.record_cows``
 set to a subset, the per-cow arrays hold only those cows, ``m`` is their number, and
 ``cow_ids`` (m,) says which they are; the herd centre and the counts are still the whole herd's.
-``cow_roles`` (T, m) (uint8: 0 a follower, 1 an evader that fears the robots) is written only
-when some cow may fear the robots (``herd.robots_as`` not ``member``); reading a trajectory
-without it gives every cow 0.
+``cow_roles`` (T, m) (uint8: 0 a follower, 1 an evader that fears the robots) and
+``cow_flight_seconds`` (T,) are written only when some cow may fear the robots
+(``herd.robots_as`` not ``member``); reading a trajectory without them gives every cow 0 and
+NaN.
+
+``events.npz`` (contact mode) holds every robot-cow contact begun, one row each as it happened,
+whatever ``record_every`` is: ``t`` (s), ``robot``, ``cow``, ``speed`` (the robot's speed toward
+the cow, m/s), ``impulse`` (the impact impulse, N s), ``strike`` (bool) and where the two
+were (``robot_x``, ``robot_y``, ``cow_x``, ``cow_y``, m), sorted by time, robot and cow
+(:class:`herdphys.engine.contacts.ContactLog`). A folder written before it, or a paper-mode
+run, has none: :func:`load_events` then gives empty columns.
 """
 
 from __future__ import annotations
@@ -28,6 +36,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from herdphys.engine.contacts import ContactLog
 from herdphys.schema.errors import UsageError
 from herdphys.schema.rows import (
     COLUMNS,
@@ -101,7 +110,7 @@ def prepare_run_folder(path: Path, force: bool) -> None:
     except OSError as exc:
         raise UsageError(f"--out {path}: cannot create folder: {exc.strerror}") from None
     if force:
-        for name in ("metrics.json", "trajectory.npz", "world.yaml"):
+        for name in ("metrics.json", "trajectory.npz", "events.npz", "world.yaml"):
             (path / name).unlink(missing_ok=True)
 
 
@@ -126,6 +135,10 @@ class Recorder:
         self._roles = not sim.perception.members
         """Whether some cow may fear the robots (then each row holds the cows' roles)."""
         self._no_roles = np.zeros(len(ids), np.uint8)
+        self.log = None if sim.sensor is None else ContactLog()
+        """Every robot-cow contact begun (contact mode), saved as ``events.npz``."""
+        if sim.sensor is not None:
+            sim.sensor.log = self.log
         self.left_out = frozenset(
             c.name for c in COLUMNS if c.needs in LEFT_OUT_WITHOUT and not self._has(c.needs))
         """The columns this run does not write (:data:`~herdphys.schema.rows.LEFT_OUT_WITHOUT`)."""
@@ -169,6 +182,7 @@ class Recorder:
                          else self._no_strikes),
             cow_roles=(sim.perception.evader[cows].astype(np.uint8) if self._roles
                        else self._no_roles),
+            cow_flight_seconds=metrics.flight_so_far,
             telemetry={name: float(sim.controller.telemetry[k])
                        for k, name in enumerate(self.telemetry_names)},
         )
@@ -201,6 +215,21 @@ class Recorder:
 
     def save(self, path: Path) -> None:
         atomic_savez(path, self.arrays())
+
+    def save_events(self, path: Path) -> None:
+        """Write ``events.npz`` (contact mode only; a paper-mode run writes none)."""
+        if self.log is not None:
+            atomic_savez(path, self.log.arrays())
+
+
+def load_events(run_dir: Path) -> dict[str, np.ndarray]:
+    """A run folder's ``events.npz``; empty columns where it has none (paper mode, or written
+    before the events were)."""
+    path = Path(run_dir) / "events.npz"
+    if not path.is_file():
+        return {name: np.zeros(0, dtype=dtype) for name, dtype in ContactLog.COLUMNS}
+    with np.load(path, allow_pickle=False) as data:
+        return {key: data[key] for key in data.files}
 
 
 def load_trajectory(path: Path) -> dict[str, np.ndarray]:

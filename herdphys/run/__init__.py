@@ -116,5 +116,6 @@ def run_world(
     if out is not None:
         if recorder is not None:
             recorder.save(out / "trajectory.npz")
+            recorder.save_events(out / "events.npz")
         write_json(out / "metrics.json", metrics)
     return RunResult(metrics, out, error, interrupted, recorder)

@@ -47,6 +47,15 @@ SIMULATION_BYTES_BASE = 64 << 20
 RECORDED_BYTES_PER_AGENT = 32
 """Position and velocity, two float64 each, per cow or robot per recorded row."""
 
+EVENT_BYTES = 320
+"""One robot-cow contact begun, kept while the run goes (a Python tuple of ten numbers, about
+260 bytes) and saved (65 bytes in ``events.npz``: time, robot, cow, speed, impulse, strike,
+and the two bodies' positions)."""
+
+EVENTS_PER_ROBOT_STEP = 1
+"""The contacts begun the memory check allows for: one per robot per step (a crowd of
+followers pressing on a leader begins about one every few steps; the paper's herd, none)."""
+
 RECORDER_COPIES = 2
 """Rows kept while running, and the stacked arrays made from them when the run is saved."""
 
@@ -102,10 +111,17 @@ def recorded_agents(world: World) -> int:
     return len(world.output.recorded_cows(world.herd.size)) + world.robots.size
 
 
+def event_bytes(world: World) -> int:
+    """Memory a recorded run in contact mode keeps for its contact events."""
+    if not world.has_contacts:
+        return 0
+    return EVENTS_PER_ROBOT_STEP * world.max_steps * world.robots.size * EVENT_BYTES
+
+
 def recorder_bytes(world: World) -> int:
-    """Memory a recorded run of the whole duration needs for its trajectory."""
+    """Memory a recorded run of the whole duration needs for its trajectory and events."""
     return (RECORDER_COPIES * recorded_rows(world) * RECORDED_BYTES_PER_AGENT
-            * recorded_agents(world))
+            * recorded_agents(world)) + event_bytes(world)
 
 
 def _subset_hint(world: World, room: int) -> str:

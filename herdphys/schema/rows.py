@@ -98,6 +98,10 @@ class Row:
         "each cow's role, from this step on: 0 a follower (the robots are herd members to it), "
         "1 an evader (it fears them); absent from a run whose robots are members to every cow",
         needs="roles"))
+    cow_flight_seconds: float = field(metadata=_col(
+        "step", np.float64,
+        "cow-seconds inside the flight zone of a robot the cow fears, so far; absent from a run "
+        "whose robots are members to every cow", needs="roles"))
     telemetry: Mapping[str, float] = field(default_factory=dict)
     """The controller's per-step values (``gain``, ...), by name."""
 
