@@ -17,7 +17,7 @@
 name: strombom-2026
 seed: 0
 map: {width: 250, height: 250}
-time: {dt: 1.0, duration: 6000}
+time: {dt: 1.0, duration: 6000, order: robots_first}
 physics: {collisions: false}
 herd:
   count: 46

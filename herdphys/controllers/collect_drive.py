@@ -5,7 +5,9 @@ Each step, with ``G`` the herd centre (the paper's GCM), ``N`` the herd's size a
 cows' interaction distance:
 
 * if a robot is within ``3 r_a`` of any cow it stops (``near_speed``, 0 as in the paper), so it
-  does not run into the herd it is pushing;
+  does not run into the herd it is pushing; it also stops within ``f(N)`` of ``G``, as the
+  2026 code's shepherd (``ISLShepherd2020.m``) does (``stop_near_center``; ``false``: only near
+  a cow, as the 2014 paper writes);
 * else, if some cow is farther than ``f(N) = r_a N^(2/3)`` from ``G`` the herd is too spread,
   and the robot **collects**: it heads for the point ``r_a`` behind the farthest cow, on the
   line from ``G`` through that cow, so the cow is pushed back toward the herd;
@@ -93,6 +95,10 @@ class CollectDriveSpec(ControllerSpec):
     points)."""
     near_speed: Fraction = 0.0
     """The robot's speed near a cow, as a share of ``speed``: 0, it stops, as in the paper."""
+    stop_near_center: bool = True
+    """Whether the robot also slows to ``near_speed`` within ``spread_limit`` (``f(N)``) of the
+    herd centre, as the authors' own shepherd does (Strömbom, Hoitt and Cloud 2026's
+    ``ISLShepherd2020.m``); ``false``: only near a cow, as the 2014 paper's text has it."""
     noise: NonNegative = 0.3
     """``e``: relative strength of the angular noise on the robot's heading."""
     lookahead: Positive | Auto = "auto"
@@ -214,7 +220,7 @@ def unit(dx: float, dy: float) -> tuple[float, float]:
 
 class CollectDrive(Controller):
     """See the module's docs. Telemetry: how many robots collect, and how many are stopped
-    near a cow, this step."""
+    near a cow or the herd centre, this step."""
 
     telemetry_names: tuple[str, ...] = ("collecting", "stopped")
 
@@ -224,6 +230,7 @@ class CollectDrive(Controller):
         self.target = Target(context, self.lengths.lookahead)
         self.noise = float(spec.noise)
         self.near_speed = float(spec.near_speed) * self.lengths.speed
+        self.stop_near_center = bool(spec.stop_near_center)
         self.rng = context.rng
         n = context.world.robots.size
         self.n = n
@@ -290,6 +297,16 @@ class CollectDrive(Controller):
                 self.aims[k] = (gx + L.drive_offset * dx, gy + L.drive_offset * dy)
                 self.modes[k] = DRIVE
 
+    def near_center(self, robots: np.ndarray, center: np.ndarray) -> np.ndarray:
+        """Which robots are within ``f(N)`` of the herd centre ``center`` (none unless
+        ``stop_near_center``): the authors' shepherd stops there too, so a driving robot
+        waits at ``f(N)`` behind the herd rather than at ``r_a sqrt(N)``."""
+        if not self.stop_near_center:
+            return np.zeros(self.n, dtype=bool)
+        limit = self.lengths.spread_limit
+        dx, dy = robots[:, 0] - center[0], robots[:, 1] - center[1]
+        return np.asarray(dx * dx + dy * dy < limit * limit)
+
     def near_cows(self, state: SimState, cows: np.ndarray | None = None) -> np.ndarray:
         """Which robots are within the stop distance of some cow (of ``cows``, default all)."""
         limit = self.lengths.stop_distance
@@ -307,7 +324,7 @@ class CollectDrive(Controller):
     # --- the command -----------------------------------------------------------------
     def command(self, state: SimState, out: np.ndarray) -> None:
         self.aim(state)
-        near = self.near_cows(state)
+        near = self.near_cows(state) | self.near_center(state.robots, state.herd_center)
         self.heads(state, near, np.ones(self.n, dtype=bool), out)
         self.telemetry[0] = float(np.count_nonzero(self.modes == COLLECT))
         self.telemetry[1] = float(np.count_nonzero(near))

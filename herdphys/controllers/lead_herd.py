@@ -21,7 +21,8 @@ stops near, only the cows still out.
   sectors for several robots) on the cows not yet delivered.
 
 ``strategy: lead`` is the 2026 paper's lead-only robot instead: when nobody follows, the
-leader walks to the herd centre (at the herding speed) to be found, and never drives. The
+leader walks to the herd centre (at the herding speed) to be found, stopping half a follow
+radius short of it (so it never stands on a cow), and never drives. The
 herding half's parameters are ``collect_drive``'s, and mean the same.
 """
 
@@ -201,7 +202,7 @@ class LeadHerd(CollectDrive):
             return
         self.lengths = self.lengths_for(len(rest))
         self.aim_at(rest, center, state.robots)
-        near = self.near_cows(state, rest)
+        near = self.near_cows(state, rest) | self.near_center(state.robots, center)
         self.heads(state, near, np.ones(self.n, dtype=bool), out)
         self.telemetry[0] = float(np.count_nonzero(self.modes == 0))
         self.telemetry[1] = float(np.count_nonzero(near))
@@ -231,9 +232,23 @@ class LeadHerd(CollectDrive):
         hx, hy = unit(dx, dy)
         return hx * step, hy * step
 
+    def seek_point(self, robot: np.ndarray, center: np.ndarray) -> np.ndarray:
+        """Where the lead-only robot walks when nobody follows: toward the herd centre, but
+        half a follow radius short of it (it stands if nearer). Stepping onto the centre
+        lands it on a lone cow, which then has no direction to it (a point-mass follower's
+        heading toward a robot on top of it is 0/0, decided by rounding), and leaves the
+        two exactly one cow's step, the follow radius of the 2026 field, apart."""
+        gap = center - robot
+        d = math.hypot(float(gap[0]), float(gap[1]))
+        keep = 0.5 * self.follow
+        if d <= keep:
+            return robot.copy()
+        return center - gap * (keep / d)
+
     def _seek(self, state: SimState, center: np.ndarray, out: np.ndarray) -> None:
         """Lead-only with nobody following: the leader walks to the herd centre."""
         self.aims[:] = center
+        self.aims[0] = self.seek_point(state.robots[0], center)
         near = np.zeros(self.n, dtype=bool)
         mine = np.zeros(self.n, dtype=bool)
         mine[0] = True

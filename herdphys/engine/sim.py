@@ -19,7 +19,8 @@ Each :meth:`Simulation.step`, in this order:
    members, unless ``herd.robots_as`` makes them threats; with the step's noise), scaled so
    that the step's substeps add ``F dt / mass`` to each velocity (a steering model, such as
    Strömbom's, sets the velocity it wants instead: :mod:`herdphys.model.herd_models`); the
-   same pass measures the closest pair of cows;
+   same pass measures the closest pair of cows; with ``time.order: robots_first`` the herd
+   sees each robot where its command takes it this step (:meth:`Simulation.herd_forces`);
 3. the ground adds the terrain's damping to the cows on it and finds each robot's share of
    its top speed;
 4. the regime moves every body one ``dt``: the dynamics turns the commands into robot
@@ -115,6 +116,8 @@ class Simulation:
         self.commands = np.zeros((n, 2))
         self.forces = np.zeros((m + n, 2))
         self._cow_forces = self.forces[:m]
+        self._robots_first = world.time.order == "robots_first"
+        self._robots_then = np.zeros((n, 2))
 
         self.formation = Formation(world.robots.formation, robots0, self.theta1, self.theta2,
                                    self.dt)
@@ -167,7 +170,7 @@ class Simulation:
             self._check_commands(returned)
         forces = self.forces
         metrics = self.metrics
-        closest = self.herd_model.applied_forces(state, self._cow_forces)
+        closest = self.herd_forces(state)
         if closest < metrics.min_cow_distance:   # Metrics.see_closest_cows, inlined: hot
             metrics.min_cow_distance = closest
         if self._on_terrain:
@@ -187,6 +190,21 @@ class Simulation:
             metrics.watch()
         if self._roles_switch:
             self.perception.switch()
+
+    def herd_forces(self, state: SimState) -> float:
+        """The herd model's forces for this step, and the closest cow distance. With
+        ``time.order: robots_first`` the model reads each robot at its position plus its
+        command times ``dt`` (where the step takes it in paper mode; the state is put back
+        after), so a cow reacts to where the robot goes, not where it was."""
+        if not self._robots_first:
+            return self.herd_model.applied_forces(state, self._cow_forces)
+        robots, then = state.robots, self._robots_then
+        then[:] = robots
+        robots += self.dt * self.commands
+        try:
+            return self.herd_model.applied_forces(state, self._cow_forces)
+        finally:
+            robots[:] = then
 
     def finish(self) -> None:
         """Include the last state in ``min_cow_distance`` (forces only saw the earlier ones)."""

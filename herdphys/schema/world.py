@@ -150,6 +150,12 @@ class TimeSpec(Section):
     substeps: Count | Literal["auto"] = "auto"
     """pymunk steps per ``dt``; ``auto`` is 1 in paper mode (exact) and, in contact mode, enough
     that no body can pass through a fence or another body (:func:`safe_substeps`, 8 or more)."""
+    order: Literal["simultaneous", "robots_first"] = "simultaneous"
+    """What the herd reacts to in a step: ``simultaneous``, the robots where the step starts (the
+    controller and the herd read the same state, the seed paper's update); ``robots_first``,
+    the robots where their commands take them this step (exactly where they end it in paper
+    mode, for holonomic robots off terrain), as Strömbom, Hoitt and Cloud 2026's code moves
+    its robot and then its sheep."""
 
 
 class PhysicsSpec(Section):
