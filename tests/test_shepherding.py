@@ -82,6 +82,76 @@ def test_a_robot_near_a_cow_stops_as_the_paper_says():
     assert out[0] == pytest.approx((0.0, 0.0))
 
 
+@pytest.mark.parametrize("method", ["collect_drive", "lead_herd"])
+def test_a_robot_within_f_n_of_the_herd_centre_stops_as_the_authors_shepherd_does(method):
+    # A gathered herd (radius 3 m); the robot behind it, farther than 3 r_a from every cow but
+    # nearer than f(N) = r_a N^(2/3) to the centre: the 2026 code's shepherd stands there.
+    sim = simulation({"method": method}, [[40.0, 40.0]])
+    L = sim.controller.lengths
+    assert L.stop_distance + 3.0 < 0.5 * (L.stop_distance + 3.0 + L.spread_limit)
+    gap = 0.5 * (L.stop_distance + 3.0 + L.spread_limit)      # between the two limits
+    robot = np.array([[100.0 - gap, 100.0]])
+    place(sim, compact_herd(), robot)
+    sim.controller.reset(sim.state)
+    out = np.ones((1, 2))
+    sim.controller.command(sim.state, out)
+    assert out[0] == pytest.approx((0.0, 0.0))
+    assert sim.controller.telemetry[1] == 1.0                 # stopped
+    # Just outside f(N) it walks on toward its driving point (r_a sqrt(N) behind, inside f(N)).
+    place(sim, compact_herd(), np.array([[100.0 - 1.05 * L.spread_limit, 100.0]]))
+    sim.controller.command(sim.state, out)
+    assert out[0, 0] == pytest.approx(L.speed)
+
+
+@pytest.mark.parametrize("method", ["collect_drive", "lead_herd"])
+def test_stop_near_center_false_stops_only_near_a_cow_as_the_2014_paper_writes(method):
+    sim = simulation({"method": method, "stop_near_center": False}, [[40.0, 40.0]])
+    L = sim.controller.lengths
+    gap = 0.5 * (L.stop_distance + 3.0 + L.spread_limit)
+    place(sim, compact_herd(), np.array([[100.0 - gap, 100.0]]))
+    sim.controller.reset(sim.state)
+    out = np.zeros((1, 2))
+    sim.controller.command(sim.state, out)
+    assert out[0, 0] > 0.0                                    # on to r_a sqrt(N) behind
+    assert sim.controller.telemetry[1] == 0.0
+
+
+def test_lead_herd_stops_within_f_n_of_the_cows_still_out_for_their_own_count():
+    # 8 of 16 cows delivered: f(N) and the centre are the 8 still out's (the 2026 code's
+    # shrinking N), so a robot stands nearer the herd than the whole herd's f(N) would allow.
+    sim = simulation({"method": "lead_herd"}, [[40.0, 40.0]])
+    c = sim.controller
+    cows = compact_herd()
+    cows[8:] += np.subtract(GOAL, (100.0, 100.0))            # delivered
+    whole, out_only = c.lengths.spread_limit, c.lengths_for(8).spread_limit
+    assert out_only < whole
+    still_out = cows[:8].mean(axis=0)
+    robot = still_out - (0.5 * (whole + out_only), 0.0)
+    # Nearer the cows still out than the whole herd's f(N), farther than their own f(N).
+    place(sim, cows, robot[None, :])
+    c.reset(sim.state)
+    out = np.zeros((1, 2))
+    c.command(sim.state, out)
+    assert out[0, 0] > 0.0                                    # outside the 8's f(N): it walks
+
+
+def test_the_lead_only_robot_seeks_the_herd_centre_but_stops_half_a_follow_radius_short():
+    sim = simulation({"method": "lead_herd", "strategy": "lead"}, [[40.0, 40.0]])
+    c = sim.controller
+    cows = 100.0 + 3.0 * (compact_herd() - 100.0)             # a ring of 9 m: none near G
+    place(sim, cows, np.array([[100.0 - c.follow - 0.1, 100.0]]))   # nobody within follow
+    c.reset(sim.state)
+    out = np.zeros((1, 2))
+    c.command(sim.state, out)
+    assert not c.leading
+    assert c.aims[0] == pytest.approx((100.0 - 0.5 * c.follow, 100.0))
+    to_aim = 0.5 * c.follow + 0.1
+    assert out[0] == pytest.approx((min(c.lengths.speed, to_aim), 0.0))   # never past it
+    place(sim, cows, np.array([[100.0 - 0.4 * c.follow, 100.0]]))
+    c.command(sim.state, out)
+    assert out[0] == pytest.approx((0.0, 0.0))                # near enough: it stands
+
+
 def test_on_a_path_the_herd_is_driven_toward_the_path_ahead_not_straight_at_the_goal():
     sim = simulation({"method": "collect_drive"}, [[40.0, 40.0]],
                      path={"waypoints": [[100, 100], [100, 170], [180, 170], [180, 100]],

@@ -16,11 +16,17 @@ import math
 import numpy as np
 import pytest
 
+from herdphys.engine.sim import Simulation
+from herdphys.io import plugins
 from herdphys.io.loading import parse_world
 from herdphys.model.neighbours import nearest_centres, repulsion
 from herdphys.run import run_world
 from herdphys.schema.errors import WorldError
-from tests.conftest import minimal_world
+from tests.conftest import ROOT, minimal_world
+from tools.strombom_2026 import world as strombom_2026_trial
+from tools.strombom_trials import trial
+
+plugins.load(str(ROOT / "tests" / "plugins" / "drive.py"))
 
 
 def unit(v: np.ndarray) -> np.ndarray:
@@ -179,3 +185,34 @@ def test_delivered_sheep_leaving_needs_a_goal():
                               "model": {"kind": "strombom", "delivered": "leave"}})
     with pytest.raises(WorldError, match=r"herd\.model\.delivered: needs a goal"):
         parse_world(raw, "nogoal")
+
+
+@pytest.mark.parametrize("order", ["simultaneous", "robots_first"])
+def test_a_sheep_flees_the_robot_where_the_step_order_says_it_is(order):
+    # Two sheep too far apart to feel each other, moved by the robot alone (h = c = e = 0);
+    # the robot drives north past them at 3 m/s. Simultaneous: a sheep flees the robot where
+    # the step starts; robots first (the 2026 code's order): where the step takes it.
+    raw = minimal_world(
+        time={"dt": 1.0, "duration": 5, "order": order},
+        herd={"positions": [[100.0, 100.0], [100.0, 150.0]],
+              "model": {"kind": "strombom", "h": 0.0, "c": 0.0, "e": 0.0}},
+        robots={"positions": [[90.0, 100.0]]},
+        controller={"method": "drive", "velocity": [0.0, 3.0]})
+    sim = Simulation(parse_world(raw, "order"))
+    sim.step()
+    assert sim.state.robots[0] == pytest.approx((90.0, 103.0), abs=0.0)   # moved once
+    seen = (90.0, 100.0) if order == "simultaneous" else (90.0, 103.0)
+    away = np.subtract((100.0, 100.0), seen)
+    expected = np.add((100.0, 100.0), away / np.linalg.norm(away))
+    np.testing.assert_allclose(sim.state.cows[0], expected, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", [3007, 5007])
+def test_the_2026_lead_only_trials_that_swapped_with_their_last_agent_now_deliver_it(seed):
+    # The tool's trials 3 and 5 at p = 1: the robot walked onto the last agent's place while the
+    # agent stepped to the robot's, for 5 000 steps, one agent's step apart (1 + 4e-15 > the
+    # follow radius 1): the world's update order and the seek that stops short end it.
+    world = strombom_2026_trial("lead", 1.0, 0.0, seed, False, 6000.0, "leave")
+    assert world.time.order == "robots_first"
+    outcome = trial(world, 2000.0)
+    assert outcome.complete
