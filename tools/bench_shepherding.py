@@ -2,6 +2,7 @@
 
     python tools/bench_shepherding.py                  # the done-when table, 5 seeds each
     python tools/bench_shepherding.py --seeds 10
+    python tools/bench_shepherding.py --seeds 10 --first 5   # both of the docs' columns at once
     python tools/bench_shepherding.py --set herd.model.kind=... (extra --set for every run)
 
 Rows: collect_drive on worlds/strombom-field.yaml in paper and contact mode (with and without
@@ -45,23 +46,32 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--set", action="append", default=[], dest="sets")
     parser.add_argument("--only", help="run only rows whose label contains this")
+    parser.add_argument("--first", type=int,
+                        help="also report the first this many seeds (the same runs)")
     args = parser.parse_args()
-    print("| run | reached goal | median time (s) | wall (s) |\n|---|---|---|---|")
+    first = f" first {args.first} seeds | median |" if args.first else ""
+    print(f"| run | reached goal | median time (s) |{first} wall (s) |\n|---|---|---|"
+          + ("---|---|" if args.first else "") + "---|")
     for label, name, sets in ROWS:
         if args.only and args.only not in label:
             continue
         start = time.perf_counter()
-        times: list[float] = []
-        reached = 0
+        times: list[float | None] = []
         for seed in range(args.seeds):
             world = load_world(WORLDS / name, [f"seed={seed}", *sets, *args.sets])
             metrics = run_world(world).metrics
-            if metrics.get("reached_goal"):
-                reached += 1
-                times.append(float(metrics["time_to_goal"]))
-        median = f"{statistics.median(times):.0f}" if times else "-"
-        print(f"| {label} | {reached}/{args.seeds} | {median} | "
-              f"{time.perf_counter() - start:.0f} |", flush=True)
+            times.append(float(metrics["time_to_goal"]) if metrics.get("reached_goal")
+                         else None)
+        part = f" {summary(times[:args.first])} |" if args.first else ""
+        print(f"| {label} | {summary(times)} |{part} {time.perf_counter() - start:.0f} |",
+              flush=True)
+
+
+def summary(times: list[float | None]) -> str:
+    """``reached/seeds | median time`` of the seeds that reached the goal."""
+    done = [t for t in times if t is not None]
+    median = f"{statistics.median(done):.0f}" if done else "-"
+    return f"{len(done)}/{len(times)} | {median}"
 
 
 if __name__ == "__main__":
