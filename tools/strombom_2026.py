@@ -4,6 +4,7 @@
     nice python tools/strombom_2026.py --trials 20 --p-step 0.1   # figure 1A-B's own counts
     nice python tools/strombom_2026.py --only 1c --trials 100     # figure 1C's
     nice python tools/strombom_2026.py --contact         # the same herd as bodies
+    nice python tools/strombom_2026.py --only 1ab --set controller.stop_near_center=false
 
 worlds/strombom-2026.yaml is the paper's field, herd and robot; each trial draws its 46
 agents uniform in the code's start square from the trial's seed. Figure 1A-B: time to
@@ -20,6 +21,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))   # tools.strombom_trials
@@ -70,8 +72,9 @@ STRATEGIES = {
 
 
 def world(strategy: str, p: float, pi: float, seed: int, contact: bool,
-          limit: float, delivered: str = "stay") -> World:
-    """The paper's trial: its field, its agents drawn in the start square, one strategy."""
+          limit: float, delivered: str = "stay", sets: Sequence[str] = ()) -> World:
+    """The paper's trial: its field, its agents drawn in the start square, one strategy;
+    ``sets``: ``--set`` overrides on top (``controller.stop_near_center=false``)."""
     raw = read_world_file(WORLD)
     rng = np.random.default_rng(seed)
     start = SHIFT + L * (2.0 / 3.0 + rng.random((N, 2)) / 3.0)
@@ -84,19 +87,20 @@ def world(strategy: str, p: float, pi: float, seed: int, contact: bool,
     raw["controller"] = {**ROBOT, **STRATEGIES[strategy]}
     raw["time"]["duration"] = limit
     raw["physics"]["collisions"] = contact
-    return parse_world(raw, str(WORLD), base=WORLD.parent)
+    return parse_world(raw, str(WORLD), sets, base=WORLD.parent)
 
 
 def run(strategy: str, p: float, pi: float, trials: int, contact: bool,
-        limit: float, delivered: str) -> list[Outcome]:
-    """``trials`` trials; ``delivered``: a delivered cow ``stay``s in the herd or ``leave``s
-    it, as the 2026 code removes it."""
-    return [trial(world(strategy, p, pi, 1000 * k + 7, contact, limit, delivered), limit)
+        limit: float, delivered: str, sets: Sequence[str] = ()) -> list[Outcome]:
+    """``trials`` trials (seeds 7, 1007, 2007, ...); ``delivered``: a delivered cow
+    ``stay``s in the herd or ``leave``s it, as the 2026 code removes it."""
+    return [trial(world(strategy, p, pi, 1000 * k + 7, contact, limit, delivered, sets), limit)
             for k in range(trials)]
 
 
 def fig1ab(args: argparse.Namespace) -> None:
-    ps = [round(x, 2) for x in np.arange(0.0, 1.0 + 1e-9, args.p_step)]
+    ps = ([round(x, 2) for x in np.arange(0.0, 1.0 + 1e-9, args.p_step)] if args.p is None
+          else args.p)
     print(f"\n### Figure 1A-B: time to completion (s) and proportion delivered, 6000 s, "
           f"{args.trials} trials per cell (published: 20)\n")
     print("| p | strategy | time, herdphys | time, published | delivered, herdphys | "
@@ -104,8 +108,11 @@ def fig1ab(args: argparse.Namespace) -> None:
     print("|---|---|---|---|---|---|---|")
     for p in ps:
         for strategy in STRATEGIES:
+            if args.only_strategy not in (None, strategy):
+                continue
             start = time.perf_counter()
-            out = run(strategy, p, 0.0, args.trials, args.contact, 6000.0, args.delivered)
+            out = run(strategy, p, 0.0, args.trials, args.contact, 6000.0, args.delivered,
+                      args.sets)
             k = round(p * 10)
             pub_t = FIG1A[strategy][k] if abs(p * 10 - k) < 1e-9 else None
             pub_d = FIG1B[strategy][k] if abs(p * 10 - k) < 1e-9 else None
@@ -125,7 +132,8 @@ def fig1c(args: argparse.Namespace) -> None:
           "delivered, published |")
     print("|---|---|---|---|---|")
     for pi, (pub_t, pub_d) in FIG1C.items():
-        out = run("mixed", 0.5, pi, args.trials, args.contact, 6000.0, args.delivered)
+        out = run("mixed", 0.5, pi, args.trials, args.contact, 6000.0, args.delivered,
+                  args.sets)
         print(f"| {pi:g} | {mean_sd([o.completion for o in out])} | {pub_t[0]} ± {pub_t[1]} | "
               f"{mean_sd([o.delivered for o in out])} | {pub_d[0]:.3f} ± {pub_d[1]:.3f} |",
               flush=True)
@@ -140,7 +148,7 @@ def fig1d(args: argparse.Namespace) -> None:
         if pi not in args.d_pis:
             continue
         out = run("mixed", 0.5, pi, args.d_trials, args.contact, args.d_limit,
-                  args.delivered)
+                  args.delivered, args.sets)
         done = sum(o.complete for o in out)
         print(f"| {pi:g} | {mean_sd([o.completion for o in out])} | {done}/{len(out)} | "
               f"{pub[0]} ± {pub[1]} |", flush=True)
@@ -152,6 +160,8 @@ def main() -> None:
                         help="trials per cell of 1A-B and 1C (published: 20 and 100)")
     parser.add_argument("--p-step", type=float, default=0.25,
                         help="the follower proportions' step (published: 0.1)")
+    parser.add_argument("--p", type=float, nargs="*",
+                        help="figure 1A-B: these follower proportions instead of the steps")
     parser.add_argument("--d-trials", type=int, default=3, help="trials per pi of 1D (50)")
     parser.add_argument("--d-limit", type=float, default=60000.0,
                         help="1D's time limit (s); the code's is 10^7")
@@ -159,6 +169,11 @@ def main() -> None:
     parser.add_argument("--only", choices=["1ab", "1c", "1d"])
     parser.add_argument("--contact", action="store_true", help="contact mode (bodies)")
     parser.add_argument("--wall", action="store_true", help="each row's wall time")
+    parser.add_argument("--set", action="append", default=[], dest="sets",
+                        metavar="KEY=VALUE", help="a world key for every trial (repeatable), "
+                        "e.g. controller.stop_near_center=false or time.order=simultaneous")
+    parser.add_argument("--only-strategy", choices=list(STRATEGIES),
+                        help="figure 1A-B: this strategy's rows alone")
     parser.add_argument("--delivered", choices=["stay", "leave"], default="stay",
                         help="a delivered cow stays in the herd (default) or leaves it, as "
                              "the 2026 code removes it (herd.model.delivered)")
