@@ -104,8 +104,9 @@ def fig1ab(args: argparse.Namespace) -> None:
     print(f"\n### Figure 1A-B: time to completion (s) and proportion delivered, 6000 s, "
           f"{args.trials} trials per cell (published: 20)\n")
     print("| p | strategy | time, herdphys | time, published | delivered, herdphys | "
-          "delivered, published | herd centre in goal |")
-    print("|---|---|---|---|---|---|---|")
+          "delivered, published | herd centre in goal |"
+          + (" followers (drawn) | evaders delivered |" if args.roles else ""))
+    print("|---|---|---|---|---|---|---|" + ("---|---|" if args.roles else ""))
     for p in ps:
         for strategy in STRATEGIES:
             if args.only_strategy not in (None, strategy):
@@ -121,6 +122,8 @@ def fig1ab(args: argparse.Namespace) -> None:
                   f"{f'{pub_t[0]} ± {pub_t[1]}' if pub_t else '-'} | "
                   f"{mean_sd([o.delivered for o in out])} | "
                   f"{f'{pub_d[0]:.3f} ± {pub_d[1]:.3f}' if pub_d else '-'} | {reached}/{len(out)} |"
+                  + (f" {mean_sd([o.followers for o in out])} | "
+                     f"{sum(o.evaders_delivered for o in out)} |" if args.roles else "")
                   + (f" <!-- {time.perf_counter() - start:.0f} s -->" if args.wall else ""),
                   flush=True)
 
@@ -169,6 +172,9 @@ def main() -> None:
     parser.add_argument("--only", choices=["1ab", "1c", "1d"])
     parser.add_argument("--contact", action="store_true", help="contact mode (bodies)")
     parser.add_argument("--wall", action="store_true", help="each row's wall time")
+    parser.add_argument("--roles", action="store_true",
+                        help="figure 1A-B: the share of followers drawn, and how many "
+                             "evaders were delivered (all trials)")
     parser.add_argument("--set", action="append", default=[], dest="sets",
                         metavar="KEY=VALUE", help="a world key for every trial (repeatable), "
                         "e.g. controller.stop_near_center=false or time.order=simultaneous")

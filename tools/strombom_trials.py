@@ -30,6 +30,12 @@ class Outcome:
     """Proportion of the herd delivered by then (the 2026 code's proportion delivered)."""
     centre_time: float | None
     """When the herd centre first entered the goal disc (herdphys's ``time_to_goal``)."""
+    followers: float = 0.0
+    """The share of the herd that followed the robots at the start (a mixed herd's drawn
+    roles; 1 for a herd of members, 0 for one that fears them)."""
+    evaders_delivered: int = 0
+    """How many delivered cows were not followers at the end (for a herd that never switches,
+    evaders the robot drove in)."""
 
     @property
     def complete(self) -> bool:
@@ -43,6 +49,7 @@ def trial(world: World, limit: float) -> Outcome:
     centre = np.asarray(world.goal.center, dtype=float)
     r2 = float(world.goal.radius) ** 2
     delivered = np.zeros(world.herd.size, dtype=bool)
+    followers = float(np.mean(~sim.perception.evader)) if world.herd.size else 0.0
     steps = round(limit / world.time.dt)
     centre_time: float | None = None
     with np.errstate(all="ignore"):
@@ -58,7 +65,9 @@ def trial(world: World, limit: float) -> Outcome:
             if delivered.all():
                 break
     share = float(delivered.mean())
-    return Outcome(sim.state.t if share >= 1.0 else limit, share, centre_time)
+    evaders = int(np.count_nonzero(delivered & sim.perception.evader))
+    return Outcome(sim.state.t if share >= 1.0 else limit, share, centre_time, followers,
+                   evaders)
 
 
 def mean_sd(values: Sequence[float]) -> str:
