@@ -13,7 +13,9 @@
 # grazing (an agent with no robot within 30 stands), evader heading 0.5 H + 2 R_a + 1 R_s +
 # 1.5 C, follower heading 0.5 H + 2 R_a - 1 R_s (docs/herd-models.md). The robot's lengths
 # scale with the code's agent radius ro = 1 (f(N) = N^(2/3), collect 1 behind, drive sqrt(N)
-# behind, stop within 3, lead when an agent is within 1), and it has no noise.
+# behind, stop within 3 of an agent and within f(N) of the herd centre, lead when an agent is
+# within 1), and it has no noise. Their code moves the robot and then the agents, which react
+# to where it went: time.order: robots_first (docs/worlds.md).
 name: strombom-2026
 seed: 0
 map: {width: 250, height: 250}
