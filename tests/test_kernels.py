@@ -3,11 +3,13 @@ bits, and importing herdphys (or checking a world) never imports numba."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 
 import numpy as np
 
+from herdphys.run.contract import Timing
 from tests.conftest import ROOT
 
 RUN = """
@@ -52,10 +54,73 @@ def test_checking_a_world_does_not_import_numba():
     assert done.stdout.strip().endswith("False")
 
 
-def test_a_kernel_defined_where_there_is_no_file_compiles_without_a_cache():
-    code = ("from herdphys.model import kernels\nkernels.compile_kernels()\n"
-            "@kernels.njit(cache=True)\ndef twice(x):\n    return 2 * x\nprint(twice(21))")
-    done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
-                          text=True)
+COMPILE_IN_A_PIPE = """
+from herdphys.model import kernels
+kernels.compile_kernels()
+assert kernels.compile_seconds() == 0.0
+@kernels.njit(cache=True)
+def twice(x):
+    return 2 * x
+print(twice(21), kernels.compile_seconds() > 0)
+"""
+
+
+def test_a_kernel_defined_where_there_is_no_file_compiles_and_says_so_on_stderr_in_a_pipe():
+    done = subprocess.run([sys.executable, "-c", COMPILE_IN_A_PIPE], cwd=ROOT,
+                          capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.strip() == "42"
+    assert done.stdout.split() == ["42", "True"]
+    assert done.stderr.count("compiling kernels once") == 1
+
+
+LATE_KERNEL = '''
+from typing import Literal
+
+from herdphys.controllers import Controller, register
+from herdphys.model.kernels import njit
+from herdphys.schema.world import ControllerSpec
+
+
+@njit(cache=True)
+def still(x):
+    return 0.0 * x
+
+
+class LateSpec(ControllerSpec):
+    method: Literal["late"] = "late"
+
+
+class Late(Controller):
+    """Stands still; its kernel is first called at step 5, so numba compiles mid-run."""
+
+    def leader_velocity(self, state):
+        if state.step == 5:
+            still(1.0)
+        return (0.0, 0.0)
+
+
+register(LateSpec, Late)
+'''
+
+
+def test_a_run_whose_kernels_compile_mid_run_says_so_and_leaves_it_out_of_its_speed(tmp_path):
+    plugin = tmp_path / "late.py"          # a fresh folder: the kernel's cache is empty
+    plugin.write_text(LATE_KERNEL)
+    env = {**os.environ, "HERDPHYS_JIT": "always"}
+    done = subprocess.run(
+        [sys.executable, "-m", "herdphys", "worlds/paper-fixed-gain.yaml", "--headless",
+         "--plugin", str(plugin), "--set", "controller={method: late}", "--set",
+         "time.duration=20", "--out", str(tmp_path / "run")],
+        cwd=ROOT, env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "compiling kernels once" in done.stderr
+    speed = next(line for line in done.stdout.splitlines() if line.startswith("speed"))
+    assert "of it compiling kernels, not counted in the speed" in speed
+
+
+def test_the_speed_leaves_out_the_compiling_after_the_first_step():
+    timing = Timing(wall=10.0, seconds_after_first=9.0, steps_after_first=99, compiling=8.5,
+                    compiling_after_first=8.0)
+    assert timing.steps_per_second(100) == 99.0
+    assert Timing(wall=4.0, compiling=3.0).steps_per_second(6) == 6.0
+    assert Timing(wall=4.0).steps_per_second(6) == 1.5

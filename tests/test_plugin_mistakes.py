@@ -172,12 +172,13 @@ class Terminal(io.StringIO):
         return self.tty
 
 
-def test_the_first_compile_says_so_once_on_a_terminal_and_never_in_a_pipe():
+def test_the_first_compile_says_so_once_on_a_terminal_and_in_a_pipe_alike():
     terminal, pipe = Terminal(True), Terminal(False)
     for stream in (terminal, pipe):
         notice = CompileNotice(stream)
         notice.say()
         notice.say()
-    assert terminal.getvalue() == (f"compiling kernels once (about {COLD_COMPILE_SECONDS} s; "
-                                   "later runs load them from the cache)\n")
-    assert pipe.getvalue() == ""
+    said = (f"compiling kernels once (about {COLD_COMPILE_SECONDS} s; "
+            "later runs load them from the cache)\n")
+    assert terminal.getvalue() == said
+    assert pipe.getvalue() == said

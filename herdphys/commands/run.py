@@ -53,7 +53,8 @@ def main(args: argparse.Namespace) -> int:
     elif result.interrupted:
         print(f"interrupted: what was recorded is in {out}", file=sys.stderr)
     if not args.quiet:
-        print(summary_table(result.metrics, out))
+        compiling = result.timing.compiling if result.timing is not None else 0.0
+        print(summary_table(result.metrics, out, compiling))
     return result.exit_code
 
 
@@ -102,10 +103,11 @@ class progress_bar:
             self._bar.close()
 
 
-def summary_table(metrics: dict[str, Any], out: Path) -> str:
+def summary_table(metrics: dict[str, Any], out: Path, compiling: float = 0.0) -> str:
     """The run's headline numbers, one per line, for a person reading the terminal: each
     metric's own lines (:meth:`herdphys.engine.reporter.Reporter.terminal_rows`), the contact
-    ones in contact mode only."""
+    ones in contact mode only. ``compiling`` is the seconds of the wall time numba spent
+    compiling kernels (a cold cache), which the speed leaves out and the line says."""
     from herdphys.engine.reporter import format_value as fmt
     from herdphys.engine.run_metrics import reporter_classes
 
@@ -118,10 +120,20 @@ def summary_table(metrics: dict[str, Any], out: Path) -> str:
         if reporter.name in metrics and (contact or not reporter.contact_only):
             rows += reporter.terminal_rows(metrics)
     rows += [
-        ("speed", f"{fmt(metrics['steps_per_second'])} steps/s "
-                  f"({fmt(metrics['wall_time_s'], 's')} wall)"),
+        ("speed", speed_line(metrics, compiling)),
         ("complete", f"{fmt(metrics['complete'])} ({metrics['end_reason']})"),
         ("run folder", str(out)),
     ]
     width = max(len(k) for k, _ in rows)
     return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
+
+
+def speed_line(metrics: dict[str, Any], compiling: float) -> str:
+    """``N steps/s (W s wall)``; with ``, C s of it compiling kernels`` when numba compiled
+    during the run: the steps per second are the run's own, without the compiling."""
+    from herdphys.engine.reporter import format_value as fmt
+
+    wall = f"{fmt(metrics['wall_time_s'], 's')} wall"
+    if compiling > 0:
+        wall += f", {fmt(compiling, 's')} of it compiling kernels, not counted in the speed"
+    return f"{fmt(metrics['steps_per_second'])} steps/s ({wall})"

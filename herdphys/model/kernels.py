@@ -18,6 +18,7 @@ from __future__ import annotations
 import functools
 import os
 import sys
+import time
 from collections.abc import Callable
 from typing import Any, TypeVar
 
@@ -95,33 +96,63 @@ cache in well under a second."""
 
 
 class CompileNotice:
-    """Says once, on a terminal, that numba is compiling: the first run after an install
-    pauses for about a minute, and a silent pause looks like a hang. numba signals
-    ``numba:compile`` only on a cache miss, so a warm cache says nothing."""
+    """Says once, on stderr, that numba is compiling: the first run after an install pauses
+    for about a minute, and a silent pause looks like a hang, in a terminal or in a log file
+    alike. numba signals ``numba:compile`` only on a cache miss, so a warm cache says nothing."""
 
     def __init__(self, stream: Any = None) -> None:
         self.stream = stream
         self.said = False
 
     def say(self) -> None:
-        stream = self.stream if self.stream is not None else sys.stderr
-        if self.said or not getattr(stream, "isatty", lambda: False)():
+        if self.said:
             return
         self.said = True
+        stream = self.stream if self.stream is not None else sys.stderr
         stream.write(f"compiling kernels once (about {COLD_COMPILE_SECONDS} s; later runs "
                      "load them from the cache)\n")
         stream.flush()
 
 
-def _listen_for_compiles(notice: CompileNotice) -> None:
+class CompileClock:
+    """The seconds numba has spent compiling in this process, so that a run's speed can leave
+    them out. A kernel that calls another compiles the callee inside its own compile: only the
+    outermost compile is timed."""
+
+    def __init__(self) -> None:
+        self.seconds = 0.0
+        self._depth = 0
+        self._since = 0.0
+
+    def start(self) -> None:
+        if self._depth == 0:
+            self._since = time.perf_counter()
+        self._depth += 1
+
+    def end(self) -> None:
+        self._depth -= 1
+        if self._depth == 0:
+            self.seconds += time.perf_counter() - self._since
+
+
+_clock = CompileClock()
+
+
+def compile_seconds() -> float:
+    """Seconds this process has spent compiling kernels so far (0 until numba compiles)."""
+    return _clock.seconds
+
+
+def _listen_for_compiles(notice: CompileNotice, clock: CompileClock) -> None:
     from numba.core import event
 
     class Listener(event.Listener):   # type: ignore[misc]
         def on_start(self, data: Any) -> None:
+            clock.start()
             notice.say()
 
         def on_end(self, data: Any) -> None:
-            pass
+            clock.end()
 
     event.register("numba:compile", Listener())
 
@@ -133,7 +164,7 @@ def compile_kernels() -> None:
         return
     import numba
 
-    _listen_for_compiles(CompileNotice())
+    _listen_for_compiles(CompileNotice(), _clock)
 
     swap: dict[int, Any] = {id(k): k._compile(numba) for k in _registry}
     plain_prange = _plain_prange

@@ -20,6 +20,7 @@ import numpy as np
 from herdphys.engine.sim import Simulation
 from herdphys.io.loading import dump_world
 from herdphys.io.record import Recorder, atomic_write_text, prepare_run_folder, write_json
+from herdphys.model import kernels
 from herdphys.run.contract import Timing, end_reason, run_metrics
 from herdphys.schema.errors import SimulationError
 from herdphys.schema.rows import Row
@@ -36,6 +37,7 @@ class RunResult:
     error: SimulationError | None = None
     interrupted: bool = False
     recorder: Recorder | None = field(default=None, repr=False)
+    timing: Timing | None = None
 
     @property
     def exit_code(self) -> int:
@@ -76,10 +78,11 @@ def run_world(
         row = recorder.record()
         return all(obs(row, sim) is not False for obs in observers)
 
-    start = time.perf_counter()
-    warm: tuple[float, int] | None = None
-    """When the first step ended, and at which step: the first one pays for loading the
-    compiled kernels, which steps_per_second leaves out."""
+    start, compiled_before = time.perf_counter(), kernels.compile_seconds()
+    warm: tuple[float, int, float] | None = None
+    """When the first step ended, at which step, and the compiling done by then: the first
+    step pays for loading the compiled kernels, which steps_per_second leaves out, as it leaves
+    out any compiling after it."""
     try:
         # A state that stops being physical is the step's own check to judge (a fault, one
         # line); numpy's float warnings on the way there would print lines of their own, and
@@ -91,7 +94,7 @@ def run_world(
                 step()
                 n = sim.state.step
                 if warm is None:
-                    warm = (time.perf_counter(), n)
+                    warm = (time.perf_counter(), n, kernels.compile_seconds())
                 if recorder is not None and n % every == 0 and not notify():
                     stopped = True
                 if progress is not None and n % 256 == 0:
@@ -100,9 +103,10 @@ def run_world(
         interrupted = True
     except SimulationError as exc:
         error = exc
-    end = time.perf_counter()
-    timing = (Timing(end - start, end - warm[0], sim.state.step - warm[1])
-              if warm is not None else Timing(end - start))
+    end, compiling = time.perf_counter(), kernels.compile_seconds() - compiled_before
+    timing = (Timing(end - start, end - warm[0], sim.state.step - warm[1], compiling,
+                     compiling + compiled_before - warm[2])
+              if warm is not None else Timing(end - start, compiling=compiling))
     if progress is not None:
         progress(sim.state.step)
 
@@ -117,4 +121,4 @@ def run_world(
         if recorder is not None:
             recorder.save(out / "trajectory.npz")
         write_json(out / "metrics.json", metrics)
-    return RunResult(metrics, out, error, interrupted, recorder)
+    return RunResult(metrics, out, error, interrupted, recorder, timing)

@@ -53,16 +53,21 @@ def end_reason(sim: Simulation, error: SimulationError | None = None,
 
 @dataclass(frozen=True)
 class Timing:
-    """The loop's wall time, and the part after its first step (which loads the compiled
-    kernels): ``steps_per_second`` is measured on that part when it has steps."""
+    """The loop's wall time, the part after its first step (which loads the compiled kernels),
+    and the seconds numba spent compiling in the loop (a cold cache: the first run after an
+    install). ``steps_per_second`` is measured on the part after the first step when it has
+    steps, less the compiling in that part: the speed of the run, not of the compiler."""
 
     wall: float
     seconds_after_first: float = 0.0
     steps_after_first: int = 0
+    compiling: float = 0.0
+    compiling_after_first: float = 0.0
 
     def steps_per_second(self, steps: int) -> float | None:
-        seconds, counted = ((self.seconds_after_first, self.steps_after_first)
-                            if self.steps_after_first > 0 else (self.wall, steps))
+        seconds, counted = ((self.seconds_after_first - self.compiling_after_first,
+                             self.steps_after_first)
+                            if self.steps_after_first > 0 else (self.wall - self.compiling, steps))
         return counted / seconds if seconds > 0 else None
 
 
