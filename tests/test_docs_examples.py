@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import ast
+import importlib.util
 import re
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 import pytest
@@ -43,11 +46,59 @@ def test_the_readmes_own_controller_is_a_plugin_that_runs_and_conforms(tmp_path)
     assert (tmp_path / "run" / "metrics.json").is_file()
 
 
-@pytest.mark.parametrize("doc", ["controllers.md"])
-def test_the_docs_code_blocks_run_in_order(doc):
-    blocks = python_blocks(ROOT / "docs" / doc)
+PAGES = sorted(p.name for p in (ROOT / "docs").glob("*.md") if python_blocks(p))
+
+
+def installed(block: str) -> bool:
+    """Whether every module the block imports is installed (an optional library such as
+    SuperSuit may not be: its block is then left out)."""
+    for node in ast.walk(ast.parse(block)):
+        names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                 else [node.module] if isinstance(node, ast.ImportFrom) and node.module else [])
+        if any(importlib.util.find_spec(name.partition(".")[0]) is None for name in names):
+            return False
+    return True
+
+
+def prepare(doc: str, folder: Path) -> None:
+    """What the page's blocks read that the page makes with a shell command above them, made
+    small: a sweep's folder, a paper study's recorded runs."""
+    if doc == "sweeps.md":
+        from herdphys.experiments.sweep import run_sweep
+
+        run_sweep("worlds/paper-fixed-gain.yaml",
+                  {"controller.k_L": [1, 2], "physics.collisions": [False, True]}, seeds=2,
+                  out=folder / "sweeps" / "gain", overrides=["time.duration=50"],
+                  executor="serial")
+    if doc == "paper.md":
+        from herdphys.io.loading import load_world
+        from herdphys.run import run_world
+
+        for mode in ("paper", "contact"):
+            world = load_world("worlds/paper-fixed-gain.yaml",
+                               ["controller.k_L=3", "time.duration=30",
+                                f"physics.collisions={mode == 'contact'}"])
+            run_world(world, out=folder / "runs" / "paper" / "runs" / f"fig4-kL3-{mode}")
+
+
+def test_every_page_with_python_blocks_is_tested():
+    assert {"compare.md", "controllers.md", "paper.md", "rendering.md", "rl.md",
+            "sweeps.md"} <= set(PAGES)
+
+
+@pytest.mark.parametrize("doc", PAGES)
+def test_the_docs_python_blocks_run_as_pasted(doc, tmp_path):
+    """A page's blocks, in order, as one script run from a folder outside the repository
+    (so the docs' ``worlds/NAME.yaml`` are the shipped worlds, and the script is imported
+    again by any worker process it starts)."""
+    blocks = [b for b in map(textwrap.dedent, python_blocks(ROOT / "docs" / doc))
+              if installed(b)]
     assert blocks
-    done = run("\n\n".join(blocks), ROOT)
+    prepare(doc, tmp_path)
+    script = tmp_path / "page.py"
+    script.write_text("\n\n".join(blocks))
+    done = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
+                          text=True, env={"SDL_VIDEODRIVER": "dummy", "PATH": ""})
     assert done.returncode == 0, done.stderr
 
 

@@ -392,3 +392,36 @@ def test_a_proportion_gets_the_wilson_interval():
     half = summarize_proportion([True] * 5 + [False] * 5)
     assert (half.low, half.high) == (pytest.approx(0.23659, abs=1e-5),
                                      pytest.approx(0.76341, abs=1e-5))
+
+
+def test_run_sweep_finds_a_shipped_world_from_any_folder_as_load_world_does(tmp_path,
+                                                                           monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    result = run_sweep("worlds/paper-fixed-gain.yaml", {"controller.k_L": [1]}, seeds=1,
+                       overrides=["time.duration=20"], executor="serial")
+    assert [row["status"] for row in result.rows] == ["ok"]
+
+
+UNGUARDED = """
+from herdphys.experiments.sweep import run_sweep
+from herdphys.schema.errors import HerdphysError
+try:
+    run_sweep("worlds/paper-fixed-gain.yaml", {"controller.k_L": [1, 2]}, seeds=1,
+              overrides=["time.duration=20"], workers=2)
+except HerdphysError as exc:
+    print(type(exc).__name__, exc)
+"""
+
+
+def test_a_script_that_starts_a_sweep_unguarded_is_told_to_guard_it(tmp_path):
+    """Each spawned worker imports the script and dies starting workers of its own: running
+    the script again would fail the same way, so the advice is the guard."""
+    import subprocess
+
+    (tmp_path / "unguarded.py").write_text(UNGUARDED)
+    done = subprocess.run([sys.executable, "unguarded.py"], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120)
+    lines = [line for line in done.stdout.splitlines() if line.startswith("WorkersLost")]
+    assert len(lines) == 1, done.stdout + done.stderr
+    assert 'a script must start runs under `if __name__ == "__main__":`' in lines[0]
+    assert "run the same command again" not in lines[0]

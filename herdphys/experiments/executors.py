@@ -25,6 +25,7 @@ import contextlib
 import multiprocessing
 import os
 import signal
+import sys
 import threading
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol, TypeVar
@@ -90,6 +91,21 @@ class SerialExecutor:
         pass
 
 
+def lost_workers_advice(finished: int) -> str:
+    """What to do about workers that died, after ``finished`` tasks came back. Workers are
+    spawned, so each imports the script that started them: one that starts runs at its top
+    level, unguarded, makes every worker try to start workers of its own and die before it
+    runs anything, and running it again fails the same way."""
+    main = sys.modules.get("__main__")
+    script = getattr(main, "__file__", None)
+    spec = getattr(main, "__spec__", None)
+    ours = spec is not None and (spec.name or "").partition(".")[0] == "herdphys"
+    if finished == 0 and script is not None and not ours:
+        return (f"worker processes import {script} as they start, so a script must start "
+                "runs under `if __name__ == \"__main__\":` (see docs/sweeps.md, From Python)")
+    return "the finished runs are kept, run the same command again to go on"
+
+
 def _start_worker(parent_pid: int, kernel_signal: bool) -> None:
     """First thing in each pool worker: Ctrl-C is the parent's to handle, and the worker ends
     when the parent does, however the parent dies (see :mod:`herdphys.experiments.lifeline`)."""
@@ -131,6 +147,7 @@ class ProcessExecutor:
                 if len(pending) >= window:
                     return
 
+        finished = 0
         try:
             fill()
             while pending:
@@ -140,13 +157,13 @@ class ProcessExecutor:
                     try:
                         value = future.result()
                     except cf.process.BrokenProcessPool as exc:
-                        raise WorkersLost(
-                            f"a worker process died ({exc}); the finished runs are kept, run "
-                            "the same command again to go on") from None
+                        raise WorkersLost(f"a worker process died ({exc}); "
+                                          f"{lost_workers_advice(finished)}") from None
                     except Exception as exc:
                         yield task, None, exc
                     else:
                         yield task, value, None
+                    finished += 1
                 fill()
         finally:
             for future in pending:

@@ -36,6 +36,7 @@ from herdphys.io.loading import SET_SOURCE, parse_world, read_world_file
 from herdphys.io.plugins import Plugin, install
 from herdphys.io.plugins import loaded as loaded_plugins
 from herdphys.schema.errors import Problem, UsageError, WorldError
+from herdphys.schema.paths import find_world
 from herdphys.schema.world import World
 
 GRID_SOURCE = "--grid"
@@ -232,7 +233,10 @@ def normalize_grid(grid: GridInput | Sequence[Axis]) -> tuple[Axis, ...]:
 
 def plan_sweep(world_path: str | Path, grid: GridInput | Sequence[Axis] = (), seeds: int = 1,
                overrides: Sequence[str] = (), base_seed: int | None = None) -> SweepPlan:
-    """Expand and validate a sweep: raises WorldError or UsageError before anything runs."""
+    """Expand and validate a sweep: raises WorldError or UsageError before anything runs. A
+    missing ``worlds/NAME.yaml`` is the shipped world of that name, as :func:`load_world`
+    and the command line find it."""
+    world_path = find_world(str(world_path))
     axes = normalize_grid(grid)
     check_seeds(seeds, base_seed)
     set_keys = {text.partition("=")[0].strip() for text in overrides}
