@@ -262,13 +262,71 @@ def test_a_folder_holding_another_comparison_is_refused_without_force(tiny, tmp_
     other = write(tmp_path / "other.yaml", tiny.read_text().replace("k_L: 8.0", "k_L: 9.0"))
     code, _, stderr = cli("compare", other, "--out", out, "--quiet")
     assert code == 2
-    assert stderr.strip() == (f"error: --out {out} holds another comparison (the variants "
-                              "differ); give the same file and options to resume it, another "
-                              "--out, or --force to start over")
+    assert stderr.strip() == (f"error: --out {out} holds another comparison (variant faster "
+                              "sets other keys); give the same file and options to resume it, "
+                              "another --out, or --force to start over")
     assert (out / "report.md").is_file()                     # left as it was
     code, _, stderr = cli("compare", other, "--out", out, "--quiet", "--force", "--workers", "1")
     assert code == 0, stderr
     assert "9.0" in (out / "compare.json").read_text()
+
+
+def test_a_finished_comparison_grows_by_a_variant_running_only_the_new_runs(tiny, tmp_path):
+    out, fresh = tmp_path / "out", tmp_path / "fresh"
+    assert cli("compare", tiny, "--out", out, "--workers", "1", "--quiet")[0] == 0
+    before = {(r["variant"], r["seed"]): r for r in rows_of(out / "runs.csv")}
+    spec = yaml.safe_load(tiny.read_text())
+    spec["variants"] = {"bare": {}, "slower": {"controller": {"k_L": 1.0}}, "same": {},
+                        "faster": {"controller": {"k_L": 8.0}}}   # a new one in the middle
+    grown = write(tmp_path / "grown.yaml", spec)
+    code, stdout, stderr = cli("compare", grown, "--out", out, "--workers", "1")
+    assert code == 0, stderr
+    assert "ran 3 runs" in stdout
+    after = rows_of(out / "runs.csv")
+    assert all(before[r["variant"], r["seed"]] == r for r in after if r["variant"] != "slower")
+    assert "**slower** against **bare**" in (out / "report.md").read_text()
+    # The same as the comparison run whole, timing aside.
+    assert cli("compare", grown, "--out", fresh, "--workers", "1", "--quiet")[0] == 0
+    for name in ("runs.csv", "paired.csv"):
+        assert ([{k: v for k, v in r.items() if k not in TIMING} for r in rows_of(out / name)]
+                == [{k: v for k, v in r.items() if k not in TIMING}
+                    for r in rows_of(fresh / name)]), name
+    for name in ("results.csv", "summary.csv"):
+        old, new = (rows_of(f / "sweeps" / "field" / name) for f in (out, fresh))
+        strip = [c for c in old[0] if "timing." not in c and "wall_time" not in c
+                 and "steps_per_second" not in c]
+        assert [[r[c] for c in strip] for r in old] == [[r[c] for c in strip] for r in new]
+
+
+def test_a_comparison_that_drops_a_variant_it_ran_is_refused(tiny, tmp_path):
+    out = tmp_path / "out"
+    assert cli("compare", tiny, "--out", out, "--workers", "1", "--quiet")[0] == 0
+    spec = yaml.safe_load(tiny.read_text())
+    del spec["variants"]["same"]
+    code, _, stderr = cli("compare", write(tmp_path / "less.yaml", spec), "--out", out)
+    assert code == 2 and "(variant same is gone)" in stderr
+
+
+def test_the_inline_form_sets_keys_for_every_world_and_reports_a_plugin_s_telemetry(
+        tiny, tmp_path):
+    out = tmp_path / "out"
+    code, _, stderr = cli(
+        "compare", "--world", tiny.parent / "field.yaml", "--set", "time.duration=40",
+        "--set", "controller.k_L=2", "--variant", "bare={}", "--variant",
+        f"ease={{plugins: [{EXAMPLE_LAYER}], controller: {{collision_aware: [ease]}}}}",
+        "--baseline", "bare", "--seeds", "2", "--out", out, "--workers", "1", "--quiet")
+    assert code == 0, stderr
+    meta = yaml.safe_load((out / "compare.json").read_text())
+    assert meta["worlds"][0]["set"] == ["time.duration=40", "controller.k_L=2"]
+    runs = rows_of(out / "runs.csv")
+    assert {r["time_to_goal"] for r in runs} == {""} and {r["mean_gain"] for r in runs} == {"2.0"}
+    metrics = {r["metric"] for r in rows_of(out / "paired.csv")}
+    assert "mean_ease_capped" in metrics and "mean_gain" not in metrics
+    code, _, stderr = cli("compare", "--world", tiny.parent / "field.yaml", "--set",
+                          "tim.duration=40", "--variant", "bare={}", "--baseline", "bare",
+                          "--out", tmp_path / "bad")
+    assert code == 2 and len(stderr.strip().splitlines()) == 1
+    assert "tim" in stderr and "did you mean 'time'" in stderr
 
 
 def test_the_walkthrough_s_layer_is_the_example_plugin_as_shipped():

@@ -1,11 +1,12 @@
 """``herdphys compare VARIANTS.yaml --out DIR``: every variant against the baseline, paired by
 seed, world by world.
 
-Or without a file: ``compare --world W [--world W2] --variant NAME='{yaml}' ... --baseline
-NAME --out DIR``. A bare name (``compare layers``) is a study that ships with herdphys. The
-runs go through the sweep machinery (resume, pool or Dask, plugins shipped, failed runs as
-failed rows); ``DIR/report.md``, ``runs.csv``, ``paired.csv`` and ``figures/`` are the
-answer. See :mod:`herdphys.experiments.compare` and docs/compare.md.
+Or without a file: ``compare --world W [--world W2] [--set KEY=VALUE] --variant
+NAME='{yaml}' ... --baseline NAME --out DIR``. A bare name (``compare layers``) is a study
+that ships with herdphys. The runs go through the sweep machinery (resume, pool or Dask,
+plugins shipped, failed runs as failed rows); ``DIR/report.md``, ``runs.csv``,
+``paired.csv`` and ``figures/`` are the answer. See :mod:`herdphys.experiments.compare`
+and docs/compare.md.
 """
 
 from __future__ import annotations
@@ -33,6 +34,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="without a file: a variant, a partial world merged onto every "
                              "world (repeatable): gentle='{controller: {collision_aware: "
                              "[gentle]}}'")
+    parser.add_argument("--set", dest="common", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="without a file: set a world key for every world and variant "
+                             "(repeatable), as a run's --set: --set physics.collisions=true")
     parser.add_argument("--baseline", default=None, metavar="NAME",
                         help="without a file: the variant the others are compared with")
     parser.add_argument("--metric", action="append", default=[], metavar="NAME",
@@ -64,14 +69,15 @@ def main(args: argparse.Namespace) -> int:
     check_seed_options(args.seeds, args.seed)
     inline = [name for name, given in (("--world", args.world), ("--variant", args.variant),
                                        ("--baseline", args.baseline),
-                                       ("--metric", args.metric)) if given]
+                                       ("--metric", args.metric), ("--set", args.common))
+              if given]
     if args.variants is not None and inline:
         raise UsageError(f"{inline[0]}: give a variants file or --world, --variant and "
                          "--baseline, not both")
     if args.variants is not None:
         spec = load_variants(find_variants(args.variants))
     else:
-        spec = inline_spec(args.world, args.variant, args.baseline, args.metric)
+        spec = inline_spec(args.world, args.variant, args.baseline, args.metric, args.common)
     plan = plan_compare(spec, quick=args.quick, seeds=args.seeds, base_seed=args.seed,
                         out=args.out)
     return run_planned(plan, args, command_line(args))
@@ -188,8 +194,9 @@ def command_line(args: argparse.Namespace) -> str:
     parts = ["python", "-m", "herdphys", "compare"]
     if args.variants is not None:
         parts.append(args.variants)
-    for flag, values in (("--world", args.world), ("--variant", args.variant),
-                         ("--metric", args.metric), ("--plugin", getattr(args, "plugins", []))):
+    for flag, values in (("--world", args.world), ("--set", args.common),
+                         ("--variant", args.variant), ("--metric", args.metric),
+                         ("--plugin", getattr(args, "plugins", []))):
         for v in values:
             parts += [flag, v]
     if args.baseline is not None:

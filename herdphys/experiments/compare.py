@@ -109,10 +109,11 @@ def check_compare_folder(folder: Path, plan: ComparePlan, force: bool) -> None:
                          "to start over") from None
     new = plan.identity()
     for name in (*IDENTITY, "quick"):
-        if old.get(name) != new[name]:
-            what = {"worlds": "the worlds or their files differ",
-                    "variants": "the variants differ", "seed": "the base seed differs",
-                    "quick": "one is --quick and the other not, or they cut differently"}[name]
+        what = (variants_dropped(old.get(name), new[name]) if name == "variants"
+                else None if old.get(name) == new[name] else
+                {"worlds": "the worlds or their files differ", "seed": "the base seed differs",
+                 "quick": "one is --quick and the other not, or they cut differently"}[name])
+        if what is not None:
             raise UsageError(f"--out {folder} holds another comparison ({what}); give the same "
                              "file and options to resume it, another --out, or --force to "
                              "start over")
@@ -120,6 +121,20 @@ def check_compare_folder(folder: Path, plan: ComparePlan, force: bool) -> None:
         raise UsageError(f"--out {folder} holds a comparison of {old['seeds']} seeds; --seeds "
                          f"{new['seeds']} would drop runs (give --seeds {old['seeds']} or more, "
                          "or --force to start over)")
+
+
+def variants_dropped(old: Any, new: dict[str, list[str]]) -> str | None:
+    """Why the variants ``new`` cannot take over a folder of the variants ``old``, or None:
+    variants may be added (only their runs are new), but every variant the folder ran must
+    still be there and set the same keys, or its runs would mean something else."""
+    if not isinstance(old, dict):
+        return "the variants differ"
+    for name, assignments in old.items():
+        if name not in new:
+            return f"variant {name} is gone"
+        if new[name] != assignments:
+            return f"variant {name} sets other keys"
+    return None
 
 
 def prepare_folder(folder: Path, plan: ComparePlan, force: bool) -> None:

@@ -270,7 +270,9 @@ def _metrics(spec: CompareSpec, worlds: Sequence[PlannedWorld]) -> tuple[str, ..
     for world in worlds:
         columns += [c for c in world.plan.metric_columns if c not in columns]
     if spec.metrics is None:
-        return tuple(m for m in DEFAULT_METRICS if m in columns)
+        own = plugin_telemetry()
+        return (*(m for m in DEFAULT_METRICS if m in columns),
+                *(c for c in columns if c in own))
     probed = all(w.plan.metric_columns for w in worlds)
     known = [c for c in columns if c not in TEXT_COLUMNS and c != "seed"] + list(TIMING)
     problems = []
@@ -287,6 +289,22 @@ def _metrics(spec: CompareSpec, worlds: Sequence[PlannedWorld]) -> tuple[str, ..
     if problems:
         raise WorldError.of(problems)
     return spec.metrics
+
+
+def plugin_telemetry() -> frozenset[str]:
+    """The telemetry means (``mean_<value>``; a layer's ``mean_<layer>_<value>``) of the
+    controllers and layers that plugins registered: by default a comparison of a layer of
+    one's own reports what the layer says it did, beside the standard set."""
+    from herdphys.controllers.base import CONTROLLERS, LAYERS
+
+    def ours(build: Any) -> bool:
+        return str(getattr(build, "__module__", "herdphys.")).startswith("herdphys.")
+
+    names = {f"mean_{t}" for r in CONTROLLERS.registered() if not ours(r.build)
+             for t in r.build.telemetry_names}
+    names |= {f"mean_{r.name}_{t}" for r in LAYERS.registered() if not ours(r.build)
+              for t in r.build.telemetry_names}
+    return frozenset(names)
 
 
 def check_seed_options(seeds: int | None, base_seed: int | None) -> None:

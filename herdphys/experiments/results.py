@@ -136,6 +136,7 @@ class ResultsFile:
             if retry_failed and row.get("status") == "failed":
                 failed += 1
                 continue
+            row["combo"] = str(self._index[key][0])   # a grown grid numbers them anew
             self.rows[key] = {name: row.get(name, "") for name in header}
         if dropped:
             self.warnings.append(f"dropped {dropped} row(s) of results.csv that are not runs "

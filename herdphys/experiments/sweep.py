@@ -275,6 +275,18 @@ def sweep_arguments(plan: SweepPlan) -> dict[str, Any]:
 IDENTITY = ("world_sha256", "set", "grid", "seed")
 
 
+def grid_grows(old: Any, new: list[list[Any]]) -> bool:
+    """Whether the grid ``new`` keeps every combination of ``old`` and adds some: the same
+    keys in the same order, each with every value it had. A combination's runs depend only on
+    its values and the seeds, so the old runs stay the new sweep's (a comparison's variants
+    are checked to set the same keys first)."""
+    if not isinstance(old, list) or len(old) != len(new):
+        return False
+    return all(isinstance(o, list) and len(o) == 2 and o[0] == n[0]
+               and isinstance(o[1], list) and set(map(str, o[1])) <= set(map(str, n[1]))
+               for o, n in zip(old, new, strict=True))
+
+
 def check_sweep_folder(folder: Path, plan: SweepPlan, force: bool) -> None:
     """Refuse a folder that holds another sweep (or is not a sweep folder) unless ``force``."""
     if folder.exists() and not folder.is_dir():
@@ -290,7 +302,8 @@ def check_sweep_folder(folder: Path, plan: SweepPlan, force: bool) -> None:
             raise UsageError(f"--out {folder}: cannot read {SWEEP_FILE} ({exc}); use --force "
                              "to start over") from None
         for name in IDENTITY:
-            if old.get(name) != args[name]:
+            if old.get(name) != args[name] and not (
+                    name == "grid" and grid_grows(old.get(name), args[name])):
                 what = "the world file has changed" if name == "world_sha256" else (
                     f"{'--' + name if name != 'set' else '--set'} was "
                     f"{json.dumps(old.get(name))}, now {json.dumps(args[name])}")

@@ -37,6 +37,7 @@ from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, Validatio
 
 from herdphys.io import plugins
 from herdphys.io.loading import read_yaml
+from herdphys.io.overrides import apply_override
 from herdphys.schema.errors import Problem, UsageError, WorldError
 from herdphys.schema.paths import SHIPPED_PREFIXES, shipped_worlds
 from herdphys.schema.world import MODE_HAS_CONTACTS
@@ -153,7 +154,7 @@ class Places:
         return f"{self.source}: worlds[{index}].set"
 
     def common(self) -> str:
-        return f"{self.source}: set"
+        return "--set" if self.inline else f"{self.source}: set"
 
     def baseline(self) -> str:
         return "--baseline" if self.inline else f"{self.source}: baseline"
@@ -263,9 +264,10 @@ def load_variants(path: str | Path, world_dir: Path | None = None) -> CompareSpe
 
 
 def inline_spec(worlds: Sequence[str], variants: Sequence[str], baseline: str | None,
-                metrics: Sequence[str] = ()) -> CompareSpec:
+                metrics: Sequence[str] = (), common: Sequence[str] = ()) -> CompareSpec:
     """A comparison from the command line: ``--world W``, ``--variant NAME=YAML``,
-    ``--baseline NAME`` (paths from the current folder)."""
+    ``--baseline NAME``, ``--set KEY=VALUE`` (a variants file's ``set``, one key at a time;
+    paths from the current folder)."""
     places = Places("the command line", inline=True)
     if not worlds:
         raise UsageError("compare: give a variants file, or --world with --variant and "
@@ -290,6 +292,11 @@ def inline_spec(worlds: Sequence[str], variants: Sequence[str], baseline: str | 
     if not parsed:
         raise UsageError("--variant: give at least one, e.g. --variant bare='{}'")
     raw: dict[str, Any] = {"worlds": list(worlds), "baseline": baseline, "variants": parsed}
+    if common:
+        shared: dict[str, Any] = {}
+        for assignment in common:
+            apply_override(shared, assignment)
+        raw["set"] = shared
     if metrics:
         raw["metrics"] = list(metrics)
     return build_spec(raw, places, Path.cwd(), None, None)

@@ -133,6 +133,11 @@ class Registry(Generic[S, B]):
         self._entries.pop(name, None)
         self._lazy.pop(name, None)
 
+    def registered(self) -> list[Registration[S, B]]:
+        """The entries imported so far (a plugin's, and herdphys's own once used), without
+        importing any lazy one."""
+        return list(self._entries.values())
+
     def names(self) -> list[str]:
         """Every known name, sorted, without importing any lazy one."""
         return sorted({*self._entries, *self._lazy})
