@@ -21,6 +21,8 @@ from herdphys.cli import main as cli_main
 from herdphys.experiments.columns import TIMING
 from herdphys.experiments.compare import read_paired, run_compare
 from herdphys.experiments.compare_plan import plan_compare
+from herdphys.experiments.compare_report import difference, everywhere
+from herdphys.experiments.paired import Pair, Paired, paired
 from herdphys.experiments.results import TEXT_COLUMNS
 from herdphys.experiments.variants import find_variants, load_variants
 from tests.conftest import ROOT, WORLDS, minimal_world, run_cli
@@ -95,7 +97,10 @@ def test_every_variant_runs_on_the_baseline_s_seeds_and_the_files_say_so(tiny, t
     assert {r["world"] for r in paired} == {"field", "all"}   # each world, then pooled
     report = (out / "report.md").read_text()
     assert report.index("## What holds everywhere") < report.index("## field")
-    assert "**same** against **bare**: The same as the baseline on every seed" in report
+    assert "**same** against **bare**: Identical to the baseline on every seed" in report
+    assert ("- **bare** (baseline): the world as it is\n- **same**: the world as it is\n"
+            "- **faster**: `controller.k_L=8.0`") in report
+    assert "Every world first gets `time.duration=60`." in report
     assert sorted(p.name for p in (out / "figures").iterdir()) == sorted(
         f"{m}.png" for m in {r["metric"] for r in paired})
     # Started again: nothing to run, the same files.
@@ -327,6 +332,38 @@ def test_the_inline_form_sets_keys_for_every_world_and_reports_a_plugin_s_teleme
                           "--out", tmp_path / "bad")
     assert code == 2 and len(stderr.strip().splitlines()) == 1
     assert "tim" in stderr and "did you mean 'time'" in stderr
+
+
+def pair(variant: str, metric: str, diffs: list[float]) -> Paired:
+    return paired("field", variant, metric,
+                  [Pair("field", k, 1.0, 1.0 + d) for k, d in enumerate(diffs)])
+
+
+def test_the_report_tells_a_metric_identical_to_the_baseline_from_one_too_close_to_call(tiny):
+    plan = plan_compare(load_variants(tiny))
+    table = [pair(v, m, d) for v, m, d in (
+        ("same", "time_to_goal", [0.0, 0.0, 0.0]),
+        ("same", "max_path_deviation", [0.0, 0.0, 0.0]),
+        ("same", "mean_gain", [0.0, 0.0, 0.0]),
+        ("faster", "time_to_goal", [0.0, 0.0, 0.0]),
+        ("faster", "max_path_deviation", [0.5, -0.25, 0.1]),
+        ("faster", "mean_gain", [5.0, 5.0, 5.0]))]
+    table += [dataclasses.replace(p, world="all") for p in table]
+    same, faster = everywhere(plan, table)
+    assert same.startswith("**same** against **bare**: Identical to the baseline on every seed")
+    assert "Identical to the baseline on every seed in `time_to_goal`." in faster
+    assert "No difference the seeds can tell anywhere in `max_path_deviation`." in faster
+    assert difference(table[0]) == "identical"
+
+
+def test_a_clear_but_tiny_difference_prints_its_significant_figures():
+    tiny_diff = pair("ease", "formation_error_mean", [9.0e-5, 9.4e-5, 9.8e-5, 9.4e-5])
+    assert tiny_diff.significant
+    assert difference(tiny_diff) == "**+0.000094 [+0.000089, +0.000099]** ✗"
+    usual = pair("gentle", "robot_cow_strikes", [-12.0, -15.0, -13.0, -14.0])
+    assert difference(usual) == "**-13.5 [-15.6, -11.4]** ✓"
+    unclear = pair("gentle", "formation_error_mean", [1e-5, -2.0, 2.0, 0.5])
+    assert difference(unclear) == "+0.13 [-2.50, +2.75]"      # too close to call: as before
 
 
 def test_the_walkthrough_s_layer_is_the_example_plugin_as_shipped():

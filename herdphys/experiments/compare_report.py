@@ -11,12 +11,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from herdphys.experiments.paired import Paired, value
 from herdphys.experiments.plan import shown_path
 from herdphys.experiments.stats import summarize
-from herdphys.experiments.variants import ALL
+from herdphys.experiments.variants import ALL, Partial
 
 if TYPE_CHECKING:
     from herdphys.experiments.compare_plan import ComparePlan
@@ -29,7 +30,11 @@ MARK = {"better": " ✓", "worse": " ✗"}
 
 
 def digits(x: float) -> int:
+    """Decimal places for ``x``: about three figures, and never fewer than two significant
+    ones (``0.000094``, not ``0.000``)."""
     size = abs(x)
+    if 0 < size < 0.01:
+        return min(1 - math.floor(math.log10(size)), 15)
     return 0 if size >= 100 else 1 if size >= 10 else 2 if size >= 1 else 3
 
 
@@ -48,8 +53,12 @@ def difference(p: Paired) -> str:
     """``-13.7 [-17.7, -9.6]``, bold when the interval excludes 0, with its mark."""
     if p.diff_mean is None:
         return "–"
+    if p.identical:
+        return "identical"
     scale = max(abs(v) for v in (p.diff_mean, p.ci_low or 0.0, p.ci_high or 0.0))
     places = digits(scale) if scale else 1
+    if p.significant:   # a clear difference, however small, shows its own figures
+        places = max(places, digits(p.diff_mean))
     text = num(p.diff_mean, places, sign=True)
     if p.ci_low is not None and p.ci_high is not None:
         text += f" [{num(p.ci_low, places, sign=True)}, {num(p.ci_high, places, sign=True)}]"
@@ -71,14 +80,16 @@ def everywhere(plan: ComparePlan, table: Sequence[Paired]) -> list[str]:
     for variant in plan.variants:
         if variant == plan.baseline:
             continue
-        agreed, unclear, mixed = [], [], []
+        agreed, unclear, mixed, identical = [], [], [], []
         for metric in plan.metrics:
             cells = [by[(w, variant, metric)] for w in worlds
                      if by[(w, variant, metric)].n >= 2]
             if not cells:
                 continue
             verdicts = {c.verdict for c in cells}
-            if verdicts == {None}:
+            if all(c.identical for c in cells):
+                identical.append(f"`{metric}`")
+            elif verdicts == {None}:
                 unclear.append(f"`{metric}`")
             elif len(verdicts) == 1:
                 (verdict,) = verdicts
@@ -104,14 +115,33 @@ def everywhere(plan: ComparePlan, table: Sequence[Paired]) -> list[str]:
             parts.append(f"it depends on the world for {', '.join(mixed)}")
         if unclear:
             parts.append(f"no difference the seeds can tell anywhere in {', '.join(unclear)}")
+        if identical:
+            parts.append(f"identical to the baseline on every seed in {', '.join(identical)}")
         text = ". ".join(p[0].upper() + p[1:] for p in parts) if parts else \
             "No metric has paired values"
         same = [by[(w, variant, m)] for w in worlds for m in plan.metrics]
-        if any(c.n for c in same) and all(c.n == 0 or (c.ci_low == 0.0 and c.ci_high == 0.0
-                                                     and c.diff_mean == 0.0) for c in same):
-            text = "The same as the baseline on every seed of every world, 0 [0, 0] on " \
+        if any(c.n for c in same) and all(c.n == 0 or c.identical for c in same):
+            text = "Identical to the baseline on every seed of every world, 0 [0, 0] on " \
                    "every metric (the runs are paired)"
         lines.append(f"**{variant}** against **{plan.baseline}**: {text}.")
+    return lines
+
+
+def _sets(partial: Partial) -> list[str]:
+    return [*partial.assignments, *(f"plugin {Path(ref).name}" for ref in partial.plugins)]
+
+
+def variant_lines(plan: ComparePlan) -> list[str]:
+    """What each variant sets on every world, as ``--set`` assignments (compare.json has them
+    in full), and what the comparison sets on every world before them."""
+    lines = []
+    common = _sets(plan.spec.common)
+    if common:
+        lines += ["Every world first gets " + ", ".join(f"`{a}`" for a in common) + ".", ""]
+    for variant in plan.spec.variants:
+        role = " (baseline)" if variant.name == plan.baseline else ""
+        sets = ", ".join(f"`{a}`" for a in _sets(variant.partial)) or "the world as it is"
+        lines.append(f"- **{variant.name}**{role}: {sets}")
     return lines
 
 
@@ -179,6 +209,7 @@ def render(plan: ComparePlan, table: Sequence[Paired], rows: Rows, command: str,
         lines += [f"**{plan.quick.describe()}.**", ""]
     if command:
         lines += [f"    {command}", ""]
+    lines += ["## The variants", "", *variant_lines(plan), ""]
     lines += ["## What holds everywhere", "", " ".join(everywhere(plan, table)), ""]
     for world in [*(w.name for w in plan.worlds), *([ALL] if n_worlds > 1 else [])]:
         if world == ALL:

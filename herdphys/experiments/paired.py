@@ -103,6 +103,13 @@ class Paired:
             self.ci_low > 0 or self.ci_high < 0)
 
     @property
+    def identical(self) -> bool:
+        """Every paired difference is exactly 0 (a layer that never acted, say): a mean of
+        0 whose interval is [0, 0] (or, with one seed, none) has no difference to spread."""
+        return self.n > 0 and self.diff_mean == 0.0 and self.ci_low in (None, 0.0) \
+            and self.ci_high in (None, 0.0)
+
+    @property
     def verdict(self) -> str | None:
         """``better`` or ``worse`` for a significant difference of a metric with a better
         direction, ``higher`` or ``lower`` for one without; None when not significant."""
