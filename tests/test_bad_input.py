@@ -7,7 +7,7 @@ import copy
 import pytest
 import yaml
 
-from tests.conftest import PAPER_WORLD, run_cli
+from tests.conftest import PAPER_WORLD, minimal_world, run_cli
 
 PAPER = yaml.safe_load(PAPER_WORLD.read_text())
 
@@ -135,6 +135,25 @@ def test_a_bad_override_or_flag_gives_one_line(tmp_path, args, message):
 def test_a_missing_world_file_gives_one_line(tmp_path):
     done = run_cli(tmp_path / "nope.yaml", "--headless")
     assert done.returncode == 2 and done.stderr.strip().endswith("nope.yaml: no such file")
+
+
+def test_a_misspelt_world_file_gets_a_did_you_mean_among_its_folder_and_the_shipped_worlds(
+        tmp_path, write_world):
+    from herdphys.io.loading import load_world
+    from herdphys.schema.errors import WorldError
+
+    write_world(minimal_world(), "field.yaml")
+    with pytest.raises(WorldError, match=r"feild\.yaml: no such file \(did you mean "
+                                         r"'.*field\.yaml'\?\)$"):
+        load_world(tmp_path / "feild.yaml")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    done = run_cli("check", "worlds/gaet.yaml", cwd=elsewhere)
+    assert done.returncode == 2
+    assert done.stderr == ("error: worlds/gaet.yaml: no such file (did you mean "
+                           "'worlds/gate.yaml'?)\n")
+    with pytest.raises(WorldError, match=r"zzzz\.yaml: no such file$"):
+        load_world(tmp_path / "zzzz.yaml")
 
 
 def test_without_a_display_the_window_mode_suggests_headless(tmp_path):

@@ -109,3 +109,16 @@ def test_the_run_folder_page_explains_every_metric_a_run_reports():
     missing = [r.name for r in SHIPPED if f"`{r.name}`" not in text
                and f"`{r.name}.<name>." not in text]
     assert not missing, f"docs/run-folder.md lacks {missing}"
+
+
+IMAGE = re.compile(r"!\[[^\]]*\]\(([^)]+)\)")
+LINK = re.compile(r"(?<!!)\[[^\]]*\]\(([^)#]+)(?:#[^)]*)?\)")
+
+
+@pytest.mark.parametrize("page", sorted(p.name for p in (ROOT / "docs").glob("*.md")))
+def test_a_page_shows_each_image_once_and_never_links_to_itself(page):
+    text = (ROOT / "docs" / page).read_text()
+    images = IMAGE.findall(text)
+    assert len(images) == len(set(images)), sorted(i for i in images if images.count(i) > 1)
+    assert page not in [Path(link).name for link in LINK.findall(text)
+                        if not link.startswith(("http:", "https:"))]

@@ -159,3 +159,35 @@ def test_run_files_get_the_usual_permissions(tmp_path):
     for name in ("world.yaml", "metrics.json", "trajectory.npz"):
         mode = stat.S_IMODE((tmp_path / "run" / name).stat().st_mode)
         assert mode == 0o666 & ~mask
+
+
+def test_every_metric_of_metrics_json_is_on_the_terminal_under_a_label_that_names_it(tmp_path):
+    """A layer's telemetry too; a metric without a line of its own says where it is shown."""
+    from herdphys.commands.run import summary_table
+    from herdphys.engine.metrics import SHIPPED
+    from herdphys.engine.reporter import RESERVED
+    from herdphys.engine.run_metrics import reporter_classes
+
+    world = load_world(PAPER_WORLD, ["physics.collisions=true", "time.duration=30",
+                                     "controller.collision_aware=[gentle]"])
+    metrics = run_world(world, record=False).metrics
+    metrics["cows_apart_at_end"] = 1      # as a run whose last state has a cow apart
+    table = summary_table(metrics, tmp_path)
+    lines = dict(line.split("  ", 1) for line in table.splitlines())
+    labels = {label.strip(): text.strip() for label, text in lines.items()}
+    assert labels["cows left behind"] == str(metrics["cows_left_behind"])
+    assert labels["cows apart at end"] == "1"
+    assert labels["mean gentle limited"] == f"{metrics['mean_gentle_limited']:.3f}"
+    reporters = {r.name: r for r in reporter_classes()}
+    for key in metrics:
+        if key in RESERVED:
+            continue
+        reporter = reporters.get(key)
+        if reporter is None:
+            assert key.replace("_", " ") in labels, key
+        elif reporter.terminal:
+            assert any(label.startswith(reporter.label or key.replace("_", " "))
+                       for label in labels), key
+        else:
+            assert reporter.elsewhere, key
+    assert all(r.terminal or r.elsewhere for r in SHIPPED)

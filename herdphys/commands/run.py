@@ -108,6 +108,7 @@ def summary_table(metrics: dict[str, Any], out: Path, compiling: float = 0.0) ->
     metric's own lines (:meth:`herdphys.engine.reporter.Reporter.terminal_rows`), the contact
     ones in contact mode only. ``compiling`` is the seconds of the wall time numba spent
     compiling kernels (a cold cache), which the speed leaves out and the line says."""
+    from herdphys.engine.reporter import RESERVED
     from herdphys.engine.reporter import format_value as fmt
     from herdphys.engine.run_metrics import reporter_classes
 
@@ -116,9 +117,14 @@ def summary_table(metrics: dict[str, Any], out: Path, compiling: float = 0.0) ->
         ("world", f"{metrics['world']} ({metrics['method']}, {metrics['mode']} mode, "
                   f"seed {metrics['seed']})"),
     ]
+    named = set(RESERVED)
     for reporter in reporter_classes():
+        named.add(reporter.name)
         if reporter.name in metrics and (contact or not reporter.contact_only):
             rows += reporter.terminal_rows(metrics)
+    # The telemetry means (a controller's or layer's ``mean_<value>``), under their keys.
+    rows += [(key.replace("_", " "), fmt(value)) for key, value in metrics.items()
+             if key not in named]
     rows += [
         ("speed", speed_line(metrics, compiling)),
         ("complete", f"{fmt(metrics['complete'])} ({metrics['end_reason']})"),

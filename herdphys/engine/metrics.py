@@ -179,7 +179,8 @@ class Steps(Shipped):
 class SimTime(Shipped):
     name = "sim_time"
     unit = "s"
-    terminal = False       # on the steps' line
+    terminal = False
+    elsewhere = "on the steps' line"
     meaning = "the simulated time the run went (s)"
 
     def result(self) -> float:
@@ -249,6 +250,7 @@ class Danger(Shipped):
 class DangerEntries(Shipped):
     name = "danger_entries"
     terminal = False
+    elsewhere = "the sum of the danger lines' entries"
     meaning = "times a cow's centre went from outside to inside a region, over all regions"
 
     def result(self) -> int:
@@ -259,6 +261,7 @@ class DangerCowSeconds(Shipped):
     name = "danger_cow_seconds"
     unit = "cow s"
     terminal = False
+    elsewhere = "the sum of the danger lines' cow s"
     meaning = "time cows' centres spent inside regions, summed over cows and regions"
 
     def result(self) -> float:
@@ -297,13 +300,12 @@ class LongestApart(SplitNumber):
 
 class CowsApartAtEnd(SplitNumber):
     name = "cows_apart_at_end"
-    terminal = False
     meaning = "cows apart from the main group in the last observed state"
 
 
 class FormationErrorMean(Shipped):
     name = "formation_error_mean"
-    label = "formation error"
+    label = "formation error mean"
     unit = "m"
     tallied = True
     meaning = "followers' mean distance from their formation slots (rigid formation, m)"
@@ -379,13 +381,12 @@ class RobotBlockedSeconds(ContactTally):
     name = "robot_blocked_seconds"
     label = "robots blocked"
     unit = "robot s"
-    terminal = False
     meaning = "the same summed over every robot (robot s)"
 
 
 class TrackingErrorMean(Shipped):
     name = "tracking_error_mean"
-    label = "tracking error"
+    label = "tracking error mean"
     unit = "m"
     tallied = True         # the sum
     meaning = ("the leader's mean distance from where its command would have taken it in a "
@@ -398,7 +399,6 @@ class TrackingErrorMean(Shipped):
 class TrackingErrorMax(Shipped):
     name = "tracking_error_max"
     unit = "m"
-    terminal = False
     tallied = True
     meaning = "the largest such distance (m)"
 

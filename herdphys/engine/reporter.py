@@ -136,7 +136,10 @@ class Reporter:
     label: ClassVar[str | None] = None
     """Its name in the terminal's summary (None: the name with spaces)."""
     terminal: ClassVar[bool] = True
-    """Whether the terminal's summary shows it (when it has a value)."""
+    """Whether the terminal's summary shows it on a line of its own (when it has a value)."""
+    elsewhere: ClassVar[str] = ""
+    """Where the summary shows a metric it gives no line of its own (``terminal = False``),
+    such as ``on the steps' line``: no metric is in ``metrics.json`` alone without a reason."""
     headline: ClassVar[bool] = False
     """Shown in the terminal's summary even without a value (as ``-``)."""
     contact_only: ClassVar[bool] = False

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 import yaml
 
 from herdphys.schema.errors import WorldError
+from herdphys.schema.paths import missing_world_hint
 
 if TYPE_CHECKING:
     from herdphys.schema.world import World
@@ -132,7 +133,7 @@ def read_world_file(path: str | FilePath) -> dict[str, Any]:
     try:
         text = FilePath(path).read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise WorldError(source, None, "no such file") from None
+        raise WorldError(source, None, f"no such file{missing_world_hint(source)}") from None
     except IsADirectoryError:
         raise WorldError(source, None, "is a folder, not a world file") from None
     except (OSError, UnicodeDecodeError) as exc:

@@ -47,6 +47,24 @@ def find_world(path: str) -> str:
     return str(shipped) if shipped.is_file() else path
 
 
+def missing_world_hint(path: str) -> str:
+    """`` (did you mean 'worlds/gate.yaml'?)`` for a world file that is not there: the
+    nearest name among the YAML files of its folder and, where the folder may name a shipped
+    world (``worlds/NAME.yaml``, ``NAME.yaml``), the shipped worlds; empty when none is near."""
+    from difflib import get_close_matches  # only for a message: not at every start
+
+    given = Path(path)
+    names: set[str] = set()
+    with_suffix = ("*.yaml", "*.yml")
+    if given.parent.is_dir():
+        names.update(p.name for pattern in with_suffix for p in given.parent.glob(pattern))
+    if str(given.parent) in SHIPPED_PREFIXES:
+        names.update(p.name for p in shipped_worlds().glob("*.yaml"))
+    stems = {Path(name).stem: name for name in sorted(names, reverse=True)}
+    close = get_close_matches(given.stem, sorted(stems), n=1, cutoff=0.6)  # not the suffix
+    return f" (did you mean '{given.with_name(stems[close[0]])}'?)" if close else ""
+
+
 def resolve_path(text: str, info: Any) -> Path:
     """``text`` as an absolute path; ``info`` is pydantic's ``ValidationInfo`` of the key."""
     path = Path(text).expanduser()
