@@ -138,3 +138,47 @@ def test_an_unknown_layer_is_a_one_line_error_with_a_suggestion():
     with pytest.raises(WorldError, match=r"controller\.collision_aware\[0\]\.name: unknown "
                                          r"layer 'gentel' \(did you mean 'gentle'\?\)"):
         load_world(WORLDS / "crossing.yaml", ["controller.collision_aware=[gentel]"])
+
+
+FIRM = '''
+from typing import Literal
+from herdphys.controllers import Layer, register_layer
+from herdphys.world import LayerSpec
+
+class FirmSpec(LayerSpec):
+    name: Literal["firm"] = "firm"
+
+class Firm(Layer):
+    goes_last = "nothing after it can undo its cap"
+
+    def adjust(self, state, commands):
+        commands[:] = commands.clip(-0.5, 0.5)
+
+register_layer(FirmSpec, Firm)
+'''
+
+
+def test_layers_out_of_the_order_they_declare_are_a_warning_not_a_refusal(tmp_path):
+    from tests.conftest import run_cli
+
+    stack = "controller.collision_aware=[gentle, unblock, slide]"
+    done = run_cli("check", WORLDS / "crossing.yaml", "--set", stack)
+    warning, ok = done.stdout.splitlines()
+    assert done.returncode == 0 and ok.startswith("ok:")
+    assert warning == (
+        f"warning: {WORLDS / 'crossing.yaml'}: controller.collision_aware: [gentle, unblock, "
+        "slide]: gentle goes last, so that no layer after it can speed a robot toward a cow "
+        "again (the layers run in the order given); [unblock, slide, gentle] puts it there")
+    done = run_cli(WORLDS / "crossing.yaml", "--headless", "--quiet", "--set", stack, "--set",
+                   "time.duration=5", "--out", tmp_path / "run")
+    assert done.returncode == 0 and "gentle goes last" in done.stderr
+    assert "warning" not in run_cli("check", WORLDS / "crossing.yaml", "--set",
+                                    "controller.collision_aware=[unblock, slide, gentle]").stdout
+    # The order is the classes' to declare: a plugin's layer asks for it the same way.
+    (tmp_path / "firm.py").write_text(FIRM)
+    done = run_cli("check", WORLDS / "crossing.yaml", "--plugin", tmp_path / "firm.py",
+                   "--set", "controller.collision_aware=[firm, gentle, unblock]")
+    assert done.returncode == 0, done.stderr
+    assert ("[firm, gentle, unblock]: firm goes last, so that nothing after it can undo its "
+            "cap (the layers run in the order given); [unblock, firm, gentle] puts it there"
+            ) in done.stdout

@@ -102,6 +102,11 @@ def world_warnings(world: World, source: str) -> Iterator[str]:
                    f"m), so they can pass through it; use {need.substeps} or more (or auto)")
     for text in world.controller.world_warnings(world):
         yield f"{source}: {text}"
+    from herdphys.controllers.base import layer_order_warning
+
+    order = layer_order_warning([layer.name for layer in world.controller.collision_aware])
+    if order is not None:
+        yield f"{source}: {order}"
     m = world.herd.size
     if world.herd.interaction == "exact" and m >= EXACT_WARNING_COWS:
         yield (f"{source}: herd.interaction: exact takes at least "

@@ -31,8 +31,9 @@ for plugins (files, modules and installed packages).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, get_args
+from typing import TYPE_CHECKING, Any, ClassVar, get_args
 
 import numpy as np
 
@@ -132,6 +133,12 @@ class Layer(_Built):
     ``telemetry_names`` (recorded as ``<layer name>_<value name>``).
     """
 
+    goes_last: ClassVar[str] = ""
+    """Why the layer belongs after every layer without this mark, if it does: what a layer
+    after it could undo (``gentle``: no layer after it can speed a robot toward a cow). A
+    stack that puts another layer after it runs as given, with a warning from ``check`` and
+    the run (:func:`layer_order_warning`)."""
+
     def adjust(self, state: SimState, commands: np.ndarray) -> None:
         """Change ``commands`` (n, 2), the robot commands of the layers and method below."""
         raise NotImplementedError(f"{type(self).__name__} must define adjust(state, commands)")
@@ -201,6 +208,26 @@ LAYERS.add_lazy("unblock", "herdphys.controllers.layers.unblock:UnblockSpec",
                 "herdphys.controllers.layers.unblock:Unblock")
 LAYERS.add_lazy("slide", "herdphys.controllers.layers.slide:SlideSpec",
                 "herdphys.controllers.layers.slide:Slide")
+
+
+def layer_order_warning(names: Sequence[str]) -> str | None:
+    """A warning for a stack of layers (by name, in order) in which a layer that declares it
+    ``goes_last`` has a layer without that mark after it, with the order that keeps the rest
+    as given; None when the order is as the layers ask (or a name is unknown: validation
+    says so)."""
+    found = [LAYERS.get(name) for name in names]
+    if any(reg is None for reg in found):
+        return None
+    last = [bool(reg.build.goes_last) for reg in found if reg is not None]
+    early = next((i for i, mark in enumerate(last) if mark and not all(last[i:])), None)
+    if early is None:
+        return None
+    reason = found[early].build.goes_last  # type: ignore[union-attr]
+    better = [n for n, mark in zip(names, last, strict=True) if not mark] + \
+             [n for n, mark in zip(names, last, strict=True) if mark]
+    return (f"controller.collision_aware: [{', '.join(names)}]: {names[early]} goes last, so "
+            f"that {reason} (the layers run in the order given); [{', '.join(better)}] puts it "
+            "there")
 
 
 def _register(table: Registry[Any, Any], field: str, spec: type[ControllerSpec] | type[LayerSpec],

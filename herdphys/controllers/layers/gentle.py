@@ -100,6 +100,7 @@ class Gentle(Layer):
     """See the module's docs. Telemetry ``limited``: how many robots it slowed this step."""
 
     telemetry_names = ("limited",)
+    goes_last = "no layer after it can speed a robot toward a cow again"
 
     def __init__(self, spec: GentleSpec, context: Context) -> None:
         super().__init__(spec, context)
