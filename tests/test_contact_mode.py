@@ -159,5 +159,11 @@ def test_too_few_substeps_let_the_fast_robot_through_and_check_warns_with_the_sa
     assert arrays["robots"][-1, 0, 0] > 120          # tunnelled: why the warning matters
     done = run_cli("check", write_world(fast_robot_world(8)))
     assert done.returncode == 0
-    assert "time.substeps: 8 lets robots at 10 m/s travel 1.2 m in a substep" in done.stdout
-    assert "use 34 or more" in done.stdout
+    assert ("time.substeps: 8 lets robots at 10 m/s travel 1.2 m in a substep, so they can "
+            "pass through fences[0] (0.2 m thick), which holds them only below 0.3 m a "
+            "substep; use 34 substeps or more (or auto)") in done.stdout
+    thick = fast_robot_world(8)
+    thick["fences"] = [{"polyline": [[60, 20], [60, 180]], "thickness": 3.0},
+                       {"polyline": [[120, 20], [120, 180]], "thickness": 0.4}]
+    done = run_cli("check", write_world(thick))
+    assert "pass through fences[1] (0.4 m thick)" in done.stdout

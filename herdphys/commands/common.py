@@ -91,15 +91,17 @@ def world_warnings(world: World, source: str) -> Iterator[str]:
                f"{planned.plan.turn_radius:g} m, where a rounder turn would cut the clearance; "
                "a herd may stray there (see herdphys plan)")
     if world.has_contacts and world.time.substeps != "auto":
-        from herdphys.engine.substeps import SAFE_TRAVEL, safe_substeps, substeps
+        from herdphys.engine.substeps import safe_substeps, substeps
 
         need = safe_substeps(world)
         if substeps(world) < need.substeps:
             travel = need.speed * world.time.dt / substeps(world)
+            what = "thick" if need.against.startswith("fences") else "across"
             yield (f"{source}: time.substeps: {substeps(world)} lets {need.body} at "
-                   f"{need.speed:g} m/s travel {travel:.2g} m in a substep, more than "
-                   f"{SAFE_TRAVEL:g} of the thinnest obstacle they can meet ({need.obstacle:g} "
-                   f"m), so they can pass through it; use {need.substeps} or more (or auto)")
+                   f"{need.speed:g} m/s travel {travel:.2g} m in a substep, so they can pass "
+                   f"through {need.against} ({need.thickness:g} m {what}), which holds them "
+                   f"only below {need.safe_travel:.2g} m a substep; use {need.substeps} "
+                   "substeps or more (or auto)")
     for text in world.controller.world_warnings(world):
         yield f"{source}: {text}"
     from herdphys.controllers.base import layer_order_warning

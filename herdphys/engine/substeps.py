@@ -40,7 +40,8 @@ MIN_CONTACT_SUBSTEPS = 8
 
 @dataclass(frozen=True)
 class SubstepNeed:
-    """Why contact mode needs the substeps it does: the body that needs most of them."""
+    """Why contact mode needs the substeps it does: the body that needs most of them, and the
+    obstacle it could pass through with fewer."""
 
     substeps: int
     body: str
@@ -49,6 +50,28 @@ class SubstepNeed:
     """Its plausible top speed (m/s)."""
     obstacle: float
     """The thinnest obstacle it can meet: its radius plus the thinnest half-width (m)."""
+    against: str = ""
+    """That obstacle, for people: ``fences[2]``, ``a cow``, ``another robot``."""
+    thickness: float = 0.0
+    """Its thickness (a fence's) or width (a cow's or robot's) (m)."""
+
+    @property
+    def safe_travel(self) -> float:
+        """How far the body may move in a substep and still meet the obstacle (m)."""
+        return SAFE_TRAVEL * self.obstacle
+
+
+def _thinnest(world: World, cow_r: float, robot_r: float, robots: int
+              ) -> tuple[tuple[str, float], tuple[str, float]]:
+    """The thinnest obstacle a cow and a robot can meet: (what, its full thickness) each."""
+    fences = [(f"fences[{i}]", float(f.thickness)) for i, f in enumerate(world.fences)]
+    for_cows = [*fences, ("another cow", 2 * cow_r)]
+    for_robots = [*fences, ("a cow", 2 * cow_r)]
+    if robots:
+        for_cows.append(("a robot", 2 * robot_r))
+    if robots > 1:
+        for_robots.append(("another robot", 2 * robot_r))
+    return (min(for_cows, key=lambda o: o[1]), min(for_robots, key=lambda o: o[1]))
 
 
 def safe_substeps(world: World) -> SubstepNeed:
@@ -61,23 +84,22 @@ def safe_substeps(world: World) -> SubstepNeed:
     herd's speed spread), and as fast as a robot when one pushes it. The thinnest obstacle is
     the body's half-width plus the thinnest of half a fence, another cow or a robot.
     """
-    fence = min((f.thickness / 2.0 for f in world.fences), default=math.inf)
     dynamics = dynamics_class(world.robots.dynamics)
     cow_r, robot_r = world.herd.radius, dynamics.half_width(world.robots)
     robots = world.robots.size
     model = world.herd.model
     robot_speed = dynamics.top_speed(world.robots) if robots else 0.0
     cow_speed = max(herd_model_class(model).lone_cow_speed(world), robot_speed)
-    needs = [("cows", cow_speed, cow_r + min(fence, cow_r, robot_r if robots else math.inf))]
+    cow_meets, robot_meets = _thinnest(world, cow_r, robot_r, robots)
+    needs = [("cows", cow_speed, cow_r + cow_meets[1] / 2.0, cow_meets)]
     if robots:
-        needs.append(("robots", robot_speed,
-                      robot_r + min(fence, cow_r, robot_r if robots > 1 else math.inf)))
-    best = SubstepNeed(MIN_CONTACT_SUBSTEPS, "cows", cow_speed, needs[0][2])
-    for body, speed, obstacle in needs:
+        needs.append(("robots", robot_speed, robot_r + robot_meets[1] / 2.0, robot_meets))
+    best = SubstepNeed(MIN_CONTACT_SUBSTEPS, "cows", cow_speed, needs[0][2], *cow_meets)
+    for body, speed, obstacle, (against, thickness) in needs:
         travel = SAFE_TRAVEL * obstacle
         ratio = speed * world.time.dt / travel if travel > 0.0 else math.inf
         # Beyond a count no world may give (extreme numbers), the need is that count.
         k = math.ceil(ratio - 1e-9) if ratio < MAX_COUNT else MAX_COUNT
         if k > best.substeps:
-            best = SubstepNeed(k, body, speed, obstacle)
+            best = SubstepNeed(k, body, speed, obstacle, against, thickness)
     return best
