@@ -425,3 +425,14 @@ def test_a_script_that_starts_a_sweep_unguarded_is_told_to_guard_it(tmp_path):
     assert len(lines) == 1, done.stdout + done.stderr
     assert 'a script must start runs under `if __name__ == "__main__":`' in lines[0]
     assert "run the same command again" not in lines[0]
+
+
+def test_a_sweep_given_more_grid_values_runs_only_theirs_and_ends_as_one_run_whole(tmp_path):
+    grown, whole = tmp_path / "grown", tmp_path / "whole"
+    kwargs = {"seeds": 2, "overrides": ["time.duration=20"], "executor": "serial"}
+    assert run_sweep(PAPER_WORLD, {"controller.k_L": [1, 5]}, out=grown, **kwargs).ran == 4
+    assert run_sweep(PAPER_WORLD, {"controller.k_L": [1, 3, 5]}, out=grown, **kwargs).ran == 2
+    run_sweep(PAPER_WORLD, {"controller.k_L": [1, 3, 5]}, out=whole, **kwargs)
+    assert stripped(grown / "results.csv") == stripped(whole / "results.csv")
+    with pytest.raises(UsageError, match="holds a sweep with other arguments"):
+        run_sweep(PAPER_WORLD, {"controller.k_L": [1, 3]}, out=grown, **kwargs)
