@@ -165,7 +165,7 @@ def test_ctrl_c_during_a_run_still_finishes_the_video_with_the_last_recorded_row
     env = {**os.environ, "SDL_VIDEODRIVER": "dummy"}
     proc = subprocess.Popen(
         [sys.executable, "-m", "herdphys", str(PAPER_WORLD), "--headless", "--quiet",
-         "--out", str(out), "--set", "goal=null", "--set", "time.duration=100000000",
+         "--out", str(out), "--set", "goal=null", "--set", "time.duration=20000000",
          "--video", str(video), "--size", "320", "--fps", "30", "--speed", "3000"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
         start_new_session=True, preexec_fn=as_at_a_terminal)

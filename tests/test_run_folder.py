@@ -134,7 +134,7 @@ def test_ctrl_c_ends_a_cli_run_with_exit_130_and_an_incomplete_folder(tmp_path):
     env.pop("DISPLAY", None)
     proc = subprocess.Popen(
         [sys.executable, "-m", "herdphys", str(PAPER_WORLD), "--headless", "--out", str(out),
-         "--set", "goal=null", "--set", "time.duration=100000000"],
+         "--set", "goal=null", "--set", "time.duration=20000000"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
         preexec_fn=as_at_a_terminal)
     wait_for(lambda: (out / "world.yaml").exists(), proc)
