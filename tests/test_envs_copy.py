@@ -37,7 +37,7 @@ def rollout(env, actions):
     out = []
     for a in actions:
         obs, reward, terminated, truncated, info = env.step(a)
-        out.append((obs, reward, terminated, truncated, info["reward_terms"]))
+        out.append((obs, reward, terminated, truncated, list(info["reward_terms"])))
         if terminated or truncated:
             break
     return out

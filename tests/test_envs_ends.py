@@ -26,8 +26,8 @@ def test_max_cycles_truncates_after_that_many_steps_and_the_run_is_stopped(write
 def test_without_max_cycles_the_worlds_duration_ends_the_episode(write_world):
     env = make(write_world(herding_world(time={"dt": 1.0, "duration": 3})))
     env.reset(seed=0)
-    *_, truncated, info = [env.step(STILL) for _ in range(3)][-1]
-    assert truncated and info["metrics"]["end_reason"] == "duration"
+    *_, truncated, _ = [env.step(STILL) for _ in range(3)][-1]
+    assert truncated and env.unwrapped.last_metrics["end_reason"] == "duration"
 
 
 def ended(env):

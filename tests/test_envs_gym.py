@@ -45,7 +45,8 @@ def world_file(write_world):
 
 
 def make(path, **options):
-    return gym.make("herdphys/Herding-v0", world=str(path), **options)
+    """The current id's environment of a world file."""
+    return gym.make("herdphys/Herding-v1", world=str(path), **options)
 
 
 @pytest.mark.parametrize("mode", MODES)
@@ -146,7 +147,7 @@ def test_the_reward_terms_add_up_to_the_runs_metrics(world_file):
         totals += info["reward_terms"]
         rewards += reward
         done = terminated or truncated
-    metrics = info["metrics"]
+    metrics = env.unwrapped.last_metrics
     terms = dict(zip(TERM_NAMES, totals, strict=True))
     steps = metrics["steps"]
     assert terms["time"] == steps
@@ -166,7 +167,8 @@ def test_the_episode_is_truncated_at_the_worlds_duration_with_the_runs_metrics(w
     for step in range(1, 26):
         _, _, terminated, truncated, info = env.step(np.zeros(2))
         assert truncated == (step == 25) and not terminated
-    assert info["metrics"]["end_reason"] == "duration" and info["metrics"]["steps"] == 25
+    metrics = env.unwrapped.last_metrics
+    assert metrics["end_reason"] == "duration" and metrics["steps"] == 25
     with pytest.raises(UsageError, match="reset"):
         env.step(np.zeros(2))
 
@@ -174,8 +176,9 @@ def test_the_episode_is_truncated_at_the_worlds_duration_with_the_runs_metrics(w
 def test_the_episode_terminates_at_the_goal(world_file):
     env = make(world_file(goal={"center": [40, 50], "radius": 40}))
     env.reset(seed=0)
-    _, reward, terminated, truncated, info = env.step(np.zeros(2))
-    assert terminated and not truncated and info["metrics"]["end_reason"] == "goal"
+    _, reward, terminated, truncated, _ = env.step(np.zeros(2))
+    assert terminated and not truncated
+    assert env.unwrapped.last_metrics["end_reason"] == "goal"
     assert reward >= env.unwrapped.options.reward.goal - 1.0
 
 
@@ -197,7 +200,8 @@ def test_an_action_outside_the_box_is_clipped_and_a_nan_is_refused(world_file):
 
 
 def test_a_bad_option_is_a_one_line_error_naming_it(world_file):
-    with pytest.raises(UsageError, match=r"unknown option 'action_repet'.*'action_repeat'"):
+    with pytest.raises(UsageError, match=r"unknown option 'action_repet'; did you mean "
+                                         r"'action_repeat'"):
         make(world_file(), action_repet=2)
     with pytest.raises(UsageError, match=r"reward\.gaol"):
         make(world_file(), reward={"gaol": 1.0})
@@ -224,7 +228,7 @@ def test_human_mode_plays_in_the_live_window(world_file):
 
 def test_async_vector_envs_give_the_same_episodes_as_one_process(world_file):
     path = str(world_file())
-    fns = [lambda: gym.make("herdphys/Herding-v0", world=path) for _ in range(2)]
+    fns = [lambda: gym.make("herdphys/Herding-v1", world=path) for _ in range(2)]
     actions = np.random.default_rng(0).uniform(-1, 1, (10, 2, 2))
     results = []
     for kind in (gym.vector.SyncVectorEnv, gym.vector.AsyncVectorEnv):

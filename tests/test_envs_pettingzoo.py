@@ -120,7 +120,9 @@ def test_all_agents_leave_together_at_the_duration_with_the_runs_metrics(write_w
             {a: np.zeros(2) for a in env.agents})
     assert all(truncations.values()) and not any(terminations.values())
     assert env.agents == []
-    assert infos["robot_0"]["metrics"]["end_reason"] == "duration"
+    assert env.last_metrics["end_reason"] == "duration" and env.last_metrics["steps"] == 5
+    env.reset(seed=1)                          # kept through the next reset (an autoreset)
+    assert env.last_metrics["end_reason"] == "duration" and "metrics" not in infos["robot_0"]
 
 
 def test_rgb_array_frames(write_world):

@@ -137,6 +137,18 @@ def settle(out: np.ndarray, t: float, seconds: float, flags: int, kinematics: np
     return reward
 
 
+SEED_PART_BITS = 24
+"""Bits of each of ``info["world_seed_parts"]``: a float32 holds every integer below 2**24."""
+
+
+def seed_parts(seed: int) -> np.ndarray:
+    """A 64-bit world seed as three int64 numbers below 2**24, high to low:
+    ``seed == (p[0] << 48) + (p[1] << 24) + p[2]`` (:meth:`Episode.info`)."""
+    mask = (1 << SEED_PART_BITS) - 1
+    return np.array([seed >> 2 * SEED_PART_BITS, (seed >> SEED_PART_BITS) & mask, seed & mask],
+                    dtype=np.int64)
+
+
 def resolve_world(world: str | Path | World, overrides: tuple[str, ...] = ()) -> tuple[World, str]:
     """A world and its source name, from a path (with ``--set``-style overrides) or a World."""
     if isinstance(world, World):
@@ -182,6 +194,9 @@ class Episode:
         """How many resets so far (a policy wrapping a controller rebuilds it on a new one)."""
         self.seed: int | None = None
         """The world seed of the current episode (None before the first reset)."""
+        self.last_metrics: dict[str, Any] | None = None
+        """``metrics.json`` of the last episode that ended (None before one has): kept through
+        the next reset, so a vector env's autoreset does not lose it."""
         self._log = np.zeros((0, self._action_size))
         self._logged = 0
         """The current episode's actions, one row per :meth:`advance` (what a copy replays)."""
@@ -228,6 +243,8 @@ class Episode:
         world = self.world_for(seed)
         self.world = world
         self.seed = int(seed)
+        self._seed64 = np.int64(self.seed)
+        self._seed_parts = seed_parts(self.seed)
         self._logged = 0
         self.cycles = 0
         sim = Simulation(world, self.source, jit=self.options.jit)
@@ -317,7 +334,9 @@ class Episode:
         self.terminated = terminated = goal or fault
         self.truncated = truncated = not terminated and (
             state.step >= self.max_steps or self.cycles == self.max_cycles)
-        self.done = terminated or truncated
+        self.done = done = terminated or truncated
+        if done:
+            self.last_metrics = self.metrics()
         return reward  # type: ignore[no-any-return]
 
     def _grow_log(self) -> None:
@@ -326,13 +345,24 @@ class Episode:
         grown[:self._logged] = log[:self._logged]
         self._log = grown
 
-    def step_info(self) -> dict[str, Any]:
-        """The cheap per-step facts (the same keys every step): the simulation time and the
-        reward's unweighted terms (a list in ``TERM_NAMES`` order: a dict of them would
-        cost a tenth of the environment's overhead)."""
-        sim = self.sim
-        assert sim is not None
-        return {"t": sim.state.t, "reward_terms": self.terms.tolist()}
+    def info(self) -> dict[str, Any]:
+        """One step's info: the same keys, with numeric leaves typed by numpy, at the reset,
+        every step and the end (learners' buffers type infos from the reset's). ``t``
+        (simulation seconds, float64), ``world_seed`` (the episode's world seed, int64: exact),
+        ``world_seed_parts`` (the same seed as three int64 numbers below 2**24, high to low,
+        so that it stays exact in a buffer that stores every info leaf as float32, as TorchRL's
+        PettingZoo wrapper does) and ``reward_terms`` (the step's unweighted reward terms,
+        float64 in ``TERM_NAMES`` order, all 0 at the reset; a dict of them would cost a tenth
+        of the environment's overhead)."""
+        return {"t": np.float64(self.state.t), "world_seed": self._seed64,
+                "world_seed_parts": self._seed_parts.copy(), "reward_terms": self.terms.copy()}
+
+    def info_v0(self) -> dict[str, Any]:
+        """``herdphys/Herding-v0``'s info, in the plain Python types it always had: ``t``
+        (float), ``world_seed`` (int) and ``reward_terms`` (a list of floats), the same keys
+        at the reset and every step."""
+        return {"t": float(self.state.t), "world_seed": self.seed,
+                "reward_terms": self.terms.tolist()}
 
     def metrics(self) -> dict[str, Any]:
         """The run's metrics so far, as ``metrics.json`` has them (``end_reason`` is

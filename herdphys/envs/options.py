@@ -3,8 +3,10 @@
 The options are frozen dataclasses (as Gymnasium's own parameters are), read from the keyword
 arguments of ``gymnasium.make("herdphys/Herding-v0", world=PATH, **options)`` or
 ``herdphys.envs.parallel_env(world=PATH, **options)``; an unknown or bad option is a one-line
-:class:`~herdphys.schema.errors.UsageError` naming it. No gymnasium import here: the learned-policy
-controller rebuilds the same observation from these options without the ``rl`` extra.
+:class:`~herdphys.schema.errors.UsageError` naming it (an unknown one is also a ``TypeError``, in
+Python's own words, as any constructor's: see :class:`UnknownOption`). No gymnasium import
+here: the learned-policy controller rebuilds the same observation from these options without
+the ``rl`` extra.
 """
 
 from __future__ import annotations
@@ -16,6 +18,10 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from herdphys.schema.errors import UsageError
+
+DEFAULT_WORLD = "worlds/paper-fixed-gain.yaml"
+"""The paper's world (the shipped one, found from any folder): what the environments
+(``gymnasium.make``'s ids, ``env()``, ``parallel_env()``) run without a ``world``."""
 
 ActionMode = Literal["leader", "robots"]
 ObservationMode = Literal["vector", "dict"]
@@ -116,15 +122,25 @@ class EnvOptions:
 _REWARD_FIELDS = {f.name for f in dataclasses.fields(RewardWeights)}
 
 
-def parse_options(values: dict[str, Any]) -> EnvOptions:
-    """Options from keyword arguments; ``reward`` may be a mapping of weights."""
+class UnknownOption(UsageError, TypeError):
+    """A keyword the environment does not take. A ``TypeError`` worded as Python words one
+    (``HerdingEnv.__init__() got an unexpected keyword argument 'frameskip'``), because
+    libraries probe constructors that way (TorchRL's ``GymEnv`` passes ``frameskip`` and drops
+    it on that error), and a :class:`~herdphys.schema.errors.UsageError`, so that ``except
+    UsageError`` still catches it; the nearest option and the list follow Python's words."""
+
+
+def parse_options(values: dict[str, Any], owner: str = "EnvOptions") -> EnvOptions:
+    """Options from keyword arguments; ``reward`` may be a mapping of weights. ``owner`` is the
+    class whose ``__init__`` took them (named in an unknown option's error)."""
     names = [f.name for f in dataclasses.fields(EnvOptions)]
     for key in values:
         if key not in names:
             close = difflib.get_close_matches(key, names, n=1)
-            hint = f" (did you mean '{close[0]}'?)" if close else ""
-            raise UsageError(f"herdphys env: unknown option '{key}'{hint}; options: "
-                             f"{', '.join(names)}")
+            hint = f"did you mean '{close[0]}'? " if close else ""
+            raise UnknownOption(f"{owner}.__init__() got an unexpected keyword argument "
+                                f"'{key}' (herdphys env: unknown option '{key}'; {hint}"
+                                f"options: {', '.join(names)})")
     values = dict(values)
     reward = values.get("reward")
     if isinstance(reward, dict):

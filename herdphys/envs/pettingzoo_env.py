@@ -7,7 +7,9 @@ Agents ``robot_0`` (the overall leader) to ``robot_{n-1}``. Each observes
 times ``max_speed``); the formation does not move anyone. The reward is the team's (the same
 for every agent; :class:`~herdphys.envs.options.RewardWeights`). All agents end together: at
 the goal or on a fault (terminated), or at the world's duration or after ``max_cycles`` steps
-(truncated); the last step's infos carry the run's metrics. ``step`` takes an action for every
+(truncated). Every agent's info has the reset's keys with numeric leaves
+(:meth:`~herdphys.envs.episode.Episode.info`), at every step and the end; the ended episode's
+``metrics.json`` is :attr:`HerdingParallelEnv.last_metrics`. ``step`` takes an action for every
 live agent: a missing one is an error naming it unless ``missing_agents: zero``, an unknown one
 always; a step after the end does what ``after_end`` says. ``state()`` is every body's position
 and velocity, within ``state_space``. Seeding is the Gymnasium environment's
@@ -30,7 +32,7 @@ with rl_extra():
 
 from herdphys.envs import spaces
 from herdphys.envs.episode import MAX_WORLD_SEED, Episode
-from herdphys.envs.options import parse_options
+from herdphys.envs.options import DEFAULT_WORLD, parse_options
 from herdphys.envs.rendering import RENDER_MODES, Display
 from herdphys.schema.errors import UsageError
 from herdphys.schema.world import World
@@ -44,9 +46,9 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
         "name": "herdphys_herding_v0", "render_modes": list(RENDER_MODES), "render_fps": 30,
         "is_parallelizable": True}
 
-    def __init__(self, world: str | Path | World, render_mode: str | None = None,
-                 **options: Any) -> None:
-        self.options = parse_options({**options, "action": "robots"})
+    def __init__(self, world: str | Path | World = DEFAULT_WORLD,
+                 render_mode: str | None = None, **options: Any) -> None:
+        self.options = parse_options({**options, "action": "robots"}, type(self).__name__)
         self.render_mode = render_mode
         self.episode = Episode(world, self.options, all_robots=True, observe_all=True)
         self.builder = self.episode.builder
@@ -99,7 +101,8 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
         out = np.empty((len(self._observers), self.builder.size), dtype=np.float32)
         self.builder.build(self.episode.state, self._observers, out)
         self.display.after_step()
-        infos = {a: {"t": 0.0, "world_seed": world_seed} for a in self.agents}
+        info = self.episode.info()
+        infos = {a: (dict(info) if k else info) for k, a in enumerate(self.agents)}
         return self._observations(out), infos
 
     def step(self, actions: dict[str, np.ndarray]) -> tuple[
@@ -120,11 +123,7 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
         reward = episode.advance(out)
         terminated, truncated = episode.terminated, episode.truncated
         observations = self._observations(out)
-        info = episode.step_info()
-        if terminated or truncated:
-            info["metrics"] = episode.metrics()
-            if episode.error is not None:
-                info["error"] = str(episode.error)
+        info = episode.info()
         agents = self.agents
         rewards = dict.fromkeys(agents, reward)
         terminations = dict.fromkeys(agents, terminated)
@@ -178,7 +177,14 @@ class HerdingParallelEnv(ParallelEnv[str, Any, np.ndarray]):
         return out
 
     def metrics(self) -> dict[str, Any]:
+        """The run's metrics so far (``metrics.json``'s keys)."""
         return self.episode.metrics()
+
+    @property
+    def last_metrics(self) -> dict[str, Any] | None:
+        """``metrics.json`` of the last episode that ended (None before one has), kept until
+        the next one ends."""
+        return self.episode.last_metrics
 
     def close(self) -> None:
         self.display.close()

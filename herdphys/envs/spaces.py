@@ -25,10 +25,12 @@ def observation_space(builder: ObservationBuilder, mode: str) -> gym.Space[objec
     return gym.spaces.Box(builder.low, builder.high, dtype=np.float32)
 
 
-def action_space(robots: int) -> gym.spaces.Box:
-    """Velocities of ``robots`` robots in [-1, 1] (times ``max_speed``), float64 so that a
-    controller's command passes through bit for bit."""
-    return gym.spaces.Box(-1.0, 1.0, (2 * robots,), dtype=np.float64)
+def action_space(robots: int, dtype: type[np.floating] = np.float64) -> gym.spaces.Box:
+    """Velocities of ``robots`` robots in [-1, 1] (times ``max_speed``). ``herdphys/Herding-v0``
+    says float64 (a controller's command passes through bit for bit; its saved models expect
+    it), ``v1`` float32 (what learners' checkers ask for). Either environment takes any float
+    action and reads it as float64, so a float64 command still passes through on v1."""
+    return gym.spaces.Box(-1.0, 1.0, (2 * robots,), dtype=dtype)
 
 
 def state_bounds(world: World) -> tuple[np.ndarray, np.ndarray]:
