@@ -5,6 +5,7 @@ spawned worker, and v1's float32 action box."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import textwrap
@@ -183,27 +184,38 @@ def test_the_gymnasium_entry_point_registers_both_ids_and_twice_is_silent():
 
 SPAWNED = """
     import multiprocessing
+    import os
     import sys
 
-    import herdphys.envs  # at the top, as a training script has it
+    if os.environ["IMPORT_AT_TOP"] == "1":
+        import herdphys.envs  # at the top, as a training script has it
 
     def make(env_id):
+        imported = "herdphys.envs" in sys.modules
         import gymnasium
         env = gymnasium.make(env_id, world=sys.argv[1])
         _, info = env.reset(seed=5)
-        return type(env.unwrapped).__name__, str(env.action_space.dtype), int(info["world_seed"])
+        return imported, type(env.unwrapped).__name__, str(env.action_space.dtype), \
+            int(info["world_seed"])
 
     if __name__ == "__main__":
-        with multiprocessing.get_context("spawn").Pool(1) as pool:
-            print(pool.map(make, ["herdphys/Herding-v1", "herdphys.envs:herdphys/Herding-v1"]))
+        for top, env_id in (("1", "herdphys/Herding-v1"),
+                            ("0", "herdphys.envs:herdphys/Herding-v1")):
+            os.environ["IMPORT_AT_TOP"] = top       # what the spawned worker's main runs
+            with multiprocessing.get_context("spawn").Pool(1) as pool:
+                print(pool.apply(make, (env_id,)))
 """
 
 
-def test_a_spawned_worker_knows_the_ids(tmp_path, write_world):
-    # SB3's SubprocVecEnv and TorchRL's ParallelEnv build their envs in spawned workers.
+def test_a_spawned_worker_knows_the_id_or_imports_it_from_the_module_form(tmp_path,
+                                                                            write_world):
+    # SB3's SubprocVecEnv and TorchRL's ParallelEnv build their envs in spawned workers,
+    # which run the main script's top again (Gymnasium 1.x reads no entry points).
     script = tmp_path / "train.py"
     script.write_text(textwrap.dedent(SPAWNED))
     out = subprocess.run([sys.executable, str(script), str(write_world(herding_world()))],
-                         capture_output=True, text=True, cwd=ROOT, timeout=300)
+                         capture_output=True, text=True, cwd=ROOT, timeout=300,
+                         env={**os.environ, "IMPORT_AT_TOP": "0"})
     assert out.returncode == 0, out.stderr
-    assert out.stdout.strip() == str([("HerdingEnvV1", "float32", 5)] * 2)
+    assert out.stdout.split("\n")[:2] == [str((True, "HerdingEnvV1", "float32", 5)),
+                                           str((False, "HerdingEnvV1", "float32", 5))]
