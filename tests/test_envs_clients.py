@@ -136,7 +136,7 @@ def test_every_agents_info_has_the_resets_keys_with_numeric_leaves(write_world):
     assert par.last_metrics["end_reason"] == "stopped" and par.last_metrics["steps"] == 4
 
 
-def test_v1_says_float32_actions_v0_float64_and_gymnasiums_checker_passes_v1_silently(
+def test_v1_says_float32_actions_v0_float64_and_gymnasiums_checker_passes_both_silently(
         write_world):
     from gymnasium.utils.env_checker import check_env
 
@@ -147,6 +147,7 @@ def test_v1_says_float32_actions_v0_float64_and_gymnasiums_checker_passes_v1_sil
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         check_env(v1.unwrapped)
+        check_env(v0.unwrapped)               # (Gymnasium's checker takes float64 as well)
     # A float64 command still passes through v1 bit for bit (a controller as a policy).
     v1.reset(seed=0)
     command = np.array([0.1, -0.3, 0.7, 0.2, -0.9, 0.4])

@@ -165,7 +165,7 @@ def test_the_episode_is_truncated_at_the_worlds_duration_with_the_runs_metrics(w
     env = make(world_file(time={"dt": 1.0, "duration": 25}))
     env.reset(seed=0)
     for step in range(1, 26):
-        _, _, terminated, truncated, info = env.step(np.zeros(2))
+        _, _, terminated, truncated, _ = env.step(np.zeros(2))
         assert truncated == (step == 25) and not terminated
     metrics = env.unwrapped.last_metrics
     assert metrics["end_reason"] == "duration" and metrics["steps"] == 25

@@ -12,10 +12,11 @@ ended episode's ``metrics.json`` is :attr:`HerdingEnv.last_metrics`. Without a w
 paper's. A step after the end does what ``after_end`` says. Seeding and copies:
 :mod:`herdphys.envs.episode`.
 
-The two ids differ in two things only. ``v1`` (:class:`HerdingEnvV1`): a float32 action box
-and nothing but the fixed keys in any info. ``v0`` (:class:`HerdingEnv`, kept for the code and
-saved models made with it): a float64 action box, and its last step's info adds ``metrics``
-(the ``metrics.json`` dict) and, on a fault, ``error`` (its message), as it always has.
+The two ids differ in the action box and the info only. ``v1`` (:class:`HerdingEnvV1`): a
+float32 action box, and nothing but the fixed keys, typed by numpy, in any info. ``v0``
+(:class:`HerdingEnv`, kept for the code and saved models made with it): a float64 action box,
+the fixed keys in plain Python types, and its last step's info adds ``metrics`` (the
+``metrics.json`` dict) and, on a fault, ``error`` (its message), as it always has.
 """
 
 from __future__ import annotations
