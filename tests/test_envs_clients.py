@@ -94,16 +94,26 @@ def test_v1_infos_have_the_resets_keys_numeric_leaves_and_the_metrics_stay_after
     assert env.unwrapped.last_metrics is ended
 
 
-def test_v1s_last_metrics_are_what_v0s_last_info_carries(write_world):
+def test_v1_is_v0s_episode_and_its_last_metrics_are_what_v0s_last_info_carries(write_world):
     # (v0's are the run's metrics.json: test_envs_policies checks them against run_world.)
     path = write_world(herding_world(time={"dt": 1.0, "duration": 20}))
     actions = np.random.default_rng(1).uniform(-1, 1, (25, 2))
-    v1 = make(V1, path)
-    assert v1.unwrapped.last_metrics is None
-    episode_infos(v1, 4, actions)
-    v0_info = episode_infos(make(V0, path), 4, actions)[-1]
-    assert v1.unwrapped.last_metrics == v0_info["metrics"]
-    assert v0_info["metrics"]["end_reason"] == "duration"
+    runs = []
+    for env_id in (V1, V0):
+        env = make(env_id, path)
+        assert env.unwrapped.last_metrics is None
+        obs, _ = env.reset(seed=4)
+        seen, rewards = [obs], []
+        for action in actions:
+            obs, reward, terminated, truncated, info = env.step(action)
+            seen.append(obs)
+            rewards.append(reward)
+            if terminated or truncated:
+                break
+        runs.append((np.array(seen), rewards, env.unwrapped.last_metrics, info))
+    (obs1, rewards1, metrics1, _), (obs0, rewards0, metrics0, info0) = runs
+    assert np.array_equal(obs1, obs0) and rewards1 == rewards0 and len(rewards0) == 20
+    assert metrics1 == metrics0 == info0["metrics"] and metrics0["end_reason"] == "duration"
 
 
 def test_v0_keeps_its_infos_and_adds_the_fixed_keys_to_every_one(write_world):
