@@ -13,8 +13,8 @@ import json
 from typing import Any
 
 from herdphys.controllers import CONTROLLERS, LAYERS
+from herdphys.model import HERD_MODELS
 from herdphys.schema.errors import UsageError
-from herdphys.schema.registries import HERD_MODELS
 from herdphys.schema.registry import Registry
 from herdphys.schema.world import ControllerSpec, HerdModelSpec, LayerSpec, World
 

@@ -30,8 +30,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from herdphys.controllers.base import CONTROLLERS, LAYERS
+from herdphys.engine import ROBOT_DYNAMICS
+from herdphys.model import HERD_MODELS
 from herdphys.schema.errors import HerdphysError
-from herdphys.schema.registries import HERD_MODELS, ROBOT_DYNAMICS
 from herdphys.schema.registry import RegistrationError
 
 ENTRY_POINT_GROUP = "herdphys.controllers"
