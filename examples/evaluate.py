@@ -16,8 +16,8 @@ import math
 from pathlib import Path
 from typing import Any
 
-from herdphys.io.loading import load_world, parse_world, read_world_file
-from herdphys.run import run_world
+from herdphys import load_world, parse_world, run_world
+from herdphys.io.loading import read_world_file
 
 COLUMNS = [("reached_goal", "reached goal"), ("time_to_goal", "time to goal (s)"),
            ("max_path_deviation", "max deviation (m)"),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ast
 import importlib
+import re
 import subprocess
 import sys
 
@@ -11,10 +12,6 @@ import pytest
 
 import herdphys
 from tests.conftest import ROOT
-
-BEING_WRITTEN = {"register_metric", "HerdModel", "register_herd_model", "Dynamics",
-                 "register_dynamics"}
-"""Names whose modules are being added to the package: checked once their modules give them."""
 
 
 def loaded_by(code: str) -> set[str]:
@@ -36,12 +33,7 @@ def test_asking_for_one_name_imports_its_module_and_not_the_engine():
 
 @pytest.mark.parametrize("name", sorted(herdphys._PUBLIC))
 def test_every_public_name_resolves_to_the_object_of_its_module(name):
-    module_name = herdphys._PUBLIC[name]
-    if name in BEING_WRITTEN:
-        module = pytest.importorskip(module_name)
-        if not hasattr(module, name):
-            pytest.skip(f"{module_name} does not give {name} yet")
-    module = importlib.import_module(module_name)
+    module = importlib.import_module(herdphys._PUBLIC[name])
     assert getattr(herdphys, name) is getattr(module, name)
 
 
@@ -51,7 +43,7 @@ def test_the_version_is_there_without_importing_anything():
 
 def test_all_dir_and_the_names_for_type_checkers_say_the_same():
     assert set(herdphys.__all__) == {"__version__", *herdphys._PUBLIC}
-    assert set(herdphys.__all__) <= set(dir(herdphys))
+    assert dir(herdphys) == sorted(herdphys.__all__)
     tree = ast.parse((ROOT / "herdphys" / "__init__.py").read_text())
     typed = {alias.name: node.module for node in ast.walk(tree)
              if isinstance(node, ast.ImportFrom) for alias in node.names
@@ -62,6 +54,59 @@ def test_all_dir_and_the_names_for_type_checkers_say_the_same():
 def test_an_unknown_name_is_an_attribute_error():
     with pytest.raises(AttributeError, match="has no attribute 'Wander'"):
         herdphys.Wander  # noqa: B018
+
+
+PLUGIN_NEEDS = {"Controller", "ControllerSpec", "Layer", "LayerSpec", "register", "register_layer",
+                "Reporter", "MetricState", "register_metric", "HerdModel", "HerdModelSpec",
+                "register_herd_model", "Dynamics", "register_dynamics", "Positive",
+                "NonNegative", "Number", "Vec2"}
+
+
+def test_everything_a_plugin_needs_comes_from_herdphys():
+    assert set(herdphys.__all__) >= PLUGIN_NEEDS
+
+
+def test_dir_shows_only_public_names_even_after_the_subpackages_load():
+    import herdphys.schema.world
+
+    assert all(not name.startswith("_") or name == "__version__" for name in dir(herdphys))
+    assert {"schema", "importlib", "annotations", "Any", "TYPE_CHECKING"} & set(dir(herdphys)) \
+        == set()
+
+
+def test_the_docs_and_examples_take_what_a_plugin_needs_from_herdphys_only():
+    """No page, example or shipped plugin teaches an old path or a module path for the names
+    of the public face."""
+    texts = [ROOT / "README.md", *(ROOT / "docs").glob("*.md"), *(ROOT / "examples").rglob("*.py")]
+    taught = []
+    for path in texts:
+        for line in path.read_text().splitlines():
+            found = re.match(r"\s*from (herdphys\.[\w.]+) import (.+)", line)
+            if found is None:
+                continue
+            names = {n.strip(" ()#").split(" as ")[0] for n in found[2].split(",")} - {""}
+            if found[1] in OLD_PATHS or names & set(herdphys._PUBLIC):
+                taught.append(f"{path.relative_to(ROOT)}: {line.strip()}")
+    assert taught == []
+
+
+OLD_PATHS = ("herdphys.world", "herdphys.state", "herdphys.sim", "herdphys.loading")
+
+
+@pytest.mark.parametrize("old", OLD_PATHS)
+def test_an_old_path_warns_once_and_keeps_working(old):
+    code = f"""
+import warnings
+warnings.simplefilter("always")
+with warnings.catch_warnings(record=True) as caught:
+    import {old}
+    import {old}
+    from {old} import *
+assert [w.category for w in caught] == [DeprecationWarning], caught
+assert caught[0].filename == "<string>", caught[0].filename
+assert "import from herdphys" in str(caught[0].message)
+"""
+    subprocess.run([sys.executable, "-c", code], cwd=ROOT, check=True)
 
 
 def test_the_paths_plugins_were_written_against_keep_working():

@@ -20,8 +20,7 @@ CROSSING = WORLDS / "crossing.yaml"
 MISTAKES = textwrap.dedent('''
     from typing import Literal
     import numpy as np
-    from herdphys.controllers import Controller, Layer, register, register_layer
-    from herdphys.world import ControllerSpec, LayerSpec
+    from herdphys import Controller, ControllerSpec, Layer, LayerSpec, register, register_layer
 
     class ReturnsSpec(ControllerSpec):
         method: Literal["mistake_returns"] = "mistake_returns"
@@ -126,9 +125,8 @@ def test_a_layer_that_raises_is_named_with_the_authors_own_traceback_only(tmp_pa
 def test_a_class_without_the_method_it_needs_is_refused_when_it_registers(tmp_path, source,
                                                                           message):
     plugin = tmp_path / "incomplete.py"
-    plugin.write_text("from typing import Literal\nfrom herdphys.controllers import Controller,"
-                      " Layer, register, register_layer\nfrom herdphys.world import "
-                      "ControllerSpec, LayerSpec\n" + source)
+    plugin.write_text("from typing import Literal\nfrom herdphys import Controller, "
+                      "ControllerSpec, Layer, LayerSpec, register, register_layer\n" + source)
     code, _, err = cli("check", CROSSING, "--plugin", plugin)
     assert code == 2
     assert err.splitlines()[-1] == f"error: --plugin: plugin {plugin}: {message}"

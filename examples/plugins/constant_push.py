@@ -23,8 +23,7 @@ from typing import Literal
 
 import numpy as np
 
-from herdphys.model.herd_models import HerdContext, HerdModel, register_herd_model
-from herdphys.schema.world import HerdModelSpec, Number, World
+from herdphys import HerdContext, HerdModel, HerdModelSpec, Number, World, register_herd_model
 
 
 class ConstantPushSpec(HerdModelSpec):

@@ -13,8 +13,7 @@ import math
 
 import numpy as np
 
-from herdphys.engine.metrics import MetricState, Reporter, register_metric
-from herdphys.model.kernels import njit
+from herdphys import MetricState, Reporter, njit, register_metric
 
 
 @njit(cache=True)

@@ -19,8 +19,7 @@ from typing import Literal
 
 import numpy as np
 
-from herdphys.controllers import Layer, register_layer
-from herdphys.world import LayerSpec, Positive
+from herdphys import Layer, LayerSpec, Positive, register_layer
 
 
 class EaseSpec(LayerSpec):
