@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from herdphys.commands.common import world_warnings
 from herdphys.engine.substeps import spatial_hash
 from herdphys.io.loading import parse_world
+from herdphys.io.world_warnings import world_warnings
 from herdphys.model.herd import NoiseSource
 from herdphys.run import run_world
 from tests.conftest import minimal_world

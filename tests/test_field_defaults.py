@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from herdphys.commands.common import world_warnings
 from herdphys.io.loading import load_world, parse_world
 from herdphys.io.maps import MapOptions, random_map
+from herdphys.io.world_warnings import world_warnings
 from herdphys.model.fields import Field, regulated_distance
 from herdphys.model.spread import expected_herd_radius, herd_clearance, herd_walking_speed
 from herdphys.run import run_world

@@ -82,7 +82,7 @@ def test_as_written_the_regions_attract_beyond_their_radius_and_the_herd_misses_
 
 
 def test_a_region_that_repels_only_inside_itself_is_warned_about():
-    from herdphys.commands.common import world_warnings
+    from herdphys.io.world_warnings import world_warnings
 
     world = load_world(STARTS["A"], ["danger[2].influence=32"])
     warnings = list(world_warnings(world, "w.yaml"))

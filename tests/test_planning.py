@@ -366,7 +366,7 @@ def test_the_shipped_planned_world_keeps_its_herd_out_of_danger_for_a_while():
 
 
 def test_a_planned_turn_tighter_than_asked_is_a_warning():
-    from herdphys.commands.common import world_warnings
+    from herdphys.io.world_warnings import world_warnings
 
     world = parse_world(field(path={"plan": {"clearance": 5.0, "turn_radius": 60.0},
                                     "bound": 10.0}), "field.yaml")

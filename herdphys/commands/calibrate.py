@@ -59,10 +59,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.commands.common import world_warnings
     from herdphys.experiments.calibration import calibrate, curves_csv
     from herdphys.experiments.calibration_plots import write_figures
     from herdphys.io.record import atomic_write_text, write_json
+    from herdphys.io.world_warnings import world_warnings
 
     worlds = load_worlds(args)
     first = next(iter(worlds.values()))

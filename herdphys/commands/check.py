@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import argparse
 
-from herdphys.commands.common import add_world_arguments, load_from_args, world_warnings
+from herdphys.commands.common import add_world_arguments, load_from_args
+from herdphys.io.world_warnings import world_warnings
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -105,11 +105,11 @@ def run_planned(plan: object, args: argparse.Namespace, command: str,
                 report_file: str | None = None) -> int:
     """Print what will run, then run it (or, with ``--dry-run``, stop there); ``then`` gets
     the result before the last line names the report."""
-    from herdphys.commands.common import world_warnings
     from herdphys.experiments.compare import run_compare
     from herdphys.experiments.compare_plan import ComparePlan
     from herdphys.experiments.compare_report import everywhere
     from herdphys.experiments.sweep import SweepInterrupted
+    from herdphys.io.world_warnings import world_warnings
 
     assert isinstance(plan, ComparePlan)
     seen: set[str] = set()

@@ -9,7 +9,8 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from herdphys.commands.common import add_world_arguments, load_from_args, world_warnings
+from herdphys.commands.common import add_world_arguments, load_from_args
+from herdphys.io.world_warnings import world_warnings
 from herdphys.render.observers import render_observers
 from herdphys.render.options import add_render_arguments
 from herdphys.schema.errors import ControllerError, UsageError

@@ -44,9 +44,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.commands.common import world_warnings
     from herdphys.experiments.plan import parse_grid_option, plan_sweep
     from herdphys.experiments.sweep import SweepInterrupted, run_sweep
+    from herdphys.io.world_warnings import world_warnings
 
     check_executor_arguments(args)
     axes = [parse_grid_option(text) for text in args.grid]

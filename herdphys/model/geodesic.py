@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from herdphys.model.kernels import njit
-from herdphys.model.mapgeometry import point_segment2
+from herdphys.model.mapgeometry import point_segment2, segments_cross
 
 SIDES = 36
 """Sides of the polygon that stands for a balance disc (10 degrees each)."""
@@ -79,20 +79,12 @@ def _near_fence(ax: float, ay: float, bx: float, by: float, fences: np.ndarray,
                 clear: float) -> bool:
     """Whether the segment a-b crosses a fence segment or comes nearer one than ``clear``."""
     r2 = (clear * _GRAZE) * (clear * _GRAZE)
-    ex = bx - ax
-    ey = by - ay
     for k in range(fences.shape[0]):
         f0x = fences[k, 0]
         f0y = fences[k, 1]
         f1x = fences[k, 2]
         f1y = fences[k, 3]
-        o1 = ex * (f0y - ay) - ey * (f0x - ax)
-        o2 = ex * (f1y - ay) - ey * (f1x - ax)
-        gx = f1x - f0x
-        gy = f1y - f0y
-        o3 = gx * (ay - f0y) - gy * (ax - f0x)
-        o4 = gx * (by - f0y) - gy * (bx - f0x)
-        if o1 * o2 < 0.0 and o3 * o4 < 0.0:
+        if segments_cross(ax, ay, bx, by, f0x, f0y, f1x, f1y):
             return True
         if r2 > 0.0 and (point_segment2(ax, ay, f0x, f0y, f1x, f1y) < r2
                          or point_segment2(bx, by, f0x, f0y, f1x, f1y) < r2

@@ -96,6 +96,23 @@ def point_segment2(px: float, py: float, ax: float, ay: float, bx: float, by: fl
 
 
 @njit(cache=True)
+def side(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """Which side of the line a-b the point p is on: the cross product ``(b - a) x (p - a)``,
+    > 0 to the left, < 0 to the right, 0 on the line."""
+    return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+
+
+@njit(cache=True)
+def segments_cross(px: float, py: float, qx: float, qy: float, ax: float, ay: float,
+                   bx: float, by: float) -> bool:
+    """Whether the segments p-q and a-b cross: each one's ends strictly on either side of the
+    other's line (segments that only touch, or lie on one line, do not). The one crossing test
+    of the fences, the herd's split and the geodesic goal."""
+    return (side(ax, ay, px, py, qx, qy) * side(bx, by, px, py, qx, qy) < 0.0
+            and side(px, py, ax, ay, bx, by) * side(qx, qy, ax, ay, bx, by) < 0.0)
+
+
+@njit(cache=True)
 def line_hits_fence(segments: np.ndarray, half: np.ndarray, px: float, py: float, qx: float,
                     qy: float, radius: float) -> bool:
     """Whether a body of ``radius`` moving straight from p to q would touch a fence."""
@@ -105,11 +122,7 @@ def line_hits_fence(segments: np.ndarray, half: np.ndarray, px: float, py: float
         bx = segments[k, 2]
         by = segments[k, 3]
         reach = half[k] + radius
-        d1 = (qx - px) * (ay - py) - (qy - py) * (ax - px)
-        d2 = (qx - px) * (by - py) - (qy - py) * (bx - px)
-        d3 = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
-        d4 = (bx - ax) * (qy - ay) - (by - ay) * (qx - ax)
-        if d1 * d2 < 0.0 and d3 * d4 < 0.0:
+        if segments_cross(px, py, qx, qy, ax, ay, bx, by):
             return True
         near = min(point_segment2(px, py, ax, ay, bx, by),
                    point_segment2(qx, qy, ax, ay, bx, by),

@@ -30,13 +30,13 @@ simulation's metrics); :func:`split_of_rows` computes them from recorded rows of
 
 from __future__ import annotations
 
-import itertools
 import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from herdphys.model.kernels import njit
+from herdphys.model.mapgeometry import Fences, segments_cross, side
 
 if TYPE_CHECKING:
     from herdphys.schema.world import World
@@ -46,15 +46,8 @@ if TYPE_CHECKING:
 def _crosses(ax: float, ay: float, bx: float, by: float, segments: np.ndarray) -> bool:
     """Whether the segment a-b crosses any fence segment's centre line."""
     for k in range(segments.shape[0]):
-        cx = segments[k, 0]
-        cy = segments[k, 1]
-        dx = segments[k, 2]
-        dy = segments[k, 3]
-        d1 = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
-        d2 = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax)
-        d3 = (dx - cx) * (ay - cy) - (dy - cy) * (ax - cx)
-        d4 = (dx - cx) * (by - cy) - (dy - cy) * (bx - cx)
-        if d1 * d2 < 0.0 and d3 * d4 < 0.0:
+        if segments_cross(ax, ay, bx, by, segments[k, 0], segments[k, 1], segments[k, 2],
+                          segments[k, 3]):
             return True
     return False
 
@@ -80,13 +73,9 @@ STACK = 256
 
 @njit(cache=True)
 def _side(ax: float, ay: float, segments: np.ndarray, k: int) -> float:
-    """Which side of fence segment ``k``'s line the point a is on: ``d3`` of :func:`_crosses`,
-    written the same way, so the same bits."""
-    cx = segments[k, 0]
-    cy = segments[k, 1]
-    dx = segments[k, 2]
-    dy = segments[k, 3]
-    return (dx - cx) * (ay - cy) - (dy - cy) * (ax - cx)
+    """Which side of fence segment ``k``'s line the point a is on: the same
+    :func:`~herdphys.model.mapgeometry.side` the crossing test reads, so the same bits."""
+    return side(ax, ay, segments[k, 0], segments[k, 1], segments[k, 2], segments[k, 3])
 
 
 @njit(cache=True)
@@ -715,13 +704,11 @@ def link_distance(world: World) -> float:
 
 def holding_fences(world: World) -> np.ndarray:
     """The fences that part cows, as segments ``(ax, ay, bx, by)`` (k, 4): every fence in
-    contact mode, none in paper mode."""
-    segments: list[tuple[float, float, float, float]] = []
-    if world.enforces_fences:
-        for fence in world.fences:
-            for (ax, ay), (bx, by) in itertools.pairwise(fence.points):
-                segments.append((ax, ay, bx, by))
-    return np.array(segments, dtype=np.float64).reshape(-1, 4)
+    contact mode (the map's :class:`~herdphys.model.mapgeometry.Fences`), none in paper
+    mode."""
+    if not world.enforces_fences:
+        return np.zeros((0, 4), dtype=np.float64)
+    return Fences.from_world(world).segments
 
 
 def patience(world: World) -> float:
