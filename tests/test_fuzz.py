@@ -1,12 +1,12 @@
 """Property-based fuzzing: whatever a world file holds, the answer is a run, one line per
 problem (exit 2) or a fault (exit 1), never a traceback; and ``check`` answers every numeric key
-at the extremes of floats and whole numbers. ``tools/fuzz.py`` runs thousands."""
+at the extremes of floats and whole numbers. ``tools/dev/fuzz.py`` runs thousands."""
 
 from __future__ import annotations
 
 from hypothesis import HealthCheck, given, settings
 
-from tests.fuzzing import (
+from tools.shared.fuzzing import (
     corrupted_worlds,
     expected_of_valid,
     extreme_cases,
@@ -19,7 +19,7 @@ from tests.fuzzing import (
     yaml_texts,
 )
 
-OUTCOMES = ("ran", "bad input", "fault", "known finding")   # FINDINGS: tests/fuzzing.py
+OUTCOMES = ("ran", "bad input", "fault", "known finding")   # FINDINGS: tools/shared/fuzzing.py
 SUITE = settings(max_examples=50, deadline=None, derandomize=True, database=None,
                  suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 

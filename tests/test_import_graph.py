@@ -1,34 +1,18 @@
-"""The layers are a rule CI enforces: ``tools/import_graph.py`` fails on any import that points
+"""The layers are a rule CI enforces: ``tools/dev/import_graph.py`` fails on any import that points
 from a layer to one above it (at module level, in a function, under ``TYPE_CHECKING``, a
 registry's ``module:attr`` string), and on a layer importing the face, naming file and line;
 the tree as it stands passes, and the README's Layout lists the layers in the tool's order."""
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import shutil
-import sys
 from pathlib import Path
-from types import ModuleType
 
 import pytest
 
 from tests.conftest import ROOT
-
-TOOL = ROOT / "tools" / "import_graph.py"
-
-
-def _tool() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("import_graph", TOOL)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module              # its dataclasses look themselves up there
-    spec.loader.exec_module(module)
-    return module
-
-
-graph = _tool()
+from tools.dev import import_graph as graph
 
 
 @pytest.fixture
@@ -89,7 +73,7 @@ def test_a_new_part_must_be_placed_in_a_layer(tree: Path) -> None:
     (tree / "herdphys" / "extras" / "__init__.py").write_text('"""Somewhere."""\n')
     assert [w for w in graph.wrong_way(tree) if "extras" in w] == [
         "herdphys/extras/__init__.py: extras is in no layer (add it to the README's Layout and "
-        "to tools/import_graph.py's LAYERS)"]
+        "to tools/dev/import_graph.py's LAYERS)"]
 
 
 def test_the_face_may_name_any_layer(tree: Path) -> None:

@@ -1,5 +1,5 @@
 """Where the shepherding controllers send their robots (collect_drive, lead_herd), decided on
-states built by hand; the seed statistics are tools/bench_shepherding.py's."""
+states built by hand; the seed statistics are tools/studies/bench_shepherding.py's."""
 
 from __future__ import annotations
 

@@ -3,7 +3,7 @@
 #
 #   python -m herdphys plan worlds/planned-s-edge.yaml --out plan.png    # see the path
 #   python -m herdphys worlds/planned-s-edge.yaml --headless
-#   python tools/bench_edges.py --worlds worlds/planned-s-edge.yaml --maps 0 --seeds 20
+#   python tools/studies/bench_edges.py --worlds worlds/planned-s-edge.yaml --maps 0 --seeds 20
 #
 # Layout (600 m x 400 m, x east, y north):
 #

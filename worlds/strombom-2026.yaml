@@ -3,11 +3,11 @@
 # corner. Their field's origin is the target; here it is shifted by (50, 50) so every body stays
 # in the map: the target is (50, 50), the robot starts at (51, 52), and the agents start uniform
 # in the square [116.7, 150] x [116.7, 150] (their upper third of L = 100; this file draws them
-# in the disc inside that square instead; tools/strombom_2026.py draws the square). An agent is
+# in the disc inside that square instead; tools/studies/strombom_2026.py draws the square). An agent is
 # delivered within 15 of the target. One step is 1 s; agents move delta = 1 a step.
 #
 #   python -m herdphys worlds/strombom-2026.yaml --headless
-#   python tools/strombom_2026.py                     # the paper's figure 1, side by side
+#   python tools/studies/strombom_2026.py                     # the paper's figure 1, side by side
 #
 # The herd is the code's: n = NN = 45 nearest, detection distance rr = 30, no noise and no
 # grazing (an agent with no robot within 30 stands), evader heading 0.5 H + 2 R_a + 1 R_s +

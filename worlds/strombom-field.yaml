@@ -3,7 +3,7 @@
 #
 #   python -m herdphys worlds/strombom-field.yaml --headless
 #   python -m herdphys worlds/strombom-field.yaml --headless --set physics.collisions=true
-#   python tools/bench_shepherding.py            # the seed statistics
+#   python tools/studies/bench_shepherding.py            # the seed statistics
 #
 # Units follow the paper's: one step is 1 s and a sheep moves delta = 1 m a step, so r_a = 2 m
 # and the robot's speed 1.5 m/s (delta_s = 1.5). The sheep start in a 20 m disc about (105, 105),

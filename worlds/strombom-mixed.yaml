@@ -6,7 +6,7 @@
 #
 #   python -m herdphys worlds/strombom-mixed.yaml --headless
 #   python -m herdphys worlds/strombom-mixed.yaml --headless --set herd.robots_as.mixed.followers=1.0
-#   python tools/bench_shepherding.py
+#   python tools/studies/bench_shepherding.py
 name: strombom-mixed
 seed: 0
 map: {width: 150, height: 150}

@@ -44,7 +44,7 @@ def spatial_hash(world: World) -> tuple[float, int] | None:
     """``(cell size, cells)`` for ``Space.use_spatial_hash``, or None for pymunk's tree.
 
     pymunk suggests cells the size of a body and about ten cells a body; 1.5 diameters
-    measured as well as any (tools/bench_broadphase.py).
+    measured as well as any (tools/benchmarks/bench_broadphase.py).
     """
     if world.physics.broadphase != "hash":
         return None

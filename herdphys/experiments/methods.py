@@ -1,8 +1,8 @@
 """The paper's three controllers as setups on its map: which world file, which overrides.
 
-One list, shared by ``herdphys paper`` (its study table) and ``tools/methods_table.py``, so the
-two compare the same runs. World files are named relative to the folder of the worlds that
-ship with herdphys (:func:`worlds_folder`).
+One list, shared by ``herdphys paper`` (its study table) and
+``tools/studies/methods_table.py``, so the two compare the same runs. World files are named
+relative to the folder of the worlds that ship with herdphys (:func:`worlds_folder`).
 """
 
 from __future__ import annotations

@@ -50,7 +50,8 @@ def world_warnings(world: World, source: str) -> Iterator[str]:
 
 EXACT_WARNING_COWS = 5000
 EXACT_SECONDS_PER_COW_SQUARED = 3.5e-9
-"""The exact kernel's cost per step over m^2 on a quiet 2-core machine (tools/bench_scale.py)."""
+"""The exact kernel's cost per step over m^2 on a quiet 2-core machine
+(tools/benchmarks/bench_scale.py)."""
 
 
 def _turns_as_asked(tightest: float, turn_radius: float) -> bool:

@@ -103,7 +103,7 @@ def repulsion(points: np.ndarray, radius: float, out: np.ndarray) -> None:
 PER_CELL = 4.0
 """The n-nearest grid's cells hold about n / PER_CELL cows at the herd's mean density: a cow's
 n nearest then span a few cells, and the cells its reach only grazes hold few cows (4 was the
-fastest of 1 to 32, tools/bench_neighbours.py)."""
+fastest of 1 to 32, tools/benchmarks/bench_neighbours.py)."""
 
 
 @njit(cache=True)

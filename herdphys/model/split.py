@@ -16,12 +16,12 @@ is **apart**. A cow apart for the **patience** time in a row has been **left beh
   throws single cows out past R now and then (the largest gap single linkage must bridge, the
   longest edge of the cows' minimum spanning tree, reached 64 m on generated maps), but the
   herd's pull, which does not fade with distance, brings them back within minutes (the
-  longest a cow was apart in 600 runs of tools/bench_maps.py: 300 s; docs/maps.md). A cow
+  longest a cow was apart in 600 runs of tools/studies/bench_maps.py: 300 s; docs/maps.md). A cow
   held behind a fence, or a herd parted round a region, stays apart far longer.
 
 :class:`HerdSplit` keeps the numbers over a run, one state at a time (the per-step form, for a
 simulation's metrics); :func:`split_of_rows` computes them from recorded rows of cow positions
-(what tools/bench_maps.py does):
+(what tools/studies/bench_maps.py does):
 
 * ``cows_left_behind``: the most cows left behind at once (0: the herd held together);
 * ``longest_apart``: the longest time (s) one cow was apart in a row;
@@ -632,9 +632,9 @@ def main_group(cows: np.ndarray, link: float, segments: np.ndarray, member: np.n
     none in paper mode.
 
     The groups are those of the pair loop it replaced (every pair closer than ``link`` and
-    crossing no fence by :func:`_crosses`; ``tests/test_split.py`` keeps it and compares) to
-    the bit, in about O(m) time instead of O(m^2): the metric runs at every recorded step, and
-    a video records every step. The cows are put on a grid of cells of side
+    crossing no fence; ``tools/shared/split_reference.py`` keeps it, ``tests/test_split.py``
+    compares) to the bit, in about O(m) time instead of O(m^2): the metric runs at every
+    recorded step, and a video records every step. The cows are put on a grid of cells of side
     ``link / sqrt(2)``, so all pairs of a cell are links (a clique) unless a fence meets the
     cell; then the cows on each side of every fence meeting it are. Groups of cells up to two
     apart are compared by :func:`_resolve`, whose bounding-box and hull tests settle most

@@ -12,8 +12,8 @@ whose centre stays within the bound keeps all its cows out. Three things set the
   repulsion are both averaged over the herd (the ``1/m``), so more cows do not hold tighter.
   The farthest of ``m`` draws from such a tail lies near ``lam ln m``; a cow inside the herd
   feels less than the full pull (the herd's directions partly cancel), so the spread is wider
-  than that by a factor :data:`NOISE_FACTOR`, fitted to simulation (``tools/herd_radius.py``,
-  table in docs/planning.md).
+  than that by a factor :data:`NOISE_FACTOR`, fitted to simulation
+  (``tools/studies/herd_radius.py``, table in docs/planning.md).
 * **The model's own spacing.** Without noise the herd settles where attraction and repulsion
   balance, about ``theta2 / theta1`` (3.25 m) from the centre at any size (measured 2.7 m at 10
   cows, 3.6 m at 300).
@@ -78,7 +78,7 @@ def herd_clearance(world: World) -> float:
     single cows out 50 to 80 m (30 cows, R = 29.4 m) before the herd's pull brings them back.
     On generated maps no planned path or field with R alone kept every cow out of danger;
     with 1.5 R, 44 m for 30 cows, the centre's margin covers all but the rarest strays
-    (docs/maps.md: tools/bench_maps.py, and the seeds it was chosen on)."""
+    (docs/maps.md: tools/studies/bench_maps.py, and the seeds it was chosen on)."""
     return STRAY_FACTOR * expected_herd_radius(world)
 
 

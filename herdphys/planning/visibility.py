@@ -8,9 +8,9 @@ ends (a shortest path only grazes a corner; this drops most pairs before any geo
 shapely says the free space covers the segment, and networkx's A* searches the graph.
 
 extremitypathfinder does the same job as a library; measured on generated maps
-(``tools/bench_planning.py``, docs/planning.md) it found the same paths 40 to 50 times more
-slowly (its graph is built vertex by vertex in Python, where shapely tests every candidate
-edge in one vectorised call), and with numba installed, as herdphys has it, it also needs
+(``tools/benchmarks/bench_planning.py``, docs/planning.md) it found the same paths 40 to 50
+times more slowly (its graph is built vertex by vertex in Python, where shapely tests every
+candidate edge in one vectorised call), and with numba installed, as herdphys has it, it also needs
 scipy. So this is the default.
 """
 

@@ -10,13 +10,14 @@ placement jams when the discs of diameter ``s`` about the cows cover about 55 % 
 (54.7 % in the open plane), far below the 90.7 % of a hexagonal packing, and the number of
 darts it needs grows without bound as it nears that: a herd that could be packed by hand
 cannot be placed at random. Measured with coverage counted against the start disc itself
-(``count * (s/2)^2 / R^2``; ``tools/bench_placement.py``), over 100 seeds for every herd of 2 to
-39 cows and at 50, 80, 120, 200 and 500 (10 seeds at 3 000): no placement failed up to 54 %,
-and at 56 % 41 of 4 310 did (27 of the 100 at 500 cows, all 10 at 3 000). The limit,
-:data:`PLACEABLE_COVERAGE` = 50 %, keeps a tenth below where failures begin. Near it, large
-herds take a while: 300 000 cows took 11.5 s at 50 % and 2.5 s at 45 % on two busy cores.
-Counting against the disc itself, not the disc grown by ``s/2``, matters for small herds: two
-cows in a disc hardly wider than their spacing fail whenever the first lands near the centre.
+(``count * (s/2)^2 / R^2``; ``tools/benchmarks/bench_placement.py``), over 100 seeds for
+every herd of 2 to 39 cows and at 50, 80, 120, 200 and 500 (10 seeds at 3 000): no
+placement failed up to 54 %, and at 56 % 41 of 4 310 did (27 of the 100 at 500 cows, all 10
+at 3 000). The limit, :data:`PLACEABLE_COVERAGE` = 50 %, keeps a tenth below where failures
+begin. Near it, large herds take a while: 300 000 cows took 11.5 s at 50 % and 2.5 s at
+45 % on two busy cores. Counting against the disc itself, not the disc grown by ``s/2``,
+matters for small herds: two cows in a disc hardly wider than their spacing fail whenever the
+first lands near the centre.
 
 **Memory.** A simulation keeps about :data:`SIMULATION_BYTES_PER_COW` per cow (measured at
 100 000 cows: 1.9 KB in paper mode, 3.4 KB in contact mode with the far-field kernel, with
