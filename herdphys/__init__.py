@@ -39,9 +39,9 @@ _PUBLIC = {
     "Layer": "herdphys.controllers.base",
     "register": "herdphys.controllers.base",
     "register_layer": "herdphys.controllers.base",
-    "Reporter": "herdphys.engine.reporter",
-    "MetricState": "herdphys.engine.reporter",
-    "register_metric": "herdphys.engine.reporter",
+    "Reporter": "herdphys.engine.metrics",
+    "MetricState": "herdphys.engine.metrics",
+    "register_metric": "herdphys.engine.metrics",
     "HerdModel": "herdphys.model.herd_models",
     "HerdContext": "herdphys.model.herd_models",
     "SteeringModel": "herdphys.model.herd_models",
@@ -66,7 +66,7 @@ __all__ = ["COW", "ROBOT", "Context", "Controller", "ControllerSpec", "Coordinat
 if _typing.TYPE_CHECKING:
     from herdphys.controllers.base import Context, Controller, Layer, register, register_layer
     from herdphys.engine.dynamics import Dynamics, register_dynamics
-    from herdphys.engine.reporter import MetricState, Reporter, register_metric
+    from herdphys.engine.metrics import MetricState, Reporter, register_metric
     from herdphys.engine.sim import Simulation
     from herdphys.io.loading import load_world, parse_world
     from herdphys.model.herd_models import (
