@@ -16,12 +16,12 @@ is **apart**. A cow apart for the **patience** time in a row has been **left beh
   throws single cows out past R now and then (the largest gap single linkage must bridge, the
   longest edge of the cows' minimum spanning tree, reached 64 m on generated maps), but the
   herd's pull, which does not fade with distance, brings them back within minutes (the
-  longest a cow was apart in 600 runs of tools/bench_maps.py: 300 s; docs/maps.md). A cow
+  longest a cow was apart in 600 runs of tools/studies/bench_maps.py: 300 s; docs/maps.md). A cow
   held behind a fence, or a herd parted round a region, stays apart far longer.
 
 :class:`HerdSplit` keeps the numbers over a run, one state at a time (the per-step form, for a
 simulation's metrics); :func:`split_of_rows` computes them from recorded rows of cow positions
-(what tools/bench_maps.py does):
+(what tools/studies/bench_maps.py does):
 
 * ``cows_left_behind``: the most cows left behind at once (0: the herd held together);
 * ``longest_apart``: the longest time (s) one cow was apart in a row;
@@ -30,13 +30,13 @@ simulation's metrics); :func:`split_of_rows` computes them from recorded rows of
 
 from __future__ import annotations
 
-import itertools
 import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from herdphys.model.kernels import njit
+from herdphys.model.mapgeometry import Fences, segments_cross, side
 
 if TYPE_CHECKING:
     from herdphys.schema.world import World
@@ -46,15 +46,8 @@ if TYPE_CHECKING:
 def _crosses(ax: float, ay: float, bx: float, by: float, segments: np.ndarray) -> bool:
     """Whether the segment a-b crosses any fence segment's centre line."""
     for k in range(segments.shape[0]):
-        cx = segments[k, 0]
-        cy = segments[k, 1]
-        dx = segments[k, 2]
-        dy = segments[k, 3]
-        d1 = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
-        d2 = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax)
-        d3 = (dx - cx) * (ay - cy) - (dy - cy) * (ax - cx)
-        d4 = (dx - cx) * (by - cy) - (dy - cy) * (bx - cx)
-        if d1 * d2 < 0.0 and d3 * d4 < 0.0:
+        if segments_cross(ax, ay, bx, by, segments[k, 0], segments[k, 1], segments[k, 2],
+                          segments[k, 3]):
             return True
     return False
 
@@ -80,13 +73,9 @@ STACK = 256
 
 @njit(cache=True)
 def _side(ax: float, ay: float, segments: np.ndarray, k: int) -> float:
-    """Which side of fence segment ``k``'s line the point a is on: ``d3`` of :func:`_crosses`,
-    written the same way, so the same bits."""
-    cx = segments[k, 0]
-    cy = segments[k, 1]
-    dx = segments[k, 2]
-    dy = segments[k, 3]
-    return (dx - cx) * (ay - cy) - (dy - cy) * (ax - cx)
+    """Which side of fence segment ``k``'s line the point a is on: the same
+    :func:`~herdphys.model.mapgeometry.side` the crossing test reads, so the same bits."""
+    return side(ax, ay, segments[k, 0], segments[k, 1], segments[k, 2], segments[k, 3])
 
 
 @njit(cache=True)
@@ -643,9 +632,9 @@ def main_group(cows: np.ndarray, link: float, segments: np.ndarray, member: np.n
     none in paper mode.
 
     The groups are those of the pair loop it replaced (every pair closer than ``link`` and
-    crossing no fence by :func:`_crosses`; ``tests/test_split.py`` keeps it and compares) to
-    the bit, in about O(m) time instead of O(m^2): the metric runs at every recorded step, and
-    a video records every step. The cows are put on a grid of cells of side
+    crossing no fence; ``tools/shared/split_reference.py`` keeps it, ``tests/test_split.py``
+    compares) to the bit, in about O(m) time instead of O(m^2): the metric runs at every
+    recorded step, and a video records every step. The cows are put on a grid of cells of side
     ``link / sqrt(2)``, so all pairs of a cell are links (a clique) unless a fence meets the
     cell; then the cows on each side of every fence meeting it are. Groups of cells up to two
     apart are compared by :func:`_resolve`, whose bounding-box and hull tests settle most
@@ -715,13 +704,11 @@ def link_distance(world: World) -> float:
 
 def holding_fences(world: World) -> np.ndarray:
     """The fences that part cows, as segments ``(ax, ay, bx, by)`` (k, 4): every fence in
-    contact mode, none in paper mode."""
-    segments: list[tuple[float, float, float, float]] = []
-    if world.enforces_fences:
-        for fence in world.fences:
-            for (ax, ay), (bx, by) in itertools.pairwise(fence.points):
-                segments.append((ax, ay, bx, by))
-    return np.array(segments, dtype=np.float64).reshape(-1, 4)
+    contact mode (the map's :class:`~herdphys.model.mapgeometry.Fences`), none in paper
+    mode."""
+    if not world.enforces_fences:
+        return np.zeros((0, 4), dtype=np.float64)
+    return Fences.from_world(world).segments
 
 
 def patience(world: World) -> float:
