@@ -15,8 +15,6 @@ import math
 
 import numpy as np
 import pytest
-from tools.strombom_2026 import world as strombom_2026_trial
-from tools.strombom_trials import trial
 
 from herdphys.engine.sim import Simulation
 from herdphys.io import plugins
@@ -25,6 +23,8 @@ from herdphys.model.neighbours import nearest_centres, repulsion
 from herdphys.run import run_world
 from herdphys.schema.errors import WorldError
 from tests.conftest import ROOT, minimal_world
+from tools.studies.strombom_2026 import world as strombom_2026_trial
+from tools.studies.strombom_trials import trial
 
 plugins.load(str(ROOT / "tests" / "plugins" / "drive.py"))
 
