@@ -23,7 +23,10 @@ Events of a step (:mod:`herdphys.engine.metrics` sums them over the run):
   robot was then moving toward the cow faster than ``strike_speed`` (its own velocity along the
   contact normal: a cow that walks into a robot is not struck by it), and its *impact impulse*
   is what stops the two bodies' closing speed in an inelastic collision,
-  ``m_robot m_cow / (m_robot + m_cow) * (v_robot - v_cow) . normal`` (N s);
+  ``m_robot m_cow / (m_robot + m_cow) * (v_robot - v_cow) . normal`` (N s); a strike is
+  *commanded* when the robot's own command of the step (what its controller asked, not what
+  the herd's shoves made of it) also pointed at the cow faster than ``strike_speed``: the
+  rest are strikes the herd caused, a robot pushed by cows onto another cow;
 * the robot-cow *push*: the impulses of the robot-cow pairs touching at the end of the step, in
   its last substep, times the substeps (the step's impulse at that rate; N s);
 * a robot-fence contact begins when a robot touches a fence it did not touch at the end of the
@@ -60,7 +63,8 @@ BEGUN_ROBOT_FENCE = 2
 COWS_ON_FENCES = 3
 PUSH = 4
 IMPACT_MAX = 5
-N_EVENTS = 6
+COMMANDED_STRIKES = 6
+N_EVENTS = 7
 
 
 @njit(cache=True)
@@ -243,14 +247,17 @@ class ContactSensor:
         self._tally = np.zeros(1, dtype=np.int64)
         self.events = np.zeros(N_EVENTS)
         """This step's events: robot-cow contacts begun, strikes, robot-fence contacts begun,
-        cows touching a fence at its end, the robot-cow push and the largest impact impulse
-        (N s) (slots ``BEGUN_ROBOT_COW`` ... ``IMPACT_MAX``)."""
+        cows touching a fence at its end, the robot-cow push, the largest impact impulse
+        (N s) and the commanded strikes (slots ``BEGUN_ROBOT_COW`` ...
+        ``COMMANDED_STRIKES``)."""
         self.last_strike = np.full(self.m, np.nan)
         """Time (s) of each cow's latest strike (NaN: never struck)."""
         self.strike_speed = float(strike_speed)
         self.begun = 0
         self.strikes = 0
+        self.commanded = 0
         self.impact = 0.0
+        self._commands = np.zeros((len(robots), 2))
         self.now = 0.0
         """The time of the substep being stepped (the mode sets it): a strike's time."""
         self._cow_of = {b.id: i for i, b in enumerate(cows)}
@@ -260,11 +267,14 @@ class ContactSensor:
             self._reduced_mass = float(mass)
             space.on_collision(ROBOT, COW, begin=self._robot_meets_cow)
 
-    def begin_step(self) -> None:
-        """Zero the counts the ``begin`` callback keeps during a step."""
+    def begin_step(self, commands: np.ndarray) -> None:
+        """Zero the counts the ``begin`` callback keeps during a step; ``commands`` (n, 2) are
+        the robots' commands of the step (read, not kept beyond it)."""
         self.begun = 0
         self.strikes = 0
+        self.commanded = 0
         self.impact = 0.0
+        self._commands = commands
 
     def _robot_meets_cow(self, arbiter: pymunk.Arbiter, space: pymunk.Space,
                          data: object) -> None:
@@ -277,6 +287,9 @@ class ContactSensor:
         if robot.velocity.dot(normal) > self.strike_speed:
             self.strikes += 1
             self.last_strike[self._cow_of[cow.id]] = self.now
+            command = self._commands[self._robot_of[robot.id]]
+            if command[0] * normal.x + command[1] * normal.y > self.strike_speed:
+                self.commanded += 1
         closing = (robot.velocity - cow.velocity).dot(normal)
         self.impact = max(self.impact, self._reduced_mass * closing)
 
@@ -288,6 +301,7 @@ class ContactSensor:
                              contacts._floats, self._keys, self._cow_stamp, self.events,
                              tally, self.begun, self.strikes, self.impact):
             self._grow(int(tally[T_PAIRS]))
+        self.events[COMMANDED_STRIKES] = self.commanded
         self._iparams[I_END_COUNT] = tally[T_PAIRS]
         contacts.count = int(tally[T_PAIRS])
 

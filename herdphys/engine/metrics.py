@@ -30,10 +30,12 @@ Definitions (per simulation step, after the bodies moved):
 * Contact mode (0 in paper mode, where nothing touches; see :mod:`herdphys.engine.contacts` for
   when a contact begins and how closing speed is measured): ``robot_cow_contacts`` robot-cow
   contacts begun; ``robot_cow_strikes`` those begun with the robot moving toward the cow
-  faster than ``metrics.strike_speed``; ``robot_cow_impulse_max`` the impact impulse of the
-  hardest of them and ``robot_cow_impulse_total`` the robots' push on cows summed over the
-  run (N s); ``robot_fence_contacts`` robot-fence contacts begun; ``cow_fence_seconds``
-  cow-seconds in contact with a fence; ``leader_blocked_seconds`` (and
+  faster than ``metrics.strike_speed``, and ``robot_cow_strikes_commanded`` those of them
+  where the robot's own command of the step also pointed at the cow faster than that (the
+  rest the herd caused: a robot shoved onto a cow); ``robot_cow_impulse_max`` the impact
+  impulse of the hardest of them and ``robot_cow_impulse_total`` the robots' push on cows
+  summed over the run (N s); ``robot_fence_contacts`` robot-fence contacts begun;
+  ``cow_fence_seconds`` cow-seconds in contact with a fence; ``leader_blocked_seconds`` (and
   ``robot_blocked_seconds``, summed over robots) the time a robot achieved less than
   ``metrics.blocked_ratio`` of the velocity its drive would have reached without contacts.
 * ``formation_error_mean``: the followers' mean distance from their formation slots (the
@@ -75,6 +77,7 @@ import numpy as np
 from herdphys.engine.contacts import (
     BEGUN_ROBOT_COW,
     BEGUN_ROBOT_FENCE,
+    COMMANDED_STRIKES,
     COWS_ON_FENCES,
     IMPACT_MAX,
     PUSH,
@@ -341,6 +344,13 @@ class RobotCowStrikes(ContactCount):
     meaning = "of those, begun with the robot moving at the cow faster than metrics.strike_speed"
 
 
+class RobotCowStrikesCommanded(ContactCount):
+    name = "robot_cow_strikes_commanded"
+    label = "strikes commanded"
+    meaning = ("of those, the ones where the robot's own command also pointed at the cow "
+               "faster than metrics.strike_speed (the rest the herd caused)")
+
+
 class RobotCowImpulseMax(ContactTally):
     name = "robot_cow_impulse_max"
     label = "robot-cow impulse max"
@@ -467,10 +477,10 @@ SHIPPED: tuple[type[Shipped], ...] = (
     ReachedGoal, TimeToGoal, Steps, SimTime, MaxPathDeviation, FractionOutsideBounds,
     MeanLeadDistance, Danger, DangerEntries, DangerCowSeconds, MinCowDistance, CowsLeftBehind,
     LongestApart, CowsApartAtEnd, FormationErrorMean, RobotCowContacts, RobotCowStrikes,
-    RobotCowImpulseMax, RobotCowImpulseTotal, RobotFenceContacts, CowFenceSeconds,
-    LeaderBlockedSeconds, RobotBlockedSeconds, TrackingErrorMean, TrackingErrorMax,
-    LeaderSpeedLimitedSeconds, LeaderTurnLimitedSeconds, CowFlightSeconds, HerdPressureMean,
-    CowRunningSeconds, MaxCowSpeed,
+    RobotCowStrikesCommanded, RobotCowImpulseMax, RobotCowImpulseTotal, RobotFenceContacts,
+    CowFenceSeconds, LeaderBlockedSeconds, RobotBlockedSeconds, TrackingErrorMean,
+    TrackingErrorMax, LeaderSpeedLimitedSeconds, LeaderTurnLimitedSeconds, CowFlightSeconds,
+    HerdPressureMean, CowRunningSeconds, MaxCowSpeed,
 )
 """The metrics herdphys ships, in ``metrics.json``'s order."""
 for _reporter in SHIPPED:
@@ -618,6 +628,7 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
             floats[SLOT.leader_turn_limited_seconds] += dt
     floats[SLOT.robot_cow_contacts] += events[BEGUN_ROBOT_COW]
     floats[SLOT.robot_cow_strikes] += events[STRIKES]
+    floats[SLOT.robot_cow_strikes_commanded] += events[COMMANDED_STRIKES]
     floats[SLOT.robot_fence_contacts] += events[BEGUN_ROBOT_FENCE]
     floats[SLOT.cow_fence_seconds] += events[COWS_ON_FENCES] * dt
     floats[SLOT.robot_cow_impulse_total] += events[PUSH]

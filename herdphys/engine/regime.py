@@ -122,7 +122,7 @@ class RigidBodies(Regime):
     def advance(self, state: SimState, robots: RobotDriver, commands: np.ndarray,
                 forces: np.ndarray) -> None:
         sensor = self._sensor
-        sensor.begin_step()
+        sensor.begin_step(commands)
         robots.begin_rigid_step(state, commands, forces)
         push, space, h, t = robots.push, self.space, self.h, state.t
         for k in range(self.substeps):

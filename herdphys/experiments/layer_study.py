@@ -44,6 +44,7 @@ METHOD_LABELS = {"fixed_gain": "Method 1", "adaptive_gain": "Method 2",
                  "potential_field": "Method 3"}
 METRICS: tuple[tuple[str, str, str], ...] = (
     ("robot_cow_strikes", "strikes", ""),
+    ("robot_cow_strikes_commanded", "strikes commanded", ""),
     ("robot_cow_contacts", "robot-cow contacts", ""),
     ("robot_cow_impulse_max", "hardest impact", " N s"),
     ("robot_cow_impulse_total", "push on cows", " N s"),

@@ -36,11 +36,11 @@ from herdphys.experiments.stats import summarize
 LOWER = frozenset({
     "time_to_goal", "steps", "sim_time", "max_path_deviation", "fraction_outside_bounds",
     "danger_entries", "danger_cow_seconds", "robot_cow_contacts", "robot_cow_strikes",
-    "robot_cow_impulse_max", "robot_cow_impulse_total", "robot_fence_contacts",
-    "cow_fence_seconds", "leader_blocked_seconds", "robot_blocked_seconds",
-    "formation_error_mean", "tracking_error_mean", "tracking_error_max",
-    "leader_speed_limited_seconds", "leader_turn_limited_seconds", "cows_left_behind",
-    "longest_apart", "cows_apart_at_end", "timing.wall_time_s",
+    "robot_cow_strikes_commanded", "robot_cow_impulse_max", "robot_cow_impulse_total",
+    "robot_fence_contacts", "cow_fence_seconds", "leader_blocked_seconds",
+    "robot_blocked_seconds", "formation_error_mean", "tracking_error_mean",
+    "tracking_error_max", "leader_speed_limited_seconds", "leader_turn_limited_seconds",
+    "cows_left_behind", "longest_apart", "cows_apart_at_end", "timing.wall_time_s",
 })
 HIGHER = frozenset({"reached_goal", "timing.steps_per_second"})
 DANGER_LOWER = ("entries", "cow_seconds", "touches")

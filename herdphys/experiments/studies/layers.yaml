@@ -31,7 +31,7 @@ variants:
   unblock: {controller: {collision_aware: [unblock]}}
   slide: {controller: {collision_aware: [slide]}}
   all three: {controller: {collision_aware: [unblock, slide, gentle]}}
-metrics: [robot_cow_strikes, robot_cow_contacts, robot_cow_impulse_max, robot_cow_impulse_total,
+metrics: [robot_cow_strikes, robot_cow_strikes_commanded, robot_cow_contacts, robot_cow_impulse_max, robot_cow_impulse_total,
           robot_fence_contacts, cow_fence_seconds, leader_blocked_seconds, formation_error_mean,
           time_to_goal, danger_entries, reached_goal]
 quick: {seeds: 3, duration: 1500, worlds: [crossing-m1, gate-m1, paper-fenced-lane-m1]}

@@ -77,7 +77,8 @@ variants:
   lead_herd: {controller: {method: lead_herd}}
   collect_drive, 1 robot: {controller: {method: collect_drive}, robots: {count: 1}}
   lead_herd, 1 robot: {controller: {method: lead_herd}, robots: {count: 1}}
-metrics: [reached_goal, time_to_goal, cows_left_behind, robot_cow_strikes, cow_flight_seconds,
+metrics: [reached_goal, time_to_goal, cows_left_behind, robot_cow_strikes,
+          robot_cow_strikes_commanded, cow_flight_seconds,
           cow_running_seconds, max_cow_speed, herd_pressure_mean, robot_cow_impulse_max,
           danger_entries]
 quick:

@@ -34,5 +34,5 @@ variants:
 metrics: [time_to_goal, max_path_deviation, fraction_outside_bounds, danger_entries,
           mean_lead_distance, tracking_error_mean, leader_speed_limited_seconds,
           leader_turn_limited_seconds, formation_error_mean, robot_cow_strikes,
-          leader_blocked_seconds, reached_goal]
+          robot_cow_strikes_commanded, leader_blocked_seconds, reached_goal]
 quick: {seeds: 3, duration: null}
