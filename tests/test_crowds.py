@@ -105,6 +105,16 @@ def test_away_from_cows_and_away_from_every_cow_the_command_is_untouched():
     np.testing.assert_array_equal(adjusted(sim, layer, (-1.5, 0.3)), [-1.5, 0.3])  # away
 
 
+def test_a_robot_already_closing_too_fast_is_asked_to_brake_below_the_bound():
+    sim, layer = robot_amid([(0, 0.3)])          # a cow 0.3 m ahead
+    still = adjusted(sim, layer, (1.0, 0.0))
+    sim.state.robot_velocities[0] = (0.8, 0.0)   # already closing at 0.8 m/s
+    moving = adjusted(sim, layer, (1.0, 0.0))
+    assert still[0] > TOUCH_SPEED                  # from standing it may close at the bound
+    assert moving[0] == pytest.approx(max(2 * still[0] - 0.8, 0.0), abs=1e-9)
+    assert moving[0] < still[0]
+
+
 def test_the_nearest_allowed_point_is_exact_for_any_set_of_half_planes():
     rng = np.random.default_rng(4)
     buf = np.zeros((4, 20))

@@ -7,10 +7,13 @@ at ``braking`` and reacting one step late, and never less than ``touch_speed`` i
 
     allowed(g) = max(touch_speed, -b dt + sqrt((b dt)^2 + touch_speed^2 + 2 b g_eff))
 
-with ``g_eff`` the gap less what the cow closes by walking toward the robot this step. A cow
-that already touches the robot and walks at it (``press``) may be pushed back at up to its
-own speed toward the robot: that contact has begun, so it is no strike, and a robot that
-yields to every cow pressing on it goes wherever the crowd shoves it.
+with ``g_eff`` the gap less what the cow closes by walking toward the robot this step (and,
+with ``receding``, plus what it opens walking away). A robot already moving toward the cow
+faster than that (its drive lags its command, or the herd shoved it) is asked for as much
+less again, so that its drive brakes the harder. A cow that already touches the robot and
+walks at it (``press``) may be pushed back at up to its own speed toward the robot: that
+contact has begun, so it is no strike, and a robot that yields to every cow pressing on it
+goes wherever the crowd shoves it.
 
 All the cows' bounds are half-planes of the command plane, and the command becomes the one
 among them that loses least **progress along the command asked for** (the method's way to its
@@ -19,8 +22,8 @@ program over every cow at once, solved exactly in closed form (the allowed set i
 polygon about the origin; the answer is the asked command, or the nearest point of the
 polygon's boundary in that measure), and no faster than asked. So a robot between two cows
 goes on between them, and one with a cow ahead slides round it rather than stopping dead.
-Taking the cows one after another instead (each bound on what the one before left) turns the
-command sideways in a crowd and gets nowhere (docs/collision-aware.md, "Crowds").
+Taking the cows one after another instead (each bound applied to what the one before left)
+turns the command sideways in a crowd (docs/collision-aware.md, "Crowds").
 
 Why this design: what counts as a strike (``robot_cow_strikes``) is the robot's own speed at
 the cow at contact, and the barrier bounds exactly that, with a braking curve the drive can
@@ -58,6 +61,9 @@ class GentleSpec(LayerSpec):
     sideways: Damping = 0.25
     """What sideways change costs against lost progress along the command (the squares'
     weight; 1: the plain nearest allowed command, smaller: slide round cows sooner than slow)."""
+    receding: Annotated[bool, Strict()] = False
+    """Whether a cow walking away from the robot widens its gap by a step of its walk, as one
+    walking toward it narrows it (the gap predicted at its velocity; else only narrowing)."""
     press: Annotated[bool, Strict()] = True
     """Whether a robot may push back on a cow that presses on it (touching and walking at it)
     at up to the cow's own speed toward it: a contact already begun is no strike, and a
@@ -140,13 +146,14 @@ def closest_allowed(normals: np.ndarray, bounds: np.ndarray, count: int, tx: flo
 
 
 @njit(cache=True)
-def limit_closing(robots: np.ndarray, cows: np.ndarray, cow_velocities: np.ndarray,
-                  contact_gap: float, touch_speed: float, braking: float, dt: float,
-                  reach: float, sideways: float, touching: float, press: float,
-                  commands: np.ndarray, normals: np.ndarray,
+def limit_closing(robots: np.ndarray, velocities: np.ndarray, cows: np.ndarray,
+                  cow_velocities: np.ndarray, contact_gap: float, touch_speed: float,
+                  braking: float, dt: float, reach: float, sideways: float, touching: float,
+                  press: float, recede: float, commands: np.ndarray, normals: np.ndarray,
                   bounds: np.ndarray, buf: np.ndarray) -> int:
     """Apply the barrier (module docs) to every robot's command in place; returns how many
-    commands it changed."""
+    commands it changed. ``press`` is 1 or 0 (the spec's switch), ``recede`` the most a
+    receding cow's walk may widen its gap by per second (0 or -inf, negated)."""
     changed = 0
     m = cows.shape[0]
     root = math.sqrt(sideways)
@@ -172,11 +179,16 @@ def limit_closing(robots: np.ndarray, cows: np.ndarray, cow_velocities: np.ndarr
             dx /= dist
             dy /= dist
             cow_toward = -(cow_velocities[j, 0] * dx + cow_velocities[j, 1] * dy)
-            g_eff = max(max(g, 0.0) - max(cow_toward, 0.0) * dt, 0.0)
+            g_eff = max(max(g, 0.0) - max(cow_toward, recede) * dt, 0.0)
             allowed = max(touch_speed, -bdt + math.sqrt(bdt * bdt + touch_speed * touch_speed
                                                         + 2.0 * braking * g_eff))
             if g <= touching:
                 allowed = max(allowed, press * cow_toward)
+            # Already faster toward it than allowed (the drive lags its command, or the herd
+            # shoved it): ask for as much less, so the drive brakes the harder.
+            moving = velocities[i, 0] * dx + velocities[i, 1] * dy
+            if moving > allowed:
+                allowed = max(2.0 * allowed - moving, 0.0)
             if allowed >= speed:
                 continue      # no command of this speed can break it
             # In the frame (along the command, sideways scaled by sqrt(sideways)), where the
@@ -225,11 +237,13 @@ class Gentle(Layer):
         self._buf = np.zeros((4, m + 4))
 
     def adjust(self, state: SimState, commands: np.ndarray) -> None:
+        spec = self.spec
         self.telemetry[0] = limit_closing(
-            state.robots, state.cows, state.cow_velocities, self.contact_gap,
-            self.touch_speed, self.braking, self.dt, self.reach, float(self.spec.sideways),
-            _TOUCHING, 1.0 if self.spec.press else 0.0,
-            commands, self._normals, self._bounds, self._buf)
+            state.robots, state.robot_velocities, state.cows, state.cow_velocities,
+            self.contact_gap, self.touch_speed, self.braking, self.dt, self.reach,
+            float(spec.sideways), _TOUCHING, 1.0 if spec.press else 0.0,
+            -math.inf if spec.receding else 0.0, commands, self._normals, self._bounds,
+            self._buf)
 
 
 register_layer(GentleSpec, Gentle)
