@@ -182,7 +182,7 @@ class Recorder:
                          else self._no_strikes),
             cow_roles=(sim.perception.evader[cows].astype(np.uint8) if self._roles
                        else self._no_roles),
-            cow_flight_seconds=metrics.flight_so_far,
+            cow_flight_seconds=metrics.flight_so_far if self._roles else np.nan,
             telemetry={name: float(sim.controller.telemetry[k])
                        for k, name in enumerate(self.telemetry_names)},
         )
