@@ -77,21 +77,94 @@ def test_the_path_keeps_its_clearance_from_the_maps_edge_and_goes_the_long_way_i
     assert distance_to(disc, LineString(points)) >= 25.0
 
 
-def test_a_start_within_the_clearance_of_the_edge_is_named_with_the_clearance_that_works():
+def test_a_start_within_the_clearance_of_the_edge_leaves_the_band_the_shortest_way():
+    """The herd starts 20 m from the west edge, inside the 25 m band: the path's first leg runs
+    straight east out of the band, and from there on it keeps the 25 m."""
     raw = field(herd={"count": 6, "start": {"center": [20.0, 100.0], "radius": 5.0}},
                 robots={"count": 1, "start": {"center": [30.0, 100.0], "radius": 0.0}})
+    world = parse_world(raw, "field.yaml")
+    points = world.path.waypoints
+    assert points[0] == (20.0, 100.0) and points[-1] == (350.0, 100.0)
+    (x1, y1) = points[1]
+    assert y1 == pytest.approx(100.0, abs=1e-3) and 25.0 <= x1 < 25.1    # due east, just out
+    assert edge_distance(points[1:], 400.0, 200.0) >= 25.0
+    line = LineString(points[1:])
+    for region in (CIRCLE, TRIANGLE):
+        assert distance_to(region, line) >= 25.0
+    planned = world.path.planned
+    assert planned.edge_clearance >= 25.0 and planned.clearance >= 25.0
+    assert planned.length == pytest.approx(LineString(points).length, abs=0.01)
+
+
+def test_a_herd_starting_40_m_from_the_border_of_a_generated_size_map_is_planned():
+    """The default clearance of a 30-cow herd with a 30 m bound is 74 m; a herd 40 m from the
+    south border and 50 m from the east one, and a goal in the far corner (both in the band),
+    plan: each end leaves the band by a straight leg to the nearest corner of the free map."""
+    raw = minimal_world(
+        map={"width": 500.0, "height": 500.0},
+        herd={"count": 30, "start": {"center": [450.0, 40.0], "radius": 15.0}},
+        robots={"count": 1, "start": {"center": [450.0, 60.0], "radius": 0.0}},
+        path={"plan": {}, "bound": 30.0},
+        goal={"center": [60.0, 450.0], "radius": 20.0},
+        controller={"method": "fixed_gain"})
+    world = parse_world(raw, "corner.yaml")
+    planned = world.path.planned
+    asked = planned.plan.clearance
+    assert asked > 70.0
+    points = world.path.waypoints
+    assert points[0] == (450.0, 40.0) and points[-1] == (60.0, 450.0)
+    assert points[1] == pytest.approx((500.0 - asked, asked), abs=0.1)
+    assert points[-2] == pytest.approx((asked, 500.0 - asked), abs=0.1)
+    assert len(points) == 4                 # across the open field in one straight line
+    assert edge_distance(points[1:-1], 500.0, 500.0) >= asked
+    assert planned.edge_clearance >= asked
+
+
+def test_a_goal_within_a_regions_clearance_is_reached_by_a_leg_out_of_it():
+    goal_by_disc = {"center": [190.0, 100.0], "radius": 5.0}       # 20 m from C's edge
+    world = parse_world(field(goal=goal_by_disc, danger=[CIRCLE]), "field.yaml")
+    points = world.path.waypoints
+    assert points[-1] == (190.0, 100.0)
+    assert distance_to(CIRCLE, LineString(points[:-1])) >= 25.0
+    last = LineString(points[-2:])
+    assert distance_to(CIRCLE, last) >= 19.99       # the leg runs away from the disc
+
+
+def test_a_start_inside_a_region_itself_still_has_no_path():
+    raw = field(herd={"count": 6, "start": {"center": [150.0, 100.0], "radius": 5.0}},
+                robots={"count": 1, "start": {"center": [160.0, 100.0], "radius": 0.0}})
     with pytest.raises(WorldError) as caught:
         parse_world(raw, "field.yaml")
+    assert "the herd start is inside danger region 'C'" in str(caught.value)
+
+
+def test_the_papers_map_plans_from_its_own_a_and_b():
+    """The paper's own path keeps 58 m from its regions and runs 50 m from the edge. Planned at
+    58 m, A = (50, 50) is 50 m from two edges and B = (550, 340) 50 m from the east one, both
+    inside the band: each leaves it, and the rest keeps the 58 m from regions and edge."""
+    raw = read_yaml(Path("worlds/paper-fixed-gain.yaml").read_text(), "paper.yaml")
+    raw["path"] = {"plan": {"clearance": 58.0}, "bound": raw["path"]["bound"]}
+    world = parse_world(raw, "paper.yaml")
+    points = world.path.waypoints
+    assert points[0] == (50.0, 50.0) and points[-1] == (550.0, 340.0)
+    assert points[1] == pytest.approx((58.0, 58.0), abs=0.1)     # out of the corner
+    planned = world.path.planned
+    assert planned.clearance >= 58.0 and planned.edge_clearance >= 58.0
+    assert edge_distance(points[1:-1], 600.0, 400.0) >= 58.0
+
+
+def test_the_default_clearance_on_the_papers_map_is_refused_for_its_gaps_not_its_ends():
+    """92 m (the bound 48 plus the herd's clearance) is wider than the gap between D1 and the
+    south edge allows: the message names the clearance that works and no end."""
+    raw = read_yaml(Path("worlds/paper-fixed-gain.yaml").read_text(), "paper.yaml")
+    raw["path"] = {"plan": {}, "bound": raw["path"]["bound"]}
+    with pytest.raises(WorldError) as caught:
+        parse_world(raw, "paper.yaml")
     message = str(caught.value)
-    assert message.startswith("field.yaml: path.plan: no path from the herd start (20, 100) to "
-                              "the goal (350, 100) keeps 25 m from danger and the map's edge: "
-                              "the herd start is 20 m from the map's edge; the largest "
-                              "clearance that works is ")
+    assert "the largest clearance that works is" in message and "herd start is" not in message
     workable = float(message.split("works is ")[1].split(" m")[0])
-    assert 19.0 < workable < 20.0
-    raw["path"] = {"plan": {"clearance": workable}, "bound": 10.0}
-    planned = parse_world(raw, "field.yaml").path.planned
-    assert planned.edge_clearance >= workable and planned.clearance >= workable
+    raw["path"] = {"plan": {"clearance": workable}, "bound": raw["path"]["bound"]}
+    assert parse_world(raw, "paper.yaml").path.planned.clearance >= workable
 
 
 def test_the_shipped_s_bends_keep_their_clearance_from_the_maps_edge_in_both_modes():

@@ -6,7 +6,9 @@ every fence (through a fence's gaps, its thickness counted). The default clearan
 plus the herd's clearance, 1.5 times its expected radius
 (:func:`herdphys.model.spread.herd_clearance`): a herd whose centre stays within ``d`` of the
 path, and whose cows stray no farther than that from its centre, keeps every cow out of danger
-and on the map (the edge is drawn, not a wall: nothing else keeps a cow on it).
+and on the map (the edge is drawn, not a wall: nothing else keeps a cow on it). A start or
+goal within a clearance leaves its band the shortest way, and the clearance is kept from there
+on (:func:`herdphys.planning.obstacles.route`).
 
 Steps: inflate the obstacles and take the free space (:mod:`.obstacles`), find a path in it
 (:mod:`.visibility`, the default, or :mod:`.sampling`'s RRT*), round its corners
@@ -112,20 +114,22 @@ def plan_path(world: World) -> PlanResult:
         raise NoPath("the herd starts at the goal centre; there is no path to plan")
     field = obs.Obstacles.from_world(world)
     clearance, fence_clearance = spec.clearance, spec.fence_clearance
-    piece = obs.component_with(field.free_space(clearance, fence_clearance), start)
-    if piece is None or not piece.covers(obs.Point(goal)):
+    route = obs.route(field, start, goal, clearance, fence_clearance)
+    if route is None:
         raise NoPath(_no_path_message(field, start, goal, clearance, fence_clearance))
+    piece = route.piece
+    inner_start, inner_goal = route.start, route.goal
 
     if spec.samples:
         from herdphys.planning.sampling import rrt_star_path
 
         assert spec.iterations is not None
-        raw = rrt_star_path(piece, start, goal, spec.iterations, world.seed)
+        raw = rrt_star_path(piece, inner_start, inner_goal, spec.iterations, world.seed)
         if raw is None:
             raise NoPath(f"rrt_star found no path in {spec.iterations} iterations, though one "
                          "exists; raise path.plan.iterations or use method visibility")
     else:
-        raw = shortest_path(piece, start, goal)
+        raw = shortest_path(piece, inner_start, inner_goal)
         if raw is None:     # the free space is connected, so this is a degenerate geometry
             raise NoPath("the visibility graph found no path though start and goal are "
                          "connected; try method rrt_star")
@@ -136,14 +140,20 @@ def plan_path(world: World) -> PlanResult:
         return bool(piece.covers(obs.LineString(points)))
 
     smooth = rounded(raw, spec.turn_radius, clear)
-    waypoints = _distinct([(_mm(x), _mm(y)) for x, y in smooth])
-    waypoints[0], waypoints[-1] = (_mm(start[0]), _mm(start[1])), (_mm(goal[0]), _mm(goal[1]))
-    danger, fence = obs.measured_clearance(field, waypoints)
+    inner = _distinct([(_mm(x), _mm(y)) for x, y in smooth])
+    inner[0], inner[-1] = ((_mm(inner_start[0]), _mm(inner_start[1])),
+                           (_mm(inner_goal[0]), _mm(inner_goal[1])))
+    # The legs out of the bands the ends lie in, if they do; the clearance is measured (and
+    # kept) from where the path leaves them.
+    waypoints = _distinct([(_mm(start[0]), _mm(start[1])), *inner,
+                           (_mm(goal[0]), _mm(goal[1]))])
+    kept = inner if len(inner) >= 2 else waypoints
+    danger, fence = obs.measured_clearance(field, kept)
     length = sum(math.dist(a, b) for a, b in itertools.pairwise(waypoints))
     return PlanResult(
         waypoints=waypoints, plan=spec, herd_radius=radius,
         clearance=danger if math.isfinite(danger) else None,
-        fence_clearance=fence, edge_clearance=obs.edge_clearance(field, waypoints),
+        fence_clearance=fence, edge_clearance=obs.edge_clearance(field, kept),
         length=length, tightest_turn=tightest_turn(waypoints),
         seconds=time.perf_counter() - began)
 
@@ -162,8 +172,8 @@ def _no_path_message(field: obs.Obstacles, start: tuple[float, float],
     The danger clearance is always in play (the map's edge keeps it, regions or not). With
     one number in play (no fences, or the fence clearance equal to the danger clearance, as by
     default) that number is searched. With two different ones, the one that blocks is searched
-    with the other kept; if both block, both shrink together. A start or goal that lies within
-    a clearance of an obstacle (often the map's edge) is named: no path can start there."""
+    with the other kept; if both block, both shrink together. A start or goal within a
+    clearance is no reason: the path leaves the band it lies in (:func:`obs.route`)."""
     ends = f"from the herd start {_xy(start)} to the goal {_xy(goal)}"
     kept = [f"{clearance:g} m from {'danger and ' if field.regions else ''}{obs.EDGE}"]
     if field.fences:
@@ -176,12 +186,11 @@ def _no_path_message(field: obs.Obstacles, start: tuple[float, float],
                 where = f"on or beyond {what}" if what == obs.EDGE else f"inside {what}"
                 return f"no path {ends}: the {name} is {where}"
         return f"no path {ends} even touching the obstacles: fences or regions close it off"
-    why = _ends_too_near(field, start, goal, clearance, fence_clearance)
     if not field.fences or fence_clearance == clearance:
         scale = obs.largest_workable(field, start, goal, clearance, fence_clearance)
         assert scale is not None
         workable = _floor(scale * clearance)
-        return (f"no path {ends} {keeps}{why}; the largest clearance that works is "
+        return (f"no path {ends} {keeps}; the largest clearance that works is "
                 f"{workable:g} m (set path.plan.clearance: {workable:g})")
     fences_only = obs.connected(field, start, goal, clearance, 0.0)
     danger_only = obs.connected(field, start, goal, 0.0, fence_clearance)
@@ -195,20 +204,8 @@ def _no_path_message(field: obs.Obstacles, start: tuple[float, float],
         changes.append(f"path.plan.clearance: {danger:g}")
     if not danger_only:
         changes.append(f"path.plan.fence_clearance: {fence:g}")
-    return (f"no path {ends} {keeps}{why}; it works with clearance {danger:g} m and fence "
+    return (f"no path {ends} {keeps}; it works with clearance {danger:g} m and fence "
             f"clearance {fence:g} m (set {' and '.join(changes)})")
-
-
-def _ends_too_near(field: obs.Obstacles, start: tuple[float, float], goal: tuple[float, float],
-                   clearance: float, fence_clearance: float) -> str:
-    """``": the goal is 50 m from the map's edge"``, for the start and the goal that lie within
-    a clearance of an obstacle; empty if neither does."""
-    parts = []
-    for name, point in (("herd start", start), ("goal", goal)):
-        near = field.closer_than(point, clearance, fence_clearance)
-        if near is not None:
-            parts.append(f"the {name} is {_floor(near[1]):g} m from {near[0]}")
-    return f": {' and '.join(parts)}" if parts else ""
 
 
 def _floor(x: float) -> float:

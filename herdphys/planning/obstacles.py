@@ -21,6 +21,11 @@ within the clearance of the edge is then outside the free space, as one within t
 of a region is, and the planner answers with the largest clearance that works (the shrunk
 rectangle grows back as the clearance shrinks, so bisection still finds the edge of
 feasibility).
+
+A start or goal within a clearance, but on the open map (not inside a region, a fence or
+beyond the edge), is allowed: a yard in a corner, a gate, a herd grazing by the border. The
+path leaves the band the shortest way, a straight leg to the nearest point of the free space
+that crosses no obstacle (:func:`route`), and keeps the clearance from there on.
 """
 
 from __future__ import annotations
@@ -30,6 +35,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import shapely
+import shapely.ops
 from shapely.geometry import LineString, Point, Polygon, box
 from shapely.geometry.base import BaseGeometry
 
@@ -161,6 +167,85 @@ class Obstacles:
         return None
 
 
+@dataclass(frozen=True)
+class Route:
+    """Where a path keeping the clearances can run: the piece of the free space, and the points
+    at which the start and the goal join it (themselves, when they lie in it)."""
+
+    piece: Polygon
+    start: tuple[float, float]
+    goal: tuple[float, float]
+
+    given_start: tuple[float, float]
+    given_goal: tuple[float, float]
+
+    @property
+    def leaves_a_band(self) -> bool:
+        """Whether the start or the goal lies within a clearance (the path joins the piece by
+        a leg of its own there)."""
+        return self.start != self.given_start or self.goal != self.given_goal
+
+
+ENTRY_DEPTH = 2.0 * MARGIN
+"""Metres a leg out of a clearance band goes past the band's boundary, so that the point where
+it joins the free space is inside it, not on its rounded outline."""
+
+
+def route(obstacles: Obstacles, start: Sequence[float], goal: Sequence[float],
+          clearance: float, fence_clearance: float) -> Route | None:
+    """The piece of the free space a path from ``start`` to ``goal`` uses, and where each end
+    joins it; None when there is no such path.
+
+    An end inside the free space joins it where it is. An end within a clearance (the edge's
+    band, a region's or a fence's) but on the open map leaves the band the shortest way: a
+    straight leg to the nearest point of a piece of the free space, crossing no obstacle
+    itself. The pieces are tried nearest the start first; the first that both ends can join
+    is the route."""
+    s = (float(start[0]), float(start[1]))
+    g = (float(goal[0]), float(goal[1]))
+    free = obstacles.free_space(clearance, fence_clearance)
+    parts = [p for p in getattr(free, "geoms", [free])
+             if isinstance(p, Polygon) and not p.is_empty]
+    if not parts:
+        return None
+    s_free = any(p.covers(Point(s)) for p in parts)
+    g_free = any(p.covers(Point(g)) for p in parts)
+    open_map: BaseGeometry | None = None
+    if not (s_free and g_free):
+        open_map = obstacles.free_space(0.0, 0.0)
+        shapely.prepare(open_map)
+    for piece in sorted(parts, key=lambda p: float(p.distance(Point(s)))):
+        s_in = _way_in(piece, s, s_free, open_map)
+        if s_in is None:
+            continue
+        g_in = _way_in(piece, g, g_free, open_map)
+        if g_in is not None:
+            return Route(piece, s_in, g_in, s, g)
+    return None
+
+
+def _way_in(piece: Polygon, point: tuple[float, float], free: bool,
+            open_map: BaseGeometry | None) -> tuple[float, float] | None:
+    """``point`` if the piece holds it; else, for a point in no piece of the free space
+    (``free`` false), the end of the shortest straight leg from it into the piece that crosses
+    no obstacle; else None."""
+    p = Point(point)
+    if piece.covers(p):
+        return point
+    if free or open_map is None or not open_map.covers(p):
+        return None     # in another piece; or inside an obstacle, off the map: no way out
+    near = shapely.ops.nearest_points(piece, p)[0]
+    dx, dy = near.x - point[0], near.y - point[1]
+    length = math.hypot(dx, dy)
+    if length == 0.0:
+        return None
+    depth = 1.0 + ENTRY_DEPTH / length
+    entry = (point[0] + dx * depth, point[1] + dy * depth)
+    if not piece.covers(Point(entry)) or not open_map.covers(LineString([point, entry])):
+        return None
+    return entry
+
+
 def component_with(free: BaseGeometry, point: Sequence[float]) -> Polygon | None:
     """The connected piece of the free space that holds ``point`` (None if it is outside)."""
     p = Point(point)
@@ -172,9 +257,9 @@ def component_with(free: BaseGeometry, point: Sequence[float]) -> Polygon | None
 
 def connected(obstacles: Obstacles, start: Sequence[float], goal: Sequence[float],
               clearance: float, fence_clearance: float) -> bool:
-    """Whether any path from start to goal keeps these clearances."""
-    piece = component_with(obstacles.free_space(clearance, fence_clearance), start)
-    return piece is not None and piece.covers(Point(goal))
+    """Whether a path from start to goal keeps these clearances once it has left the bands its
+    ends lie in (:func:`route`)."""
+    return route(obstacles, start, goal, clearance, fence_clearance) is not None
 
 
 def largest_workable(obstacles: Obstacles, start: Sequence[float], goal: Sequence[float],
