@@ -78,9 +78,11 @@ def load_from_args(path: str, args: argparse.Namespace) -> World:
 
 
 def world_warnings(world: World, source: str) -> Iterator[str]:
-    if world.fences and not world.enforces_fences:
-        yield (f"{source}: fences are not enforced in paper mode (physics.collisions: false); "
-               "cows and robots pass through them")
+    if world.all_fences and not world.enforces_fences:
+        which = "fences" if world.fences else "the map's edge fence (map.edge: fence)"
+        yield (f"{source}: {which} {'are' if world.fences else 'is'} not enforced in paper "
+               "mode (physics.collisions: false); cows and robots pass through "
+               f"{'them' if world.fences else 'it'}")
     planned = world.path.planned if world.path is not None else None
     if planned is not None and planned.tightest_turn is not None and \
             planned.plan.turn_radius is not None and \

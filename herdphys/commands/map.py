@@ -1,4 +1,5 @@
-"""``herdphys map random --seed N [--regions K] [--fences] [--size WxH] --out world.yaml``.
+"""``herdphys map random --seed N [--regions K] [--fences] [--edge fence] [--size WxH] --out
+world.yaml``.
 
 Writes a generated, solvable world (see :mod:`herdphys.io.maps`): the same bytes for the same
 options. Without ``--out`` the world goes to standard output.
@@ -17,7 +18,7 @@ KINDS = ("random",)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from herdphys.io.maps import METHODS, MapOptions
+    from herdphys.io.maps import EDGES, METHODS, MapOptions
 
     d = MapOptions()
     parser.add_argument("kind", choices=KINDS, help="what kind of map (random)")
@@ -28,6 +29,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fences", action="store_true",
                         help="add one or two fences across the map, each with a gate "
                              "(the world is then in contact mode)")
+    parser.add_argument("--edge", choices=EDGES, default=d.edge,
+                        help="the map's border: open (a line, default) or fence (four fences "
+                             "on it, solid in contact mode)")
     parser.add_argument("--size", default=f"{d.width:g}x{d.height:g}", metavar="WxH",
                         help=f"map size in metres (default {d.width:g}x{d.height:g})")
     parser.add_argument("--method", default=d.method, choices=METHODS,
@@ -63,7 +67,7 @@ def main(args: argparse.Namespace) -> int:
         width, height = parse_size(args.size)
         options = MapOptions(seed=args.seed, regions=args.regions, fences=args.fences,
                              width=width, height=height, method=args.method, cows=args.cows,
-                             robots=args.robots, bound=float(args.bound),
+                             robots=args.robots, bound=float(args.bound), edge=args.edge,
                              contact=None if args.mode is None else MODE_HAS_CONTACTS[args.mode])
         made = random_map(options)
     except MapError as exc:

@@ -32,7 +32,7 @@ for plugins (files, modules and installed packages).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, get_args
+from typing import TYPE_CHECKING, Any, ClassVar, get_args
 
 import numpy as np
 
@@ -91,6 +91,11 @@ class Controller(_Built):
     metrics as ``mean_<name>``.
     """
 
+    keeps_robots_on_map: ClassVar[bool] = False
+    """Whether the simulation cuts this controller's commands (after its layers) so that no
+    robot is sent beyond the map's edge (:func:`herdphys.model.mapedge.keep_on_map`). The
+    shipped controllers do; a plugin's commands are its own unless it says so."""
+
     def leader_velocity(self, state: SimState) -> tuple[float, float]:
         """The leader's velocity command for this step (m/s)."""
         raise NotImplementedError(f"{type(self).__name__} must define leader_velocity or "
@@ -146,6 +151,7 @@ class Layered(Controller):
         super().__init__(base.spec, context)
         self.base = base
         self.layers = layers
+        self.keeps_robots_on_map = base.keeps_robots_on_map  # type: ignore[misc]
         self.raised_in: Layer | None = None
         """The layer whose ``adjust`` raised, if one did."""
         self._slices: list[tuple[slice, np.ndarray]] = []

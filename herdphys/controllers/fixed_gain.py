@@ -37,6 +37,8 @@ class FixedGainSpec(ControllerSpec):
 class PathSpeedController(Controller):
     """Shared by Methods 1 and 2: the speed law ``gain / |p_L - p_f|`` along the path."""
 
+    keeps_robots_on_map = True
+
     telemetry_names: tuple[str, ...] = ("gain",)
 
     def __init__(self, spec: FixedGainSpec, context: Context) -> None:

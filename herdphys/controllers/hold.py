@@ -21,6 +21,8 @@ class HoldSpec(ControllerSpec):
 class Hold(Controller):
     """Commands zero velocity to every robot, whatever the formation."""
 
+    keeps_robots_on_map = True
+
     def leader_velocity(self, state: SimState) -> tuple[float, float]:
         return 0.0, 0.0
 

@@ -166,6 +166,8 @@ def _metres(x: float) -> str:
 class PotentialField(Controller):
     """Keeps the leader ahead of the herd centre along the field's unit direction."""
 
+    keeps_robots_on_map = True
+
     telemetry_names: tuple[str, ...] = ("separation",)
 
     def __init__(self, spec: PotentialFieldSpec, context: Context) -> None:

@@ -53,6 +53,10 @@ Definitions (per simulation step, after the bodies moved):
   over the robots: 0 outside, 1 at a robot's centre; :func:`herdphys.model.perception.zone_depth`);
   ``cow_running_seconds`` the cow-seconds faster than ``metrics.running_speed``;
   ``max_cow_speed`` the fastest any cow went in any step (m/s).
+* The map's edge (every run, whatever ``map.edge``): ``cows_outside_map_seconds`` the
+  cow-seconds with a cow's centre outside the rectangle [0, width] x [0, height];
+  ``max_outside_map_distance`` the farthest any cow's centre was outside it (m, 0 if none
+  left); ``robot_outside_map_seconds`` the robot-seconds outside it.
 
 Per-step values a controller exposes (its gain, say) are averaged as ``mean_<name>``.
 
@@ -463,6 +467,39 @@ class MaxCowSpeed(Shipped):
         return math.sqrt(self.tally())
 
 
+class CowsOutsideMapSeconds(Shipped):
+    name = "cows_outside_map_seconds"
+    label = "cows outside map"
+    unit = "cow s"
+    tallied = True
+    meaning = "cow-seconds with the cow's centre outside the map's rectangle"
+
+    def result(self) -> float:
+        return self.tally()
+
+
+class MaxOutsideMapDistance(Shipped):
+    name = "max_outside_map_distance"
+    label = "max outside map"
+    unit = "m"
+    tallied = True
+    meaning = "the farthest any cow's centre was outside the map's rectangle (m; 0 inside)"
+
+    def result(self) -> float:
+        return self.tally()
+
+
+class RobotOutsideMapSeconds(Shipped):
+    name = "robot_outside_map_seconds"
+    label = "robots outside map"
+    unit = "robot s"
+    tallied = True
+    meaning = "robot-seconds with the robot's centre outside the map's rectangle"
+
+    def result(self) -> float:
+        return self.tally()
+
+
 SHIPPED: tuple[type[Shipped], ...] = (
     ReachedGoal, TimeToGoal, Steps, SimTime, MaxPathDeviation, FractionOutsideBounds,
     MeanLeadDistance, Danger, DangerEntries, DangerCowSeconds, MinCowDistance, CowsLeftBehind,
@@ -470,7 +507,8 @@ SHIPPED: tuple[type[Shipped], ...] = (
     RobotCowImpulseMax, RobotCowImpulseTotal, RobotFenceContacts, CowFenceSeconds,
     LeaderBlockedSeconds, RobotBlockedSeconds, TrackingErrorMean, TrackingErrorMax,
     LeaderSpeedLimitedSeconds, LeaderTurnLimitedSeconds, CowFlightSeconds, HerdPressureMean,
-    CowRunningSeconds, MaxCowSpeed,
+    CowRunningSeconds, MaxCowSpeed, CowsOutsideMapSeconds, MaxOutsideMapDistance,
+    RobotOutsideMapSeconds,
 )
 """The metrics herdphys ships, in ``metrics.json``'s order."""
 for _reporter in SHIPPED:
@@ -491,7 +529,7 @@ ROW = layout("counts", "entries", "inside_steps", "touches")
 MARK = layout("inside", "touching")
 """Planes of the per-cow marks: whether each cow is inside / touching each region."""
 PARAM = layout("bound", "goal_x", "goal_y", "goal_r", "cow_r", "cow_v2", "robot_v2", "x_lo",
-              "x_hi", "y_lo", "y_hi", "dt", "rigid", "run_v2", "flight_r")
+              "x_hi", "y_lo", "y_hi", "dt", "rigid", "run_v2", "flight_r", "map_w", "map_h")
 """Slots of :func:`observe`'s constants (the run's :class:`~herdphys.engine.run_metrics.Metrics`
 fills them)."""
 
@@ -524,6 +562,11 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
     run_v2 = params[PARAM.run_v2]
     fastest = 0.0
     running = 0
+    map_w = params[PARAM.map_w]
+    map_h = params[PARAM.map_h]
+    cows_out = 0
+    robots_out = 0
+    farthest = 0.0
     for i in range(positions.shape[0]):
         x = positions[i, 0]
         y = positions[i, 1]
@@ -545,6 +588,16 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
         if (x < params[PARAM.x_lo] or x > params[PARAM.x_hi] or y < params[PARAM.y_lo]
                 or y > params[PARAM.y_hi]):
             return FAR_AWAY
+        if x < 0.0 or x > map_w or y < 0.0 or y > map_h:
+            if i < m:
+                cows_out += 1
+                ox = max(-x, x - map_w, 0.0)
+                oy = max(-y, y - map_h, 0.0)
+                out = math.sqrt(ox * ox + oy * oy)
+                if out > farthest:
+                    farthest = out
+            else:
+                robots_out += 1
     sx = 0.0
     sy = 0.0
     for i in range(m):
@@ -558,6 +611,10 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
     if fastest > floats[SLOT.max_cow_speed]:
         floats[SLOT.max_cow_speed] = fastest
     floats[SLOT.cow_running_seconds] += running * dt
+    floats[SLOT.cows_outside_map_seconds] += cows_out * dt
+    floats[SLOT.robot_outside_map_seconds] += robots_out * dt
+    if farthest > floats[SLOT.max_outside_map_distance]:
+        floats[SLOT.max_outside_map_distance] = farthest
     flight_r = params[PARAM.flight_r]
     if flight_r > 0.0 and positions.shape[0] > m:
         robots = positions[m:]

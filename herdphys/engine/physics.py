@@ -152,7 +152,8 @@ class Bodies:
     cows: list[pymunk.Body]
     robots: list[pymunk.Body]
     fences: list[pymunk.Body] = field(default_factory=list)
-    """One static body per fence (in ``world.fences`` order), so a contact names its fence."""
+    """One static body per fence (in ``world.all_fences`` order: the map's border last, when
+    fenced), so a contact names its fence."""
     regions: list[pymunk.Body] = field(default_factory=list)
     """One static body per danger region, carrying the region's shapes."""
     shapes: list[pymunk.Shape] = field(default_factory=list)
@@ -200,7 +201,7 @@ def build_space(world: World, cows: np.ndarray, robots: np.ndarray, contact: boo
             _add_circle(out, body, world.robots.radius, ROBOT, world)
 
     if contact:
-        for fence in world.fences:
+        for fence in world.all_fences:
             body = pymunk.Body(body_type=pymunk.Body.STATIC)
             space.add(body)
             out.fences.append(body)

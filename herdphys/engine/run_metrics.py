@@ -163,6 +163,7 @@ class Metrics(Tally):
         params[PARAM.run_v2] = self.running_speed ** 2
         perception = self.perception
         params[PARAM.flight_r] = -1.0 if perception.members else perception.radius
+        params[PARAM.map_w], params[PARAM.map_h] = geometry.width, geometry.height
         regions, state = geometry.regions, self.state
         return (
             state.positions, state.velocities, state.m,

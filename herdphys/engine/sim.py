@@ -13,7 +13,9 @@ Each :meth:`Simulation.step`, in this order:
 
 1. the controller (and its layers, in order) turns the state into robot velocity commands; the
    state it reads is the end of the step before, with what that step sensed (contacts, blocked
-   robots, fences near each robot: :mod:`herdphys.model.state`);
+   robots, fences near each robot: :mod:`herdphys.model.state`); a shipped controller's
+   commands are then cut where they would send a robot beyond the map's edge
+   (:func:`herdphys.model.mapedge.keep_on_map`);
 2. the herd model's force on every cow (Schwager's ``F_i = (1/m) sum_j f_ij + w_i``, over
    all other cows and all robots: robots are socially integrated, cows feel them as herd
    members, unless ``herd.robots_as`` makes them threats; with the step's noise), scaled so
@@ -58,6 +60,7 @@ from herdphys.engine.substeps import substeps
 from herdphys.model import kernels
 from herdphys.model.closest_pair import closest_distance
 from herdphys.model.herd_models import HerdModel, build_herd_model
+from herdphys.model.mapedge import keep_on_map
 from herdphys.model.mapgeometry import MapGeometry
 from herdphys.model.perception import Perception
 from herdphys.model.placement import herd_start, robots_start
@@ -122,6 +125,8 @@ class Simulation:
                                np.random.default_rng(np.random.SeedSequence(
                                    world.seed, spawn_key=(CONTROLLER_STREAM,))))
         self.controller: Controller = controllers.build(world, self.context)
+        self._on_map = self.controller.keeps_robots_on_map
+        """Whether the robots' commands are cut at the map's edge (the shipped controllers)."""
         sensor = self.sensor
         self.metrics = Metrics(world, self.state, self.controller.telemetry,
                                self.controller.telemetry_names, self.formation,
@@ -165,6 +170,9 @@ class Simulation:
         first = commands.item(0) if len(commands) else 0.0
         if returned is not None or first != first:
             self._check_commands(returned)
+        if self._on_map:
+            keep_on_map(state.robots, commands, self.geometry.width, self.geometry.height,
+                        self.dt)
         forces = self.forces
         metrics = self.metrics
         closest = self.herd_model.applied_forces(state, self._cow_forces)

@@ -61,7 +61,7 @@ def safe_substeps(world: World) -> SubstepNeed:
     herd's speed spread), and as fast as a robot when one pushes it. The thinnest obstacle is
     the body's half-width plus the thinnest of half a fence, another cow or a robot.
     """
-    fence = min((f.thickness / 2.0 for f in world.fences), default=math.inf)
+    fence = min((f.thickness / 2.0 for f in world.all_fences), default=math.inf)
     dynamics = dynamics_class(world.robots.dynamics)
     cow_r, robot_r = world.herd.radius, dynamics.half_width(world.robots)
     robots = world.robots.size

@@ -214,7 +214,7 @@ class ObservationBuilder:
         has_path = world.path is not None
         has_goal = world.goal is not None
         danger = bool(world.danger) if options.danger is None else options.danger
-        fence = bool(world.fences) if options.fence is None else options.fence
+        fence = bool(world.all_fences) if options.fence is None else options.fence
         side = max(world.map.width, world.map.height)
         diagonal = math.hypot(world.map.width, world.map.height)
         normalized = options.observation_scale == "normalized"

@@ -38,6 +38,8 @@ from herdphys.planning import obstacles as obs
 from herdphys.schema.world import World
 
 METHODS = ("fixed_gain", "adaptive_gain", "potential_field")
+EDGES = ("open", "fence")
+"""What ``--edge`` may be: the world key ``map.edge``'s values."""
 ATTEMPTS = 1000
 """Candidates drawn before giving up. Dense maps need many: 12 regions and fences on 1200 x 800
 m took up to 589 once the path kept its clearance from the edge (docs/planning.md)."""
@@ -74,6 +76,8 @@ class MapOptions:
     contact: bool | None = None
     """Contact mode in the written world; default: with fences (they only hold in contact
     mode), paper mode without."""
+    edge: str = "open"
+    """The map's border (``map.edge``): ``open``, or ``fence`` all round."""
 
     def command(self) -> str:
         """The command line that makes this map."""
@@ -81,6 +85,8 @@ class MapOptions:
                  f"--regions {self.regions}"]
         if self.fences:
             parts.append("--fences")
+        if self.edge != "open":
+            parts.append(f"--edge {self.edge}")
         parts.append(f"--size {self.width:g}x{self.height:g}")
         defaults = MapOptions()
         for key, flag in (("method", "--method"), ("cows", "--cows"), ("robots", "--robots"),
@@ -150,6 +156,8 @@ def random_map(options: MapOptions) -> GeneratedMap:
 
 
 def _check(options: MapOptions) -> None:
+    if options.edge not in EDGES:
+        raise MapError(f"--edge {options.edge}: must be one of {', '.join(EDGES)}")
     if options.method not in METHODS:
         raise MapError(f"--method {options.method}: must be one of {', '.join(METHODS)}")
     if options.regions < 0 or options.cows < 1 or options.robots < 1:
@@ -208,7 +216,8 @@ def _candidate(rng: np.random.Generator, o: MapOptions) -> dict[str, Any] | None
     raw: dict[str, Any] = {
         "name": f"random-{o.seed}",
         "seed": o.seed,
-        "map": {"width": _r(w), "height": _r(h)},
+        "map": {"width": _r(w), "height": _r(h), **({} if o.edge == "open" else
+                                                      {"edge": o.edge})},
         "time": {"dt": 1.0, "duration": 1.0},   # set once the path is known
         "physics": {"collisions": contact},
         "herd": {"count": o.cows, "start": {"center": _xy(start), "radius": HERD_START_RADIUS}},

@@ -55,6 +55,7 @@ import numpy as np
 
 from herdphys.model.geodesic import GeodesicGoal, carrot
 from herdphys.model.kernels import njit
+from herdphys.model.mapedge import EdgeBand, edge_term
 from herdphys.schema.fields import (
     K_GOAL,
     REPULSION,
@@ -94,6 +95,24 @@ def regulated_distance(world: World, k_L: float) -> float:
     return k_L / speed
 
 
+def _edge_band(world: World, consts: FieldConstants, goal: tuple[float, float]) -> EdgeBand:
+    """The map's edge bands (:mod:`herdphys.model.mapedge`): the balance at the herd's
+    clearance ``c`` from the side (1.5 expected radii, or the controller's ``clearance``), the
+    band ``2 c`` wide. Not a region's reach (the leader's regulated distance, 280 m for the
+    paper's herd): a band that wide would cover most maps and bend every field line in it."""
+    from herdphys.model.spread import herd_clearance
+
+    clearance = consts.clearance if consts.clearance is not None else herd_clearance(world)
+    width, height = float(world.map.width), float(world.map.height)
+    corners = ((0.0, 0.0), (width, 0.0), (width, height), (0.0, height))
+    pulls = []
+    for s in range(4):
+        far = max(math.dist(goal, corners[s]), math.dist(goal, corners[(s + 1) % 4]))
+        pulls.append(consts.k_goal * (far if consts.attraction == "quadratic" else 1.0))
+    return EdgeBand.of(width, height, goal, 2.0 * float(clearance), float(clearance),
+                       (pulls[0], pulls[1], pulls[2], pulls[3]))
+
+
 def balancing_constant(size: float, balance: float, influence: float, pull: float) -> float:
     """The ``k`` whose repulsion equals ``pull`` at ``balance`` m from the region's centre.
 
@@ -112,7 +131,8 @@ def _at(x: float, y: float, gx: float, gy: float, k_goal: float, conical: bool,
         centers: np.ndarray, influence: np.ndarray, k_obst: np.ndarray,
         cutoff: bool, geodesic: bool, g_centers: np.ndarray, g_radii: np.ndarray,
         g_verts: np.ndarray, g_to_goal: np.ndarray, g_fences: np.ndarray, g_clear: float,
-        g_goal_clear: float, g_vert_clear: np.ndarray) -> tuple[float, float, float]:
+        g_goal_clear: float, g_vert_clear: np.ndarray, edge: np.ndarray
+        ) -> tuple[float, float, float]:
     """(U, Fx, Fy) of the total field at (x, y)."""
     rest = 0.0
     if geodesic:
@@ -148,7 +168,8 @@ def _at(x: float, y: float, gx: float, gy: float, k_goal: float, conical: bool,
         scale = k_obst[i] * gap / (d * d * d)
         fx += scale * ox
         fy += scale * oy
-    return u, fx, fy
+    eu, ex, ey = edge_term(x, y, edge)
+    return u + eu, fx + ex, fy + ey
 
 
 @njit(cache=True)
@@ -157,11 +178,11 @@ def _evaluate(xy: np.ndarray, gx: float, gy: float, k_goal: float, conical: bool
               geodesic: bool, g_centers: np.ndarray, g_radii: np.ndarray,
               g_verts: np.ndarray, g_to_goal: np.ndarray, g_fences: np.ndarray,
               g_clear: float, g_goal_clear: float, g_vert_clear: np.ndarray,
-              u_out: np.ndarray, f_out: np.ndarray) -> None:
+              edge: np.ndarray, u_out: np.ndarray, f_out: np.ndarray) -> None:
     for j in range(xy.shape[0]):
         u, fx, fy = _at(xy[j, 0], xy[j, 1], gx, gy, k_goal, conical, centers, influence,
                         k_obst, cutoff, geodesic, g_centers, g_radii, g_verts, g_to_goal,
-                        g_fences, g_clear, g_goal_clear, g_vert_clear)
+                        g_fences, g_clear, g_goal_clear, g_vert_clear, edge)
         u_out[j] = u
         f_out[j, 0] = fx
         f_out[j, 1] = fy
@@ -189,6 +210,9 @@ class Field:
     geodesic: GeodesicGoal | None = None
     """For the ``geodesic`` attraction: the discs the way to the goal goes round (None: the
     regions' balance discs, built here)."""
+    edge: EdgeBand | None = None
+    """The map's edge bands (:mod:`herdphys.model.mapedge`); None: no edge term (a field built
+    by hand)."""
 
     def __post_init__(self) -> None:
         if self.attraction not in ("conical", "quadratic", "geodesic"):
@@ -274,6 +298,7 @@ class Field:
             k_goal=float(consts.k_goal),
             attraction="conical" if consts.attraction == "geodesic" else consts.attraction,
             repulsion=consts.repulsion,
+            edge=_edge_band(world, consts, goal),
         )
         if consts.attraction != "geodesic":
             return field
@@ -328,7 +353,8 @@ class Field:
                   g is not None, g.centers if g else empty, g.radii if g else np.zeros(0),
                   g.verts if g else empty, g.to_goal if g else np.zeros(0),
                   g.fences if g else np.zeros((0, 4)), g.clearance if g else 0.0,
-                  g.goal_clear if g else 0.0, g.vert_clear if g else np.zeros(0))
+                  g.goal_clear if g else 0.0, g.vert_clear if g else np.zeros(0),
+                  (self.edge or EdgeBand.none()).params)
         object.__setattr__(self, "_packed", packed)
         return packed
 

@@ -123,7 +123,7 @@ def line_hits_fence(segments: np.ndarray, half: np.ndarray, px: float, py: float
 @dataclass(frozen=True)
 class Fences:
     """Every fence as straight segments: ``segments[k] = (ax, ay, bx, by)``, ``half[k]`` its half
-    thickness and ``owner[k]`` the index of the fence (in ``world.fences``) it belongs to."""
+    thickness and ``owner[k]`` the index of the fence (in ``world.all_fences``) it belongs to."""
 
     segments: np.ndarray
     half: np.ndarray
@@ -134,7 +134,7 @@ class Fences:
         segments: list[tuple[float, float, float, float]] = []
         half: list[float] = []
         owner: list[int] = []
-        for i, fence in enumerate(world.fences):
+        for i, fence in enumerate(world.all_fences):
             pts = fence.points
             for (ax, ay), (bx, by) in itertools.pairwise(pts):
                 segments.append((ax, ay, bx, by))
@@ -170,7 +170,7 @@ class FenceProximity:
     normals: np.ndarray
     """(N, 2) unit vector from the fence toward the body."""
     fence: np.ndarray
-    """(N,) index of that fence in ``world.fences`` (-1 without fences)."""
+    """(N,) index of that fence in ``world.all_fences`` (-1 without fences)."""
 
     @classmethod
     def empty(cls, count: int) -> FenceProximity:

@@ -134,7 +134,7 @@ def draw_map(ax: Axes, world: World, labels: bool = True) -> None:
                         fontweight="bold", fontsize=9, zorder=6,
                         bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
                               "alpha": 0.75})
-    for f in world.fences:
+    for f in world.all_fences:
         pts = np.asarray(f.points, dtype=float)
         ax.plot(pts[:, 0], pts[:, 1], color=style.mpl(style.FENCE), lw=2.0, zorder=4,
                 solid_capstyle="round")

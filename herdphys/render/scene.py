@@ -404,7 +404,7 @@ class Scene:
             for run in _dashes(pts, 7 * u, 5 * u):
                 pygame.draw.lines(big, style.PATH, False, run.tolist(), width)
 
-        for f in world.fences:
+        for f in world.all_fences:
             half = max(0.9 * u, f.thickness * view.scale / 2)
             _thick_polyline(big, style.FENCE, view.px(np.asarray(f.points)), half)
 

@@ -35,7 +35,7 @@ def world_extent(world: World) -> tuple[float, float, float, float]:
             disc(*d.circle.center, d.circle.radius)
         else:
             points(d.polygon or [])
-    for f in world.fences:
+    for f in world.all_fences:
         points(f.points)
     if world.goal is not None:
         disc(*world.goal.center, world.goal.radius)

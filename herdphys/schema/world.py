@@ -135,10 +135,33 @@ class Section(BaseModel):
 
 
 class MapSpec(Section):
-    """The rectangle [0, width] x [0, height] the scenario lives in (drawn, not a wall)."""
+    """The rectangle [0, width] x [0, height] the scenario lives in: drawn only (``edge:
+    open``), or fenced all round (``edge: fence``)."""
 
     width: Extent = 600.0
     height: Extent = 400.0
+    edge: Literal["open", "fence"] = "open"
+    """``open``: the border is a line on the ground, which bodies may cross (the metrics say
+    how long they spent beyond it); ``fence``: four fences of ``EDGE_THICKNESS`` stand on it,
+    solid in contact mode and counted as fences everywhere (:attr:`World.all_fences`)."""
+
+    @model_serializer(mode="wrap")
+    def _edge_if_fenced(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """``edge`` only when fenced: a world with an open map resolves to the same file as
+        before the key existed."""
+        out: dict[str, Any] = handler(self)
+        if self.edge == "open":
+            out.pop("edge", None)
+        return out
+
+    @property
+    def fenced(self) -> bool:
+        return self.edge == "fence"
+
+
+EDGE_THICKNESS = 0.2
+"""m: the thickness of the fences of a fenced map's border (a fence's default); their centre
+lines are the border itself."""
 
 
 class TimeSpec(Section):
@@ -889,6 +912,15 @@ class World(Section):
         return self
 
     @property
+    def all_fences(self) -> list[FenceSpec]:
+        """The world's fences and, on a fenced map (``map.edge: fence``), the four of its
+        border after them (bottom, right, top, left), so that fence ``k`` of ``world.fences``
+        keeps its index. Everything that builds, measures or avoids fences reads this."""
+        if not self.map.fenced:
+            return list(self.fences)
+        return [*self.fences, *edge_fences(self.map.width, self.map.height)]
+
+    @property
     def has_contacts(self) -> bool:
         """Whether bodies touch: contact mode (``physics.collisions: true``), where contacts,
         blocked robots and the contact metrics exist. Paper mode's point masses never touch."""
@@ -908,6 +940,14 @@ class World(Section):
     @property
     def max_steps(self) -> int:
         return max(1, round(self.time.duration / self.time.dt))
+
+
+def edge_fences(width: float, height: float) -> list[FenceSpec]:
+    """The four fences on the border of a ``width`` x ``height`` map: bottom, right, top,
+    left, each a segment of :data:`EDGE_THICKNESS`."""
+    corners = [(0.0, 0.0), (width, 0.0), (width, height), (0.0, height)]
+    return [FenceSpec(polyline=[corners[k], corners[(k + 1) % 4]], thickness=EDGE_THICKNESS)
+            for k in range(4)]
 
 
 def _herd_model_needs(world: World) -> Iterator[tuple[Loc, str]]:
@@ -944,6 +984,8 @@ def _points_outside_map(world: World) -> Iterator[tuple[Loc, str]]:
     for loc, (x, y) in points:
         if not (0.0 <= x <= width and 0.0 <= y <= height):
             yield loc, f"({x:g}, {y:g}) is outside the {width:g} x {height:g} map"
+    if world.map.fenced:
+        yield from _across_the_fence(world)
     # A start disc about a centre in the map keeps every body it places within ``far`` of it.
     far = FAR_OUTSIDE * max(width, height)
     herd, robots = world.herd, world.robots
@@ -956,6 +998,31 @@ def _points_outside_map(world: World) -> Iterator[tuple[Loc, str]]:
                    f"{disc.radius:g} m places {bodies} more than {FAR_OUTSIDE:g} map sizes "
                    f"({far:g} m) outside the {width:g} x {height:g} map; it may be at most "
                    f"{far:g} m")
+
+
+def _across_the_fence(world: World) -> Iterator[tuple[Loc, str]]:
+    """On a fenced map, every body starts wholly inside the fence: a start disc (the bodies'
+    centres) and the bodies on it clear the border, as do the bodies given by position."""
+    width, height = world.map.width, world.map.height
+    half = EDGE_THICKNESS / 2.0
+    herd, robots = world.herd, world.robots
+    places: list[tuple[Loc, tuple[float, float], float, str]] = []
+    if herd.positions is None and herd.start is not None:
+        places.append((("herd", "start", "radius"), herd.start.center, herd.start.radius, "cows"))
+    places += [(("herd", "positions", i), p, 0.0, "a cow")
+               for i, p in enumerate(herd.positions or [])]
+    if robots.positions is None and robots.start is not None and robots.size:
+        reach = robots.start.radius if robots.size > 1 else 0.0
+        places.append((("robots", "start", "radius"), robots.start.center, reach, "robots"))
+    places += [(("robots", "positions", i), p, 0.0, "a robot")
+               for i, p in enumerate(robots.positions or [])]
+    for loc, (x, y), reach, bodies in places:
+        body = herd.radius if bodies in ("cows", "a cow") else robots.radius
+        gap = min(x, width - x, y, height - y) - reach - body - half
+        if 0.0 <= x <= width and 0.0 <= y <= height and gap < 0.0:
+            where = f"a disc of {reach:g} m about ({x:g}, {y:g})" if reach else f"({x:g}, {y:g})"
+            yield loc, (f"{where} puts {bodies} across the fenced border of the {width:g} x "
+                        f"{height:g} map (map.edge: fence); keep them {-gap:.3g} m farther in")
 
 
 def _danger_names(world: World) -> Iterator[tuple[Loc, str]]:
