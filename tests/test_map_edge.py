@@ -225,23 +225,28 @@ def test_method_3s_field_turns_the_herd_from_the_edge_and_is_unchanged_far_from_
     assert by_edge.direction([[500.0, 385.0]])[0].tolist() == pytest.approx([0.0, 1.0])
 
 
-def test_collect_drive_aiming_beyond_the_edge_keeps_its_robot_on_the_map():
-    """A straggler 2 m from the west border: the point behind it, where the paper's rule sends
-    the robot, is 1.25 m beyond the border. The robot, starting on the border, heads there
-    (with the rule's noise, half its steps point west) and stays on the map."""
-    cows = [[60.0 + 3.0 * math.cos(a), 100.0 + 3.0 * math.sin(a)]
-            for a in np.linspace(0.0, 2.0 * math.pi, 9, endpoint=False)]
-    raw = minimal_world(herd={"positions": [*cows, [2.0, 100.0]]},
-                        robots={"positions": [[0.0, 20.0]]},
-                        goal={"center": [150.0, 100.0], "radius": 10.0},
-                        controller={"method": "collect_drive"},
-                        time={"dt": 1.0, "duration": 60})
+def test_method_1_leading_along_the_border_keeps_its_formation_on_the_map():
+    """The path runs 1 m inside the west border and the leader's ring of followers is 3 m
+    wide: the slots west of the leader lie beyond the border. Their commands are cut there,
+    so every robot is on the map from the first step on, while the leader follows the path."""
+    raw = minimal_world(herd={"count": 6, "start": {"center": [8.0, 30.0], "radius": 3.0}},
+                        robots={"count": 5, "start": {"center": [1.0, 40.0], "radius": 3.0}},
+                        path={"waypoints": [[1.0, 40.0], [1.0, 190.0]], "bound": 20.0},
+                        controller={"method": "fixed_gain"},
+                        time={"dt": 1.0, "duration": 200})
     sim = Simulation(parse_world(raw, "w"), jit=False)
-    aims, xs = [], []
-    while sim.step_count < 50:
+    assert sim.state.robots[:, 0].min() < -1.0            # a follower starts beyond
+    sim.step()
+    lowest = []
+    while sim.step_count < 200:
         sim.step()
-        aims.append(float(sim.controller.aims[0, 0]))   # type: ignore[attr-defined]
-        xs.append(float(sim.state.robots[0, 0]))
-    assert max(aims) < 0.0                   # it aimed beyond the border all along
-    assert min(xs) >= 0.0 and sim.state.robots[0, 1] > 40.0    # yet moved along it
+        lowest.append(float(sim.state.robots[:, 0].min()))
+    assert min(lowest) >= 0.0
+    assert sim.state.robots[0, 1] > 45.0
     assert sim.metrics.results()["robot_outside_map_seconds"] == 0.0
+
+
+def test_a_plugin_controller_is_not_cut_at_the_edge():
+    from herdphys.controllers.base import Controller
+
+    assert Controller.keeps_robots_on_map is False

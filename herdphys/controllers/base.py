@@ -94,7 +94,9 @@ class Controller(_Built):
     keeps_robots_on_map: ClassVar[bool] = False
     """Whether the simulation cuts this controller's commands (after its layers) so that no
     robot is sent beyond the map's edge (:func:`herdphys.model.mapedge.keep_on_map`). The
-    shipped controllers do; a plugin's commands are its own unless it says so."""
+    paper's three methods and ``hold`` do; ``collect_drive`` and ``lead_herd`` do not (a
+    shepherd kept on an open map loses a herd it has driven across the edge: docs/maps.md);
+    a plugin's commands are its own unless it says so."""
 
     def leader_velocity(self, state: SimState) -> tuple[float, float]:
         """The leader's velocity command for this step (m/s)."""

@@ -216,8 +216,6 @@ class CollectDrive(Controller):
     """See the module's docs. Telemetry: how many robots collect, and how many are stopped
     near a cow, this step."""
 
-    keeps_robots_on_map = True
-
     telemetry_names: tuple[str, ...] = ("collecting", "stopped")
 
     def __init__(self, spec: CollectDriveSpec, context: Context) -> None:

@@ -13,8 +13,9 @@ Each :meth:`Simulation.step`, in this order:
 
 1. the controller (and its layers, in order) turns the state into robot velocity commands; the
    state it reads is the end of the step before, with what that step sensed (contacts, blocked
-   robots, fences near each robot: :mod:`herdphys.model.state`); a shipped controller's
-   commands are then cut where they would send a robot beyond the map's edge
+   robots, fences near each robot: :mod:`herdphys.model.state`); the commands of a controller
+   that keeps its robots on the map (``keeps_robots_on_map``: the paper's methods) are then
+   cut where they would send a robot beyond the map's edge
    (:func:`herdphys.model.mapedge.keep_on_map`);
 2. the herd model's force on every cow (Schwager's ``F_i = (1/m) sum_j f_ij + w_i``, over
    all other cows and all robots: robots are socially integrated, cows feel them as herd

@@ -4,10 +4,12 @@ The map is the rectangle [0, width] x [0, height]. An open edge (``map.edge: ope
 on the ground, so nothing but the controllers keeps a herd on the map; a fenced one holds in
 contact mode only.
 
-* :func:`keep_on_map`: the shipped controllers' last word on every robot command, so that no
-  robot is sent beyond the edge. A command that would take a robot's centre across a side in
-  one step is cut, on that axis only, to stop on the side (a robot already beyond is sent back
-  toward it); a command that stays on the map is left as it is, to the bit.
+* :func:`keep_on_map`: the last word on every robot command of a controller that keeps its
+  robots on the map (``Controller.keeps_robots_on_map``: the paper's three methods and
+  ``hold``), so that none is sent beyond the edge. A command that would take a robot's centre
+  across a side in one step is cut, on that axis only, to stop on the side (a robot already
+  beyond is sent back toward it); a command that stays on the map is left as it is, to the
+  bit.
 * :class:`EdgeBand`: Method 3's edge term (:mod:`herdphys.model.fields`). Each side repels the
   herd centre within a band of width ``w = 2 c`` from it, with a force along the side's inward
   normal that grows linearly from 0 at ``w`` to the goal's pull at ``c`` (the balance: the
