@@ -31,24 +31,41 @@ from herdphys.model.kernels import njit
 
 
 def keep_on_map(positions: np.ndarray, commands: np.ndarray, width: float, height: float,
-                dt: float) -> None:
+                dt: float, brake: float = math.inf) -> None:
     """Cut, in place, every command (n, 2) that would take its robot (positions (n, 2)) beyond
-    the map in one step of ``dt``: on each axis, to what reaches the side."""
-    _keep_on_map(positions, commands, float(width), float(height), float(dt))
+    the map in one step of ``dt``: on each axis, to what reaches the side. ``brake`` (m/s^2):
+    a drive that reaches its command only at this acceleration (contact mode) is also held to
+    the speed from which it can stop at the side a step late (:func:`_stoppable`)."""
+    _keep_on_map(positions, commands, float(width), float(height), float(dt), float(brake))
 
 
 @njit(cache=True)
 def _keep_on_map(positions: np.ndarray, commands: np.ndarray, width: float, height: float,
-                 dt: float) -> None:
+                 dt: float, brake: float) -> None:
+    finite = brake < math.inf
     for i in range(commands.shape[0]):
         for axis in range(2):
             top = width if axis == 0 else height
             p = positions[i, axis]
-            after = p + commands[i, axis] * dt
+            u = commands[i, axis]
+            after = p + u * dt
             if after < 0.0:
-                commands[i, axis] = (0.0 - p) / dt
+                u = (0.0 - p) / dt
             elif after > top:
-                commands[i, axis] = (top - p) / dt
+                u = (top - p) / dt
+            if finite:
+                if u < 0.0 and p > 0.0:
+                    u = max(u, -_stoppable(p, brake, dt))
+                elif u > 0.0 and p < top:
+                    u = min(u, _stoppable(top - p, brake, dt))
+            commands[i, axis] = u
+
+
+@njit(cache=True)
+def _stoppable(gap: float, brake: float, dt: float) -> float:
+    """The speed from which a drive braking at ``brake``, a step of ``dt`` late, stops within
+    ``gap``: ``v dt + v^2 / (2 brake) = gap``."""
+    return brake * (math.sqrt(dt * dt + 2.0 * gap / brake) - dt)
 
 
 SIDES = 4
