@@ -14,7 +14,7 @@ from herdphys import cli
 from herdphys.commands.common import world_warnings
 from herdphys.engine.sim import Simulation
 from herdphys.engine.substeps import safe_substeps
-from herdphys.io.loading import dump_world, parse_world
+from herdphys.io.loading import dump_world, load_world, parse_world
 from herdphys.io.maps import MapOptions, random_map
 from herdphys.model.fields import Field
 from herdphys.model.mapedge import keep_on_map
@@ -250,3 +250,20 @@ def test_a_plugin_controller_is_not_cut_at_the_edge():
     from herdphys.controllers.base import Controller
 
     assert Controller.keeps_robots_on_map is False
+
+
+def test_method_3_without_its_edge_band_is_the_papers_field_to_the_bit():
+    raw = minimal_world(map={"width": 600.0, "height": 400.0},
+                        herd={"count": 30, "start": {"center": [100.0, 200.0], "radius": 10.0}},
+                        robots={"count": 1, "start": {"center": [110.0, 200.0], "radius": 0.0}},
+                        goal={"center": [500.0, 200.0], "radius": 20.0},
+                        controller={"method": "potential_field", "edge": False,
+                                    "attraction": "conical"})
+    field = Field.from_world(parse_world(raw, "w"))
+    assert field.edge is None
+    bare = Field(goal=field.goal, centers=field.centers, influence=field.influence,
+                 k_obst=field.k_obst, attraction="conical")
+    points = [[300.0, 3.0], [300.0, -20.0], [2.0, 399.0]]
+    assert np.array_equal(field.force(points), bare.force(points))
+    for name in ("paper-potential-field.yaml", "paper-potential-field-west.yaml"):
+        assert load_world(f"worlds/{name}").controller.edge is False   # type: ignore[attr-defined]

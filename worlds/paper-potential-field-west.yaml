@@ -45,5 +45,6 @@ controller:
   k_obst: 3.0e+6
   attraction: conical
   repulsion: cutoff
+  edge: false          # the paper's field: regions and goal only, no band along the map's edge
 output:
   record_every: 10

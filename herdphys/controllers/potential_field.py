@@ -50,7 +50,7 @@ import math
 from typing import TYPE_CHECKING, Annotated, ClassVar, Literal
 
 from pydantic import Field as Default
-from pydantic import model_validator
+from pydantic import Strict, model_validator
 
 from herdphys.controllers.base import Context, Controller, register
 from herdphys.model.fields import Field
@@ -104,6 +104,10 @@ class PotentialFieldSpec(ControllerSpec):
     everywhere (it attracts beyond the radius)."""
     min_distance: Positive = 1.0
     """Floor on |p_L - p_f| (m) in the speed law."""
+    edge: Annotated[bool, Strict()] = True
+    """Whether the field turns the herd from the map's edge (a band along each side,
+    :mod:`herdphys.model.mapedge`); false: the paper's field of regions and goal only, as the
+    paper's worlds keep it."""
     explore: Annotated[ExploreSpec | None, Default(default=None)]
     """``{alpha, ramp}``: let the leader range farther ahead away from danger (``{}`` for the
     defaults); null: plain Method 3."""
@@ -132,7 +136,7 @@ class PotentialFieldSpec(ControllerSpec):
             attraction=self.attraction, repulsion=self.repulsion,
             clearance=None if self.clearance == "auto" else float(self.clearance),
             reach=None if self.reach == "auto" else float(self.reach),
-            k_L=float(self.k_L))
+            k_L=float(self.k_L), edge=self.edge)
 
     def world_warnings(self, world: World) -> list[str]:
         """Regions whose field lets the herd centre nearer their edge than the herd is wide."""

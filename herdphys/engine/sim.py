@@ -128,10 +128,6 @@ class Simulation:
         self.controller: Controller = controllers.build(world, self.context)
         self._on_map = self.controller.keeps_robots_on_map
         """Whether the robots' commands are cut at the map's edge (the paper's methods)."""
-        self._brake = (0.5 * world.robots.drive.max_accel if self.regime.has_contacts
-                       else float("inf"))
-        """How hard a robot is taken to brake at the edge (m/s^2): in contact mode half its
-        drive's acceleration, as the drive's force is shared with the turn along the edge."""
         sensor = self.sensor
         self.metrics = Metrics(world, self.state, self.controller.telemetry,
                                self.controller.telemetry_names, self.formation,
@@ -177,7 +173,7 @@ class Simulation:
             self._check_commands(returned)
         if self._on_map:
             keep_on_map(state.robots, commands, self.geometry.width, self.geometry.height,
-                        self.dt, self._brake)
+                        self.dt)
         forces = self.forces
         metrics = self.metrics
         closest = self.herd_model.applied_forces(state, self._cow_forces)

@@ -98,8 +98,9 @@ def regulated_distance(world: World, k_L: float) -> float:
 def _edge_band(world: World, consts: FieldConstants, goal: tuple[float, float]) -> EdgeBand:
     """The map's edge bands (:mod:`herdphys.model.mapedge`): the balance at the herd's
     clearance ``c`` from the side (1.5 expected radii, or the controller's ``clearance``), the
-    band ``2 c`` wide. Not a region's reach (the leader's regulated distance, 280 m for the
-    paper's herd): a band that wide would cover most maps and bend every field line in it."""
+    band ``2 c`` wide. Not a region's reach (the leader's regulated distance, which is 56 m for
+    the paper's herd and five robots but 280 m with one robot, the herd walking slower): a band
+    that wide would cover most of a map and bend every field line in it."""
     from herdphys.model.spread import herd_clearance
 
     clearance = consts.clearance if consts.clearance is not None else herd_clearance(world)
@@ -298,7 +299,7 @@ class Field:
             k_goal=float(consts.k_goal),
             attraction="conical" if consts.attraction == "geodesic" else consts.attraction,
             repulsion=consts.repulsion,
-            edge=_edge_band(world, consts, goal),
+            edge=_edge_band(world, consts, goal) if consts.edge else None,
         )
         if consts.attraction != "geodesic":
             return field

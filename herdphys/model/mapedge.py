@@ -9,7 +9,10 @@ contact mode only.
   ``hold``), so that none is sent beyond the edge. A command that would take a robot's centre
   across a side in one step is cut, on that axis only, to stop on the side (a robot already
   beyond is sent back toward it); a command that stays on the map is left as it is, to the
-  bit.
+  bit. In contact mode the drive reaches its command with a bounded force, so a robot moving
+  fast at the side may still overshoot it by a little, and cows or other robots may push it
+  over (``robot_outside_map_seconds`` counts it); holding robots to a braking speed near the
+  edge was tried, changed worlds/gate.yaml's bits, and did not help (seed 8020, Method 3).
 * :class:`EdgeBand`: Method 3's edge term (:mod:`herdphys.model.fields`). Each side repels the
   herd centre within a band of width ``w = 2 c`` from it, with a force along the side's inward
   normal that grows linearly from 0 at ``w`` to the goal's pull at ``c`` (the balance: the
@@ -31,41 +34,24 @@ from herdphys.model.kernels import njit
 
 
 def keep_on_map(positions: np.ndarray, commands: np.ndarray, width: float, height: float,
-                dt: float, brake: float = math.inf) -> None:
+                dt: float) -> None:
     """Cut, in place, every command (n, 2) that would take its robot (positions (n, 2)) beyond
-    the map in one step of ``dt``: on each axis, to what reaches the side. ``brake`` (m/s^2):
-    a drive that reaches its command only at this acceleration (contact mode) is also held to
-    the speed from which it can stop at the side a step late (:func:`_stoppable`)."""
-    _keep_on_map(positions, commands, float(width), float(height), float(dt), float(brake))
+    the map in one step of ``dt``: on each axis, to what reaches the side."""
+    _keep_on_map(positions, commands, float(width), float(height), float(dt))
 
 
 @njit(cache=True)
 def _keep_on_map(positions: np.ndarray, commands: np.ndarray, width: float, height: float,
-                 dt: float, brake: float) -> None:
-    finite = brake < math.inf
+                 dt: float) -> None:
     for i in range(commands.shape[0]):
         for axis in range(2):
             top = width if axis == 0 else height
             p = positions[i, axis]
-            u = commands[i, axis]
-            after = p + u * dt
+            after = p + commands[i, axis] * dt
             if after < 0.0:
-                u = (0.0 - p) / dt
+                commands[i, axis] = (0.0 - p) / dt
             elif after > top:
-                u = (top - p) / dt
-            if finite:
-                if u < 0.0 and p > 0.0:
-                    u = max(u, -_stoppable(p, brake, dt))
-                elif u > 0.0 and p < top:
-                    u = min(u, _stoppable(top - p, brake, dt))
-            commands[i, axis] = u
-
-
-@njit(cache=True)
-def _stoppable(gap: float, brake: float, dt: float) -> float:
-    """The speed from which a drive braking at ``brake``, a step of ``dt`` late, stops within
-    ``gap``: ``v dt + v^2 / (2 brake) = gap``."""
-    return brake * (math.sqrt(dt * dt + 2.0 * gap / brake) - dt)
+                commands[i, axis] = (top - p) / dt
 
 
 SIDES = 4

@@ -42,3 +42,5 @@ class FieldConstants:
     regulated distance (:func:`regulated_distance`)."""
     k_L: float = 3.0
     """The leader's gain, for its regulated distance ``k_L / v``."""
+    edge: bool = True
+    """Whether the field has the map's edge bands (:mod:`herdphys.model.mapedge`)."""
