@@ -61,16 +61,19 @@ def test_a_controller_policy_can_be_another_method_than_the_worlds(write_world):
 
     raw = herding_world(time={"dt": 1.0, "duration": 200})
     path = write_world(raw)
-    other = write_world({**raw, "controller": {"method": "potential_field"}})
-    # Method 3's leader first leaps at more than the drive's 2 m/s: the action box clips that.
+    # The paper's field (without the map's edge bands, which on this 100 m high map turn the
+    # field from the start): Method 3's leader first leaps at more than the drive's 2 m/s, and
+    # the action box clips that.
+    method3 = {"method": "potential_field", "edge": False}
+    other = write_world({**raw, "controller": method3})
     env = gym.make("herdphys/Herding-v0", world=str(path))
-    clipped = ControllerPolicy(env, {"method": "potential_field"})
+    clipped = ControllerPolicy(env, method3)
     assert finished_episode(env, clipped, seed=1)["max_path_deviation"] != run_world(
         load_world(other, seed=1)).metrics["max_path_deviation"]
     assert clipped.clipped_steps > 0
     # With room in the box, the episode is Method 3's own run.
     env = gym.make("herdphys/Herding-v0", world=str(path), max_speed=8.0)
-    policy = ControllerPolicy(env, {"method": "potential_field"})
+    policy = ControllerPolicy(env, method3)
     metrics = finished_episode(env, policy, seed=1)
     assert policy.clipped_steps == 0
     assert_same_run(metrics, run_world(load_world(other, seed=1)))
