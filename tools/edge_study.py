@@ -43,6 +43,8 @@ LABELS = {"potential_field": "Method 3", "fixed_gain": "Method 1",
 def world_text(seed: int, fences: bool, contact: bool, method: str, duration: float,
                edge: str) -> str:
     """The world file of one run: the generated map, its controller, mode, edge and cut."""
+    import yaml
+
     from herdphys.io.loading import dump_world, parse_world
     from herdphys.io.maps import MapOptions, random_map
 
@@ -53,7 +55,8 @@ def world_text(seed: int, fences: bool, contact: bool, method: str, duration: fl
     raw["time"] = {**raw["time"], "duration": min(float(raw["time"]["duration"]), duration)}
     if edge != "open":
         raw["map"] = {**raw["map"], "edge": edge}
-    return dump_world(parse_world(raw, f"map-{seed}"))
+    parse_world(raw, f"map-{seed}")     # it loads; the file keeps only the keys given, so that
+    return yaml.safe_dump(raw, sort_keys=False)   # herdphys at another commit reads it too
 
 
 def yaml_ready(text: str) -> dict[str, Any]:
