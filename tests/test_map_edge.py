@@ -76,6 +76,13 @@ def test_a_misspelt_edge_is_one_line_naming_the_key(write_world, capsys):
     assert f"{path}: map.edge: " in err and "'open'" in err and "'fence'" in err
 
 
+def test_a_misspelt_edge_key_gets_did_you_mean(write_world, capsys):
+    path = write_world(minimal_world(map={"width": 200.0, "height": 200.0, "egde": "fence"}))
+    code, _, err = run_cli(["check", str(path)], capsys)
+    assert code == 2
+    assert f"{path}: map.egde: unknown key 'egde' (did you mean 'edge'?)" in err
+
+
 def test_a_herd_start_across_a_fenced_border_is_one_line_naming_the_key(write_world, capsys):
     raw = by_the_west_edge("fence", True)
     raw["herd"]["start"] = {"center": [3.0, 100.0], "radius": 4.0}
