@@ -2,7 +2,7 @@
 
     python tools/edge_study.py [--maps 30] [--first-seed 8000] [--methods potential_field]
                                [--modes paper contact] [--duration 15000]
-                               [--before REF] [--edge-fence] [--workers 1]
+                               [--before REF] [--edge-fence] [--set KEY=VALUE] [--workers 1]
 
 Every map is ``herdphys map random --seed K`` (and the same seed with ``--fences``, one or two
 fences across the map with a gate), for ``K`` from ``--first-seed``, with its controller
@@ -41,12 +41,13 @@ LABELS = {"potential_field": "Method 3", "fixed_gain": "Method 1",
 
 
 def world_text(seed: int, fences: bool, contact: bool, method: str, duration: float,
-               edge: str) -> str:
+               edge: str, sets: Sequence[str] = ()) -> str:
     """The world file of one run: the generated map, its controller, mode, edge and cut."""
     import yaml
 
     from herdphys.io.loading import dump_world, parse_world
     from herdphys.io.maps import MapOptions, random_map
+    from herdphys.io.overrides import apply_override
 
     made = random_map(MapOptions(seed=seed, fences=fences))
     raw = yaml_ready(dump_world(made.world))
@@ -55,6 +56,8 @@ def world_text(seed: int, fences: bool, contact: bool, method: str, duration: fl
     raw["time"] = {**raw["time"], "duration": min(float(raw["time"]["duration"]), duration)}
     if edge != "open":
         raw["map"] = {**raw["map"], "edge": edge}
+    for assignment in sets:
+        apply_override(raw, assignment)
     parse_world(raw, f"map-{seed}")     # it loads; the file keeps only the keys given, so that
     return yaml.safe_dump(raw, sort_keys=False)   # herdphys at another commit reads it too
 
@@ -181,6 +184,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="also run the worlds with herdphys as at this git commit")
     parser.add_argument("--edge-fence", action="store_true",
                         help="add every contact-mode map with map.edge: fence")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="change every world as --set does (after the controller)")
     parser.add_argument("--workers", type=int, default=1, help="processes per code")
     args = parser.parse_args(argv)
     if args.worker is not None:
@@ -197,11 +202,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                 for method in args.methods:
                     key = f"{method}|{'yes' if fences else 'no'}|{mode}|open|{seed}"
                     tasks.append({"key": key, "text": world_text(
-                        seed, fences, contact, method, args.duration, "open")})
+                        seed, fences, contact, method, args.duration, "open", args.set)})
                     if args.edge_fence and contact:
                         fenced.append({"key": key.replace("|open|", "|fence|"),
                                        "text": world_text(seed, fences, contact, method,
-                                                          args.duration, "fence")})
+                                                          args.duration, "fence", args.set)})
     print(f"{len(tasks) + len(fenced)} worlds written in {time.perf_counter() - began:.0f} s",
           file=sys.stderr, flush=True)
     codes = ["this"]
