@@ -65,6 +65,8 @@ def _thinnest(world: World, cow_r: float, robot_r: float, robots: int
               ) -> tuple[tuple[str, float], tuple[str, float]]:
     """The thinnest obstacle a cow and a robot can meet: (what, its full thickness) each."""
     fences = [(f"fences[{i}]", float(f.thickness)) for i, f in enumerate(world.fences)]
+    fences += [("the map's edge fence", float(f.thickness))
+               for f in world.all_fences[len(world.fences):]]
     for_cows = [*fences, ("another cow", 2 * cow_r)]
     for_robots = [*fences, ("a cow", 2 * cow_r)]
     if robots:
