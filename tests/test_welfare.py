@@ -89,8 +89,9 @@ def test_every_run_reports_the_welfare_metrics():
 
 
 @pytest.mark.parametrize(("robots_as", "message"), [
-    ("thret", "herd.robots_as: must be 'member' or 'threat' or {threat: {radius, strength}} "
-              "or {mixed: {followers, switch_probability, radius, strength}}, got 'thret'"),
+    ("thret", "herd.robots_as: must be 'member' or 'threat' or {threat: {radius, strength, "
+              "radius_sd, edge_push, balance, blind_spot}} or {mixed: {followers, "
+              "switch_probability} and the threat's keys}, got 'thret'"),
     ({"threat": {"radius": -1.0}}, "herd.robots_as.threat.radius: must be > 0"),
     ({"mixd": {"followers": 0.5}}, "herd.robots_as.mixd: unknown key 'mixd' (did you mean "
                                    "'mixed'?)"),

@@ -50,7 +50,11 @@ Definitions (per simulation step, after the bodies moved):
   ``cow_flight_seconds`` the cow-seconds spent inside the flight zone of a robot the cow fears
   (``herd.robots_as``: 0 when every robot is a member); ``herd_pressure_mean`` the mean over
   cows and steps of how deep inside feared robots' zones a cow is (``1 - d / radius`` summed
-  over the robots: 0 outside, 1 at a robot's centre; :func:`herdphys.model.perception.zone_depth`);
+  over the robots: 0 outside, 1 at a robot's centre; :func:`herdphys.model.perception.cow_zone`,
+  each cow with its own radius);
+  ``cow_deep_flight_seconds`` the cow-seconds with a feared robot it sees deeper than half
+  the cow's radius inside its zone; ``blind_spot_seconds`` the cow-seconds with a feared
+  robot inside the zone in the cow's blind spot (not seen, so not counted in the others);
   ``cow_running_seconds`` the cow-seconds faster than ``metrics.running_speed``;
   ``max_cow_speed`` the fastest any cow went in any step (m/s).
 
@@ -90,7 +94,7 @@ from herdphys.engine.reporter import (
 )
 from herdphys.model.geometry import CIRCLE, project, region_contains, region_distance
 from herdphys.model.kernels import njit
-from herdphys.model.perception import zone_depth
+from herdphys.model.perception import cow_zone
 from herdphys.model.split import HerdSplit
 from herdphys.model.state import BLOCKED
 from herdphys.model.state import SPEED_LIMITED as SPEED_LIMITED_FLAG
@@ -443,6 +447,27 @@ class HerdPressureMean(Shipped):
         return self.per_step()
 
 
+class CowDeepFlightSeconds(Shipped):
+    name = "cow_deep_flight_seconds"
+    unit = "cow s"
+    tallied = True
+    meaning = ("cow-seconds with a feared robot it sees within half the cow's flight-zone "
+               "radius")
+
+    def result(self) -> float:
+        return self.tally()
+
+
+class BlindSpotSeconds(Shipped):
+    name = "blind_spot_seconds"
+    unit = "cow s"
+    tallied = True
+    meaning = "cow-seconds with a feared robot inside the cow's zone in its blind spot"
+
+    def result(self) -> float:
+        return self.tally()
+
+
 class CowRunningSeconds(Shipped):
     name = "cow_running_seconds"
     unit = "cow s"
@@ -471,6 +496,7 @@ SHIPPED: tuple[type[Shipped], ...] = (
     LeaderBlockedSeconds, RobotBlockedSeconds, TrackingErrorMean, TrackingErrorMax,
     LeaderSpeedLimitedSeconds, LeaderTurnLimitedSeconds, CowFlightSeconds, HerdPressureMean,
     CowRunningSeconds, MaxCowSpeed,
+    CowDeepFlightSeconds, BlindSpotSeconds,
 )
 """The metrics herdphys ships, in ``metrics.json``'s order."""
 for _reporter in SHIPPED:
@@ -491,7 +517,8 @@ ROW = layout("counts", "entries", "inside_steps", "touches")
 MARK = layout("inside", "touching")
 """Planes of the per-cow marks: whether each cow is inside / touching each region."""
 PARAM = layout("bound", "goal_x", "goal_y", "goal_r", "cow_r", "cow_v2", "robot_v2", "x_lo",
-              "x_hi", "y_lo", "y_hi", "dt", "rigid", "run_v2", "flight_r")
+              "x_hi", "y_lo", "y_hi", "dt", "rigid", "run_v2", "flight_r",
+              "blind_cos")
 """Slots of :func:`observe`'s constants (the run's :class:`~herdphys.engine.run_metrics.Metrics`
 fills them)."""
 
@@ -502,7 +529,8 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
             kinds: np.ndarray, circles: np.ndarray, verts: np.ndarray, offsets: np.ndarray,
             params: np.ndarray, marks: np.ndarray, ints: np.ndarray, floats: np.ndarray,
             telemetry: np.ndarray, slots: np.ndarray, flags: np.ndarray,
-            commands: np.ndarray, events: np.ndarray, evader: np.ndarray) -> int:
+            commands: np.ndarray, events: np.ndarray, evader: np.ndarray,
+            radii: np.ndarray, heading: np.ndarray) -> int:
     """One step's observation and metric update, in one compiled call.
 
     ``params`` is laid out by ``PARAM`` (a goal radius < 0: no goal; a cow radius < 0: no
@@ -513,7 +541,9 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
     (rigid formation), ``flags`` which robots were blocked, speed-limited and turn-limited
     (:attr:`herdphys.model.state.SimState.robot_flags`), ``commands`` the robots' commands of
     the step, ``events`` the contact sensor's tally of the step (:mod:`herdphys.engine.contacts`),
-    ``evader`` which cows fear the robots (a flight radius < 0: none does).
+    ``evader`` which cows fear the robots (a flight radius < 0: none does), ``radii`` and
+    ``heading`` each cow's flight-zone radius and heading
+    (:class:`~herdphys.model.perception.Perception`).
     The arguments are packed because passing an array to a compiled function costs about 0.1
     us, a lot at 30 cows.
     Returns OK, GOAL or a fault (NOT_FINITE, TOO_FAST, FAR_AWAY).
@@ -562,15 +592,26 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
     if flight_r > 0.0 and positions.shape[0] > m:
         robots = positions[m:]
         inside = 0
+        deep = 0
+        blind = 0
         pressure = 0.0
+        blind_cos = params[PARAM.blind_cos]
         for i in range(m):
             if evader[i]:
-                depth, _, _ = zone_depth(positions[i, 0], positions[i, 1], robots, flight_r)
+                depth, _, _, deepest, unseen = cow_zone(
+                    positions[i, 0], positions[i, 1], heading[i, 0], heading[i, 1], robots,
+                    radii[i], 0.0, False, blind_cos)
                 if depth > 0.0:
                     inside += 1
                     pressure += depth
+                if deepest > 0.5:
+                    deep += 1
+                if unseen:
+                    blind += 1
         floats[SLOT.cow_flight_seconds] += inside * dt
         floats[SLOT.herd_pressure_mean] += pressure / m
+        floats[SLOT.cow_deep_flight_seconds] += deep * dt
+        floats[SLOT.blind_spot_seconds] += blind * dt
     for k in range(telemetry.shape[0]):
         floats[TELEMETRY + k] += telemetry[k]
 

@@ -163,6 +163,7 @@ class Metrics(Tally):
         params[PARAM.run_v2] = self.running_speed ** 2
         perception = self.perception
         params[PARAM.flight_r] = -1.0 if perception.members else perception.radius
+        params[PARAM.blind_cos] = perception.blind_cos
         regions, state = geometry.regions, self.state
         return (
             state.positions, state.velocities, state.m,
@@ -172,7 +173,7 @@ class Metrics(Tally):
             params, self.marks, self.ints, self.floats, telemetry,
             formation.offsets, state.robot_flags, state.commands,
             events if events is not None else np.zeros(N_EVENTS),
-            perception.evader,
+            perception.evader, perception.radii, perception.heading,
         )
 
     # What the simulation calls.

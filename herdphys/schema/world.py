@@ -270,6 +270,41 @@ class ThreatSpec(Section):
     (m/s^2) at the robot's centre, falling linearly to 0 at ``radius`` (default 0.1,
     :data:`FLIGHT_STRENGTH`); for ``strombom`` the weight of the repulsion in the heading (the
     paper's ``rho_s``, its default)."""
+    radius_sd: NonNegative | None = None
+    """m: the spread of the cows' flight zones. Each cow's radius is drawn once, lognormal
+    (so none is negative) with mean ``radius`` and this standard deviation, from a stream of
+    the world's seed of its own; default 0, every cow's zone is ``radius``."""
+    edge_push: Fraction | None = None
+    """The push a cow feels just inside its zone, as a fraction of ``strength``; it rises
+    linearly to ``strength`` at the robot. Default 0: the push starts from nothing at the
+    zone's edge."""
+    balance: Annotated[bool, Strict()] | None = None
+    """``true``: the point of balance (Grandin). Each cow keeps a heading; a robot inside its
+    zone behind its shoulder line pushes it forward along the heading, one in front of the
+    line pushes it back and away. Default ``false``: every robot pushes straight away."""
+    blind_spot: Annotated[float, Strict(), AfterValidator(Interval(0, 360, False, True))
+                          ] | None = None
+    """Degrees behind the cow it cannot see: a robot there causes no flight. Default
+    :data:`BLIND_SPOT` with ``balance: true``, else none (a cow without a heading has no
+    behind)."""
+
+    @model_serializer(mode="wrap")
+    def _given_keys(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """The cattle keys only when given: a world without them resolves to the same file
+        as before they existed."""
+        out: dict[str, Any] = handler(self)
+        for key in CATTLE_KEYS:
+            if out.get(key, 0) is None:
+                out.pop(key)
+        return out
+
+
+CATTLE_KEYS = ("radius_sd", "edge_push", "balance", "blind_spot")
+"""The flight-zone keys of cattle handling (docs/herd-models.md)."""
+BLIND_SPOT = 30.0
+"""Degrees: cattle see about 330 degrees round them with their heads up, with a blind spot
+directly behind (C. J. C. Phillips, "Cattle Behaviour", 1993; Grandin, "Understanding Flight
+Zone and Point of Balance")."""
 
 
 class MixedSpec(ThreatSpec):
@@ -289,8 +324,9 @@ class RobotsAsSpec(Section):
 
     threat: ThreatSpec | None = None
     mixed: MixedSpec | None = None
-    described: ClassVar[str] = ("{threat: {radius, strength}} or {mixed: {followers, "
-                                "switch_probability, radius, strength}}")
+    described: ClassVar[str] = ("{threat: {radius, strength, radius_sd, edge_push, balance, "
+                                "blind_spot}} or {mixed: {followers, switch_probability} and "
+                                "the threat's keys}")
     check_speaks: ClassVar[bool] = True
     """A mapping that fails :meth:`_one` gets that check's words, not the union's list of
     what ``robots_as`` may be (:mod:`herdphys.schema.messages`)."""

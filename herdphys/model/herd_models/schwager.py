@@ -90,7 +90,7 @@ class Schwager(HerdModel):
         closest = self.kernel(state.cows, NO_ROBOTS, self.theta1, self.theta2, noise.draw(),
                               noise.sigma, per_dv, out)
         perception = self.perception
-        perception.measure(state.cows, state.robots)
+        perception.measure(state.cows, state.robots, state.cow_velocities)
         add_robot_terms(state.cows, state.robots, perception.evader, perception.push,
                         self.theta1, self.theta2, per_dv, self.threat_force * scale, out)
         return closest

@@ -16,7 +16,7 @@ and the herd's pull), and otherwise stands. Robots that a cow takes as herd memb
 (``herd.robots_as: member``, a ``mixed`` herd's followers) pull it instead: ``R^s`` points to
 them, with ``c`` replaced by ``follower_c`` (0: Strömbom, Hoitt and Cloud 2026's followers
 follow the robot, not the herd). Several robots: the repulsions are summed, each weighted by how
-deep the cow is in its zone (:func:`herdphys.model.perception.zone_depth`), then made a unit
+deep the cow is in its zone (:func:`herdphys.model.perception.cow_zone`), then made a unit
 vector: with one robot it is the paper's.
 
 It is a :class:`~herdphys.model.herd_models.SteeringModel`: paper mode moves each cow exactly
@@ -210,7 +210,7 @@ class Strombom(SteeringModel):
         graze = self.rng.random(m)
         cows = state.cows
         perception = self.perception
-        perception.measure(cows, state.robots)
+        perception.measure(cows, state.robots, state.cow_velocities)
         if self.leave is not None and self._deliver(cows):
             self._neighbours_of_the_rest(cows)
         else:
