@@ -142,7 +142,9 @@ def test_balance_runs_and_repeats_bit_for_bit_in_both_modes_for_every_model(kind
             robots={"count": 2, "start": {"center": [88, 100], "radius": 2}},
             controller={"method": "collect_drive"}, goal={"center": [180, 100], "radius": 10},
             time={"dt": 1.0, "duration": 40}), "repeat")
-        saved = run_world(world).recorder.arrays()
+        recorder = run_world(world).recorder
+        assert recorder is not None
+        saved = recorder.arrays()
         return hashlib.sha256(saved["cows"].tobytes() + saved["robots"].tobytes()).hexdigest()
 
     assert fingerprint() == fingerprint()
@@ -181,7 +183,9 @@ def old_world(name: str, **zone: object) -> World:
 
 
 def trajectory_hash(world: World) -> str:
-    saved = run_world(world).recorder.arrays()
+    recorder = run_world(world).recorder
+    assert recorder is not None
+    saved = recorder.arrays()
     return hashlib.sha256(saved["cows"].tobytes() + saved["cow_velocities"].tobytes()
                           + saved["robots"].tobytes()).hexdigest()
 

@@ -3,10 +3,11 @@
 ``hold`` keeps the robots still; ``fixed_gain`` is the paper's Method 1, ``adaptive_gain`` its
 Method 2 and ``potential_field`` its Method 3; ``collect_drive`` drives a herd from behind
 (Strömbom 2014) and ``lead_herd`` leads while cows follow and drives otherwise (Strömbom
-2026); ``gentle``, ``unblock`` and ``slide`` are the shipped layers
-(:mod:`herdphys.controllers.layers`). The interface and the registries are in
-:mod:`herdphys.controllers.base`. Each method's and layer's module is imported when a world
-first names it (or when it is asked for as ``herdphys.controllers.fixed_gain``, say).
+2026); ``stockman`` drives cattle by working their flight zones; ``gentle``, ``unblock`` and
+``slide`` are the shipped layers (:mod:`herdphys.controllers.layers`). The interface and the
+registries are in :mod:`herdphys.controllers.base`. Each method's and layer's module is
+imported when a world first names it (or when it is asked for as
+``herdphys.controllers.fixed_gain``, say).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from herdphys.controllers.base import (
 build = build_controller
 
 _SUBMODULES = ("adaptive_gain", "collect_drive", "fixed_gain", "hold", "layers", "lead_herd",
-               "potential_field", "tracking")
+               "potential_field", "stockman", "tracking")
 
 
 def __getattr__(name: str) -> ModuleType:

@@ -195,6 +195,8 @@ CONTROLLERS.add_lazy("collect_drive", "herdphys.controllers.collect_drive:Collec
                      "herdphys.controllers.collect_drive:CollectDrive")
 CONTROLLERS.add_lazy("lead_herd", "herdphys.controllers.lead_herd:LeadHerdSpec",
                      "herdphys.controllers.lead_herd:LeadHerd")
+CONTROLLERS.add_lazy("stockman", "herdphys.controllers.stockman:StockmanSpec",
+                     "herdphys.controllers.stockman:Stockman")
 LAYERS.add_lazy("gentle", "herdphys.controllers.layers.gentle:GentleSpec",
                 "herdphys.controllers.layers.gentle:Gentle")
 LAYERS.add_lazy("unblock", "herdphys.controllers.layers.unblock:UnblockSpec",

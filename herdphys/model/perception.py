@@ -199,6 +199,18 @@ def lognormal_radii(rng: np.random.Generator, m: int, mean: float, sd: float) ->
     return mean * np.exp(math.sqrt(sigma2) * rng.standard_normal(m) - 0.5 * sigma2)
 
 
+def mean_flight_radius(world: World) -> float | None:
+    """The herd's mean flight-zone radius (m), what a controller may know of its cattle (never
+    each cow's own); None when every robot is a member to every cow (no zone)."""
+    spec = world.herd.perception
+    if spec == "member":
+        return None
+    radius = world.herd.model.flight_zone()[0]
+    if isinstance(spec, RobotsAsSpec) and spec.zone.radius is not None:
+        radius = spec.zone.radius
+    return float(radius)
+
+
 class Perception:
     """The run's roles of the cows and the feared robots' flight zones (see the module).
 
