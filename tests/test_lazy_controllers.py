@@ -13,7 +13,7 @@ from herdphys.schema import registry
 from tests.conftest import PAPER_WORLD, ROOT
 
 SHIPPED_CONTROLLERS = ["adaptive_gain", "collect_drive", "fixed_gain", "hold", "lead_herd",
-                       "potential_field"]
+                       "potential_field", "stockman"]
 SHIPPED_LAYERS = ["gentle", "slide", "unblock"]
 
 
@@ -35,7 +35,7 @@ def test_the_registries_know_every_shipped_name_before_importing_any():
     assert shipped_modules_after("""
         from herdphys.controllers import CONTROLLERS, LAYERS
         assert CONTROLLERS.names() == ["adaptive_gain", "collect_drive", "fixed_gain", "hold",
-                                       "lead_herd", "potential_field"]
+                                       "lead_herd", "potential_field", "stockman"]
         assert LAYERS.names() == ["gentle", "slide", "unblock"]
     """) == set()
 
