@@ -1,7 +1,7 @@
 """The stockman's target run: the paper's map and its five robots, Schwager cattle that fear
 the robots (``robots_as: {threat: {radius: 10, balance: true}}``), contact mode, 20 000 s, a
-few seeds. Prints each seed's outcome and welfare numbers and the count that reached B with
-no cow apart.
+few seeds. Prints each seed's outcome and welfare numbers, how far (m) the herd centre ended
+from B, and the count that reached B with no cow apart. Wall times are the shared machine's.
 
     nice -n 10 python tools/stockman_target.py [--seeds 5] [--duration 20000] [--robots 5]
 """
@@ -9,12 +9,14 @@ no cow apart.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
 
 import yaml
 
+from herdphys.engine.sim import Simulation
 from herdphys.io.loading import parse_world
 from herdphys.run import run_world
 
@@ -45,17 +47,22 @@ def main(argv: list[str] | None = None) -> int:
                         help="the controller section, as YAML")
     args = parser.parse_args(argv)
     controller = yaml.safe_load(args.controller)
-    print("seed  " + "  ".join(COLUMNS) + "  wall_s")
+    print("seed  " + "  ".join(COLUMNS) + "  herd_to_B_m  wall_s")
     good = 0
     for seed in range(args.first_seed, args.first_seed + args.seeds):
         world = parse_world(target_world(seed, args.duration, args.robots, controller),
                             f"stockman-target-{seed}")
         start = time.perf_counter()
-        metrics = run_world(world, record=False).metrics
+        sim = Simulation(world)
+        metrics = run_world(world, record=False, simulation=sim).metrics
         wall = time.perf_counter() - start
+        goal = world.goal
+        assert goal is not None
+        left = math.dist(sim.state.herd_center, goal.center)
         values = [metrics.get(name) for name in COLUMNS]
         print(f"{seed:4d}  " + "  ".join(
-            f"{v:.0f}" if isinstance(v, float) else str(v) for v in values) + f"  {wall:.0f}",
+            f"{v:.0f}" if isinstance(v, float) else str(v) for v in values)
+            + f"  {left:.0f}  {wall:.0f}",
             flush=True)
         good += bool(metrics.get("reached_goal")) and metrics.get("cows_apart_at_end") == 0
     print(f"reached B with no cow apart: {good} of {args.seeds}")

@@ -1,2 +1,2 @@
 """The shipped variants files (``compare layers``, ``compare robots``,
-``compare leading-vs-driving``): package data, found by name from any folder."""
+``compare leading-vs-driving``, ``compare tameness``): package data, found by name from any folder."""
