@@ -29,7 +29,8 @@ the unit vector toward the target and ``R`` the herd's mean flight-zone radius
 * **Getting there.** A robot whose place is on the other side of the herd (more than 90
   degrees round it) goes round, outside every zone (``R clearance`` beyond the outermost
   cow), and walks at ``work_speed`` within
-  ``2 R`` of a cow, at ``travel_speed`` elsewhere.
+  ``2 R`` of a cow, at ``travel_speed`` elsewhere; within a metre of touching a cow it does
+  not walk toward it.
 
 The target is the goal's centre, or a point ``lookahead`` along the path beyond the herd's
 place on it (drawn or planned: its waypoints are the sub-goals), as ``collect_drive``'s. Every
@@ -147,6 +148,8 @@ class Stockman(Controller):
         self.aims = np.zeros((self.n, 2))
         """Each robot's place this step (for tests and drawings)."""
         self.phase = 0.0
+        self.touch = world.herd.radius + world.robots.radius + 1.0
+        """Closer than this (m, centre to centre) a robot does not walk toward a cow."""
         """Where the sweep is (radians)."""
 
     def reset(self, state: SimState) -> None:
@@ -244,9 +247,21 @@ class Stockman(Controller):
         rel = state.cows - center
         R = self.R
         for k in range(self.n):
-            out[k] = self._toward(state, k, center, rel, R)
+            out[k] = self._clear(state, k, *self._toward(state, k, center, rel, R))
         self.telemetry[0] = self.depth
         self.telemetry[1] = float(np.count_nonzero(self.modes == COLLECT))
+
+    def _clear(self, state: SimState, k: int, vx: float, vy: float) -> tuple[float, float]:
+        """The command less its part toward any cow within ``touch`` of robot ``k``: a
+        stockman does not walk into an animal (a tame one that comes to it, say)."""
+        gap = state.cows - state.robots[k]
+        dist = np.hypot(gap[:, 0], gap[:, 1])
+        for i in np.flatnonzero((dist < self.touch) & (dist > 0.0)):
+            ux, uy = float(gap[i, 0] / dist[i]), float(gap[i, 1] / dist[i])
+            toward = vx * ux + vy * uy
+            if toward > 0.0:
+                vx, vy = vx - toward * ux, vy - toward * uy
+        return vx, vy
 
     def _toward(self, state: SimState, k: int, center: np.ndarray, rel: np.ndarray,
                 R: float) -> tuple[float, float]:
