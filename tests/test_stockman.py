@@ -165,3 +165,14 @@ def test_it_runs_under_the_collision_aware_layers_in_contact_mode():
     result = run_world(world, record=False)
     assert result.error is None
     assert result.metrics["mean_pressure"] > 0.0
+
+
+def test_it_drives_toward_the_paths_next_waypoint_not_straight_at_the_goal():
+    sim = simulation(three_robots(), path={"waypoints": [[100, 100], [100, 180], [180, 180]],
+                                           "bound": 20})
+    cows = compact_herd()
+    place(sim, cows, np.array(three_robots()))
+    c = stockman(sim)
+    c.reset(sim.state)
+    c.aim(sim.state)
+    assert (c.aims[:, 1] < cows[:, 1].min()).all()   # from the south: the path goes north
