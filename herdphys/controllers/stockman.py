@@ -13,9 +13,9 @@ the unit vector toward the target and ``R`` the herd's mean flight-zone radius
   toward the outside of the bend by ``turn_gain`` times the angle between ``u`` and the herd's
   motion, so a herd that heads off its line is pressed back onto it from the flank. Each slot
   is ``R (1 - depth)`` beyond the herd's outermost cow in its direction (measured along it:
-  a cow to the side of the ray is farther), and never ahead of the
-  leading cows' shoulder line (the line across ``u`` through the cow farthest along it) less
-  ``R / 2``: the robots stay behind the point of balance of the leaders. Each robot sweeps
+  a cow to the side of the ray is farther), and never ahead of the leading cows' shoulder
+  line (the line across ``u`` through the cow farthest along it) less ``R / 2``: the robots
+  stay behind the point of balance of the leaders. Each robot sweeps
   its own share of the arc back and forth (droving; a lone robot the whole arc), a full sweep
   in ``sweep_period`` s, or slower, so that its place moves at no more than half
   ``work_speed``.
@@ -28,9 +28,8 @@ the unit vector toward the target and ``R`` the herd's mean flight-zone radius
   deeper than half the zone, so the cow is turned back toward the herd, not chased.
 * **Getting there.** A robot whose place is on the other side of the herd (more than 90
   degrees round it) goes round, outside every zone (``R clearance`` beyond the outermost
-  cow), and walks at ``work_speed`` within
-  ``2 R`` of a cow, at ``travel_speed`` elsewhere; within a metre of touching a cow it does
-  not walk toward it.
+  cow), and walks at ``work_speed`` within ``2 R`` of a cow, at ``travel_speed`` elsewhere;
+  within a metre of touching a cow it does not walk toward it.
 
 The target is the goal's centre, or a point ``lookahead`` along the path beyond the herd's
 place on it (drawn or planned: its waypoints are the sub-goals), as ``collect_drive``'s. Every
