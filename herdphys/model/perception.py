@@ -199,16 +199,24 @@ def lognormal_radii(rng: np.random.Generator, m: int, mean: float, sd: float) ->
     return mean * np.exp(math.sqrt(sigma2) * rng.standard_normal(m) - 0.5 * sigma2)
 
 
+def zone_of(world: World) -> tuple[float, float]:
+    """The feared robots' flight zone ``(radius, strength)`` of ``world``'s herd: the
+    ``robots_as`` mapping's where it gives them, else the herd model's own."""
+    radius, strength = world.herd.model.flight_zone()
+    spec = world.herd.perception
+    if isinstance(spec, RobotsAsSpec):
+        zone = spec.zone
+        radius = zone.radius if zone.radius is not None else radius
+        strength = zone.strength if zone.strength is not None else strength
+    return float(radius), float(strength)
+
+
 def mean_flight_radius(world: World) -> float | None:
     """The herd's mean flight-zone radius (m), what a controller may know of its cattle (never
     each cow's own); None when every robot is a member to every cow (no zone)."""
-    spec = world.herd.perception
-    if spec == "member":
+    if world.herd.perception == "member":
         return None
-    radius = world.herd.model.flight_zone()[0]
-    if isinstance(spec, RobotsAsSpec) and spec.zone.radius is not None:
-        radius = spec.zone.radius
-    return float(radius)
+    return zone_of(world)[0]
 
 
 class Perception:
@@ -225,7 +233,7 @@ class Perception:
         herd = world.herd
         m = herd.size
         spec = herd.perception
-        radius, strength = herd.model.flight_zone()
+        radius, strength = zone_of(world)
         self.switch_probability = 0.0
         self.followers = 1.0
         radius_sd = 0.0
@@ -234,8 +242,6 @@ class Perception:
         blind: float | None = None
         if isinstance(spec, RobotsAsSpec):
             zone = spec.zone
-            radius = zone.radius if zone.radius is not None else radius
-            strength = zone.strength if zone.strength is not None else strength
             radius_sd = zone.radius_sd or 0.0
             self.edge = float(zone.edge_push or 0.0)
             self.balance = bool(zone.balance)
