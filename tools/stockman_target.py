@@ -4,6 +4,7 @@ few seeds. Prints each seed's outcome and welfare numbers, how far (m) the herd 
 from B, and the count that reached B with no cow apart. Wall times are the shared machine's.
 
     nice -n 10 python tools/stockman_target.py [--seeds 5] [--duration 20000] [--robots 5]
+        [--radius 10] [--radius-sd SD] [--controller YAML]
 """
 
 from __future__ import annotations
@@ -26,12 +27,16 @@ COLUMNS = ("reached_goal", "time_to_goal", "cows_apart_at_end", "robot_cow_strik
            "cow_running_seconds")
 
 
-def target_world(seed: int, duration: float, robots: int, controller: dict) -> dict:
+def target_world(seed: int, duration: float, robots: int, controller: dict,
+                 radius: float = 10.0, radius_sd: float | None = None) -> dict:
     raw = yaml.safe_load((ROOT / "worlds" / "paper-fixed-gain.yaml").read_text())
     raw["seed"] = seed
     raw["time"]["duration"] = duration
     raw["physics"]["collisions"] = True
-    raw["herd"]["robots_as"] = {"threat": {"radius": 10.0, "balance": True}}
+    zone: dict = {"radius": radius, "balance": True}
+    if radius_sd is not None:
+        zone["radius_sd"] = radius_sd
+    raw["herd"]["robots_as"] = {"threat": zone}
     raw["robots"]["count"] = robots
     raw["controller"] = controller
     return raw
@@ -43,6 +48,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--duration", type=float, default=20000.0)
     parser.add_argument("--robots", type=int, default=5)
+    parser.add_argument("--radius", type=float, default=10.0, help="the flight zone (m)")
+    parser.add_argument("--radius-sd", type=float, default=None,
+                        help="the spread of the cows' zones (m; default none)")
     parser.add_argument("--controller", default="{method: stockman}",
                         help="the controller section, as YAML")
     args = parser.parse_args(argv)
@@ -50,7 +58,8 @@ def main(argv: list[str] | None = None) -> int:
     print("seed  " + "  ".join(COLUMNS) + "  herd_to_B_m  wall_s")
     good = 0
     for seed in range(args.first_seed, args.first_seed + args.seeds):
-        world = parse_world(target_world(seed, args.duration, args.robots, controller),
+        world = parse_world(target_world(seed, args.duration, args.robots, controller,
+                                         args.radius, args.radius_sd),
                             f"stockman-target-{seed}")
         start = time.perf_counter()
         sim = Simulation(world)

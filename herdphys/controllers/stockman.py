@@ -13,12 +13,12 @@ the unit vector toward the target and ``R`` the herd's mean flight-zone radius
   toward the outside of the bend by ``turn_gain`` times the angle between ``u`` and the herd's
   motion, so a herd that heads off its line is pressed back onto it from the flank. Each slot
   is ``R (1 - depth)`` beyond the herd's outermost cow in its direction (measured along it:
-  a cow to the side of the ray is farther), and never ahead of the leading cows' shoulder
-  line (the line across ``u`` through the cow farthest along it) less ``R / 2``: the robots
-  stay behind the point of balance of the leaders. Each robot sweeps
-  its own share of the arc back and forth (droving; a lone robot the whole arc), a full sweep
-  in ``sweep_period`` s, or slower, so that its place moves at no more than half
-  ``work_speed``.
+  a cow to the side of the ray is farther; never nearer than a metre from touching it), and
+  never ahead of the leading cows' shoulder line (the line across ``u`` through the cow
+  farthest along it) less ``R / 2``: the robots stay behind the point of balance of the
+  leaders. Each robot sweeps its own share of the arc back and forth (droving; a lone robot
+  the whole arc), a full sweep in ``sweep_period`` s, or slower, so that its place moves at
+  no more than half ``work_speed``.
 * **Pressure and release.** ``depth`` is ``pressure`` times how far the herd's speed toward
   the target (its centre's, averaged over ``settle`` s) falls short of ``herd_speed``: 0 (the
   zone's edge, released) when the herd moves as fast as wanted, ``pressure`` when it stands.
@@ -190,7 +190,7 @@ class Stockman(Controller):
         push = math.atan2(uy, ux) + turn              # the direction the herd is pushed
         rel = cows - center
         lead = float((rel @ np.array([ux, uy])).max())   # the leaders' shoulder line along u
-        gap = R * (1.0 - self.depth)
+        gap = max(R * (1.0 - self.depth), self.touch)
         phase = self._sweep(float(np.hypot(rel[:, 0], rel[:, 1]).max()) + gap)
         for k in range(self.n):
             a = push + math.pi + float(self.offsets[k]) + self.sweep * phase
@@ -229,7 +229,8 @@ class Stockman(Controller):
         budget = max(self.n - 1, 1)
         for i in strays[np.argsort(-dist[strays], kind="stable")][:budget]:
             ox, oy = unit(float(rel[i, 0]), float(rel[i, 1]))
-            spot = cows[i] + self.R * (1.0 - min(self.depth, 0.5)) * np.array([ox, oy])
+            reach = max(self.R * (1.0 - min(self.depth, 0.5)), self.touch)
+            spot = cows[i] + reach * np.array([ox, oy])
             gaps = np.hypot(self.aims[:, 0] - spot[0], self.aims[:, 1] - spot[1])
             gaps[~free] = np.inf
             k = int(np.argmin(gaps))
