@@ -178,7 +178,9 @@ def old_world(name: str, **zone: object) -> World:
               "robots_as": robots_as},
         physics={"collisions": mode == "contact"},
         robots={"count": 2, "start": {"center": [88, 100], "radius": 2}},
-        controller={"method": "collect_drive"}, goal={"center": [180, 100], "radius": 10},
+        # The stop near the herd centre came after these hashes; without it, the old bits.
+        controller={"method": "collect_drive", "stop_near_center": False},
+        goal={"center": [180, 100], "radius": 10},
         time={"dt": 1.0, "duration": 60}), name)
 
 
