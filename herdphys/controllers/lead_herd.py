@@ -7,7 +7,7 @@ one agent radius of the robot). Here a cow follows when it is within ``follow_ra
 robot and not moving away from it: followers come to a robot and stay by it, evaders flee
 its flight zone, so a cow close and not receding is one that chose to be there. The motion
 test keeps an evader that the herd presses toward a robot from counting.
-Cows that have been inside the goal disc are delivered and count no more, for good (the
+Cows that have been inside the goal (disc or pen) are delivered and count no more, for good (the
 2026 code removes them): neither as followers nor for the herding half, which herds, and
 stops near, only the cows still out.
 
@@ -124,8 +124,11 @@ class LeadHerd(CollectDrive):
                               if path is not None else None)
         goal = context.geometry.goal
         assert goal is not None, "needs_goal: the world is checked to have one"
+        self.goal_region = goal
         self.goal_center = np.asarray(goal.center, dtype=float)
         self.goal_radius = float(goal.radius)
+        """The disc's radius, or a pen's largest disc about its aim point (the scale of
+        ``hold_margin``)."""
         self.leading = False
         self.delivered = np.zeros(world.herd.size, dtype=bool)
         """Cows that have been inside the goal disc: delivered for good, as the 2026 code
@@ -171,7 +174,7 @@ class LeadHerd(CollectDrive):
     def command(self, state: SimState, out: np.ndarray) -> None:
         cows = state.cows
         gap = cows - self.goal_center
-        inside = gap[:, 0] ** 2 + gap[:, 1] ** 2 < self.goal_radius ** 2
+        inside = self.goal_region.contains(cows)
         self.delivered |= inside
         waiting = ~self.delivered
         following = self.followers(state, waiting)

@@ -26,7 +26,9 @@ Definitions (per simulation step, after the bodies moved):
   the smallest distance of the herd centre from the region (0 inside); ``touches`` (contact
   mode): times a cow's body began to overlap the region (its centre closer than its radius).
 * ``min_cow_distance``: the smallest centre distance between two cows in any step's state.
-* ``reached_goal`` / ``time_to_goal``: whether and when the herd centre entered the goal.
+* ``reached_goal`` / ``time_to_goal``: whether and when the goal's end rule was met
+  (``goal.until``: by default the herd centre entered the goal); ``cows_in_goal``: the share
+  of the cows inside the goal (disc or polygon, :mod:`herdphys.model.goal`) in the last state.
 * Contact mode (0 in paper mode, where nothing touches; see :mod:`herdphys.engine.contacts` for
   when a contact begins and how closing speed is measured): ``robot_cow_contacts`` robot-cow
   contacts begun; ``robot_cow_strikes`` those begun with the robot moving toward the cow
@@ -147,7 +149,8 @@ class Shipped(Reporter):
 class ReachedGoal(Shipped):
     name = "reached_goal"
     headline = True
-    meaning = "the herd centre entered the goal circle"
+    meaning = ("the goal's end rule was met (goal.until: by default the herd centre entered "
+               "the goal)")
 
     def result(self) -> bool:
         return self.metrics.time_to_goal is not None
@@ -161,6 +164,15 @@ class TimeToGoal(Shipped):
 
     def result(self) -> float | None:
         return self.metrics.time_to_goal
+
+
+class CowsInGoal(Shipped):
+    name = "cows_in_goal"
+    meaning = "the share of the cows inside the goal (disc or polygon) at the end, or null"
+
+    def result(self) -> float | None:
+        goal = self.state.geometry.goal
+        return goal.fraction_inside(self.state.cows) if goal is not None else None
 
 
 class Steps(Shipped):
@@ -464,7 +476,7 @@ class MaxCowSpeed(Shipped):
 
 
 SHIPPED: tuple[type[Shipped], ...] = (
-    ReachedGoal, TimeToGoal, Steps, SimTime, MaxPathDeviation, FractionOutsideBounds,
+    ReachedGoal, TimeToGoal, CowsInGoal, Steps, SimTime, MaxPathDeviation, FractionOutsideBounds,
     MeanLeadDistance, Danger, DangerEntries, DangerCowSeconds, MinCowDistance, CowsLeftBehind,
     LongestApart, CowsApartAtEnd, FormationErrorMean, RobotCowContacts, RobotCowStrikes,
     RobotCowImpulseMax, RobotCowImpulseTotal, RobotFenceContacts, CowFenceSeconds,

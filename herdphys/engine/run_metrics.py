@@ -148,7 +148,7 @@ class Metrics(Tally):
         params = np.zeros(len(PARAM))
         path, goal, limits = geometry.path, geometry.goal, self.limits
         params[PARAM.bound] = path.bound if path is not None else np.inf
-        if goal is not None:
+        if goal is not None and goal.observed_by_kernel:  # else the simulation asks the goal
             params[PARAM.goal_x], params[PARAM.goal_y] = goal.center
             params[PARAM.goal_r] = goal.radius
         else:

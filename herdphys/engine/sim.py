@@ -28,7 +28,9 @@ Each :meth:`Simulation.step`, in this order:
    before each; then the regime reads the new state back in bulk and senses: contacts,
    blocked robots, fences;
 5. the metrics observe the new state (herd centre, path, danger regions, goal, contact
-   events) in one compiled call, which also ends the run on a state that is not physical;
+   events) in one compiled call, which also ends the run on a state that is not physical
+   (a pen goal's or a ``goal.until: {cows: F}`` end rule is then asked of the goal,
+   :mod:`herdphys.model.goal`);
    then every registered reporter that observes steps (a plugin's) sees it
    (:mod:`herdphys.engine.run_metrics`);
 6. in a mixed herd that switches (``herd.robots_as: {mixed: ...}``), each cow changes its
@@ -136,8 +138,12 @@ class Simulation:
         if status < OK:
             raise self.metrics.fault(status)
         self._roles_switch = self.perception.switches
+        goal = self.geometry.goal
+        self._goal_rule = goal if goal is not None and not goal.observed_by_kernel else None
+        """The goal whose end rule (a pen, or ``goal.until: {cows: F}``) is asked after each
+        step; None where the compiled observe checks it (a disc and the herd centre)."""
         self.goal_reached = False
-        if status != OK:
+        if status != OK or self._goal_met():
             self._reach_goal()
         # The start is observed (herd centre, who is inside which region) but not counted.
         self.metrics.start()
@@ -182,6 +188,8 @@ class Simulation:
                     self._check_commands(None, state.step - 1)
                 raise metrics.fault(status)
             self._reach_goal()
+        elif self._goal_rule is not None and self._goal_met():
+            self._reach_goal()
         metrics.see_herd(state.step, state.cows)
         if metrics.watchers:
             metrics.watch()
@@ -196,6 +204,10 @@ class Simulation:
     def sensor(self) -> ContactSensor | None:
         """The contact sensor (contact mode), whose events the metrics sum."""
         return self.regime.sensor
+
+    def _goal_met(self) -> bool:
+        rule = self._goal_rule
+        return rule is not None and rule.reached(self.state.cows, self.metrics.center)
 
     def _reach_goal(self) -> None:
         if not self.goal_reached:

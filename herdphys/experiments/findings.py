@@ -16,6 +16,7 @@ import numpy as np
 
 from herdphys.experiments.calibration import Calibration, fit_line
 from herdphys.experiments.study import Study
+from herdphys.model.goal import Goal
 from herdphys.model.prediction import PAPER_INTERCEPT, PAPER_SLOPE
 from herdphys.schema.world import World
 
@@ -311,7 +312,7 @@ def fig12(world: World) -> dict[str, Any]:
     assert world.goal is not None
     gap = math.dist(low, world.goal.center)
     balance = {d.name: balance_distance(world, k) for k, d in enumerate(world.danger)}
-    ok = gap <= world.goal.radius and all(v is not None and v > 0 for v in balance.values())
+    ok = gap <= Goal.of(world.goal).radius and all(v is not None and v > 0 for v in balance.values())
     shown = ", ".join(f"{k} {v:.0f} m" if v is not None else f"{k} none"
                       for k, v in balance.items())
     return {

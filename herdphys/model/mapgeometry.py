@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from herdphys.model.geometry import Path, Regions
+from herdphys.model.goal import Goal
 from herdphys.model.kernels import njit
 
 if TYPE_CHECKING:
@@ -183,12 +184,6 @@ class FenceProximity:
 
 
 @dataclass(frozen=True)
-class Goal:
-    center: np.ndarray
-    radius: float
-
-
-@dataclass(frozen=True)
 class MapGeometry:
     """What a world's map is made of, built once: see the module's docs."""
 
@@ -204,7 +199,6 @@ class MapGeometry:
         path = (Path.from_waypoints(world.path.waypoints, world.path.bound)
                 if world.path is not None else None)
         regions = Regions.of_danger(world.danger)
-        goal = (Goal(np.array(world.goal.center, dtype=np.float64), float(world.goal.radius))
-                if world.goal is not None else None)
+        goal = Goal.of(world.goal) if world.goal is not None else None
         return cls(world.map.width, world.map.height, path, regions, Fences.from_world(world),
                    goal)

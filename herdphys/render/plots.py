@@ -33,7 +33,7 @@ from herdphys.model.herd import equilibrium_distance, pair_force_magnitude
 from herdphys.render import style
 from herdphys.render.view import world_extent
 from herdphys.schema.rows import COW_IDS_KEY, telemetry_names
-from herdphys.schema.world import DangerSpec, TerrainSpec, World
+from herdphys.schema.world import DangerSpec, GoalSpec, TerrainSpec, World
 
 if TYPE_CHECKING:
     from herdphys.model.fields import Field
@@ -139,9 +139,8 @@ def draw_map(ax: Axes, world: World, labels: bool = True) -> None:
         ax.plot(pts[:, 0], pts[:, 1], color=style.mpl(style.FENCE), lw=2.0, zorder=4,
                 solid_capstyle="round")
     if world.goal is not None:
-        ax.add_patch(patches.Circle(world.goal.center, world.goal.radius,
-                                    facecolor=style.mpl(style.GOAL, 0.18),
-                                    edgecolor=style.mpl(style.GOAL), lw=1.2, zorder=3))
+        ax.add_patch(_goal_patch(world.goal, facecolor=style.mpl(style.GOAL, 0.18),
+                                 edgecolor=style.mpl(style.GOAL), lw=1.2, zorder=3))
     if labels:
         start = world.path.waypoints[0] if world.path is not None else (
             world.herd.start.center if world.herd.start is not None else None)
@@ -435,8 +434,7 @@ def _field_outline(ax: Axes, world: World, field: Field) -> None:
                                     fill=False, edgecolor=style.mpl(style.DANGER), lw=0.6,
                                     ls=":"))
     if world.goal is not None:
-        ax.add_patch(patches.Circle(world.goal.center, world.goal.radius, fill=False,
-                                    edgecolor="white", lw=1.2))
+        ax.add_patch(_goal_patch(world.goal, fill=False, edgecolor="white", lw=1.2))
         ax.annotate("B", world.goal.center, ha="center", va="center", color="white",
                     fontweight="bold", fontsize=9)
     ax.set_xlim(x0, x1)
@@ -480,3 +478,11 @@ def _region_patch(region: DangerSpec | TerrainSpec, style_kw: dict[str, Any]
     outline = np.asarray(region.polygon, dtype=float)
     x, y = outline.mean(axis=0)
     return patches.Polygon(outline, closed=True, **style_kw), (x, y)
+
+
+def _goal_patch(goal: GoalSpec, **kw: Any) -> patches.Patch:
+    """The goal's shape: its disc, or its pen's polygon."""
+    if goal.polygon is not None:
+        return patches.Polygon(np.asarray(goal.polygon), closed=True, **kw)
+    assert goal.radius is not None
+    return patches.Circle(goal.center, goal.radius, **kw)

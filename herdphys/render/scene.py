@@ -410,10 +410,15 @@ class Scene:
 
         if world.goal is not None:
             layer = pygame.Surface(big.get_size(), pygame.SRCALPHA)
-            c = view.point(*world.goal.center)
-            r = world.goal.radius * view.scale
-            pygame.draw.circle(layer, (*style.GOAL, 45), c, r)
-            pygame.draw.circle(layer, style.GOAL, c, r, max(1, round(1.2 * u)))
+            if world.goal.polygon is not None:
+                pen = view.px(np.asarray(world.goal.polygon)).tolist()
+                pygame.draw.polygon(layer, (*style.GOAL, 45), pen)
+                pygame.draw.polygon(layer, style.GOAL, pen, max(1, round(1.2 * u)))
+            else:
+                c = view.point(*world.goal.center)
+                r = (world.goal.radius or 0.0) * view.scale
+                pygame.draw.circle(layer, (*style.GOAL, 45), c, r)
+                pygame.draw.circle(layer, style.GOAL, c, r, max(1, round(1.2 * u)))
             big.blit(layer, (0, 0))
 
         static = pygame.transform.smoothscale(big, self.size)
@@ -452,7 +457,7 @@ class Scene:
         start = self._start_point()
         marks = [("A", start, 0.0)] if start is not None else []
         if world.goal is not None:
-            marks.append(("B", world.goal.center, world.goal.radius * view.scale))
+            marks.append(("B", world.goal.center, (world.goal.radius or 0.0) * view.scale))
         for text, point, radius in marks:
             label = fonts.text(text, style.TEXT, bold=True)
             px, py = view.point(*point)

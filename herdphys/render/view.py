@@ -38,7 +38,10 @@ def world_extent(world: World) -> tuple[float, float, float, float]:
     for f in world.fences:
         points(f.points)
     if world.goal is not None:
-        disc(*world.goal.center, world.goal.radius)
+        if world.goal.polygon is not None:
+            points(world.goal.polygon)
+        else:
+            disc(*world.goal.center, world.goal.radius or 0.0)
     for spec in (world.herd, world.robots):
         if spec.positions is not None:
             points(spec.positions)

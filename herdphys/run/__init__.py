@@ -1,6 +1,7 @@
 """Running a world to its end: the loop and the run folder.
 
-A run ends when the herd centre enters the goal (``end_reason: goal``), at ``time.duration``
+A run ends when the goal's end rule is met (``end_reason: goal``: by default the herd centre
+entered the goal; ``goal.until: {cows: F}``, that share of the cows is in it), at ``time.duration``
 (``duration``), on Ctrl-C (``interrupted``), when an observer such as the live window asks to
 stop (``stopped``), or on a simulation fault (``fault``). In every case the run folder gets what
 was recorded; ``complete`` is true only for the first two. :mod:`herdphys.run.contract` decides

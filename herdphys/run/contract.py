@@ -6,7 +6,8 @@ learning environments (:class:`herdphys.envs.episode.Episode`), so that an episo
 
 ``end_reason``, first that holds: ``fault`` (a simulation fault), ``interrupted`` (Ctrl-C),
 ``stopped`` (an observer such as the live window asked to stop, even at the step the herd
-reached the goal), ``goal`` (the herd centre entered the goal), ``duration`` (the run reached
+reached the goal), ``goal`` (the goal's end rule was met: by default the herd centre entered
+the goal, ``goal.until``), ``duration`` (the run reached
 ``time.duration``), else ``running`` (an episode not over yet). ``complete`` is true for
 ``goal`` and ``duration`` only.
 

@@ -628,19 +628,27 @@ class DangerSpec(Section):
         if (self.circle is None) == (self.polygon is None):
             raise ValueError("give exactly one of circle or polygon")
         if self.polygon is not None:
-            points = self.polygon
-            for i in range(len(points)):
-                j = (i + 1) % len(points)
-                if math.dist(points[i], points[j]) < MIN_SEGMENT:
-                    raise ValueError(f"polygon: vertices {min(i, j)} and {max(i, j)} are the "
-                                     f"same point (less than {MIN_SEGMENT:g} m apart)")
-            crossing = _first_crossing(self.polygon)
-            if crossing is not None:
-                raise ValueError(f"polygon: edges {crossing[0]} and {crossing[1]} cross; "
-                                 "a region's outline must not cross itself")
-            if abs(_signed_area(points)) < MIN_SEGMENT**2:
-                raise ValueError("polygon: its vertices lie on one line; a region needs an area")
+            problem = _outline_problem(self.polygon)
+            if problem is not None:
+                raise ValueError(f"polygon: {problem}")
         return self
+
+
+def _outline_problem(points: list[tuple[float, float]]) -> str | None:
+    """What makes a polygon no region's outline (repeated vertices, crossing edges, no
+    area), or None."""
+    for i in range(len(points)):
+        j = (i + 1) % len(points)
+        if math.dist(points[i], points[j]) < MIN_SEGMENT:
+            return (f"vertices {min(i, j)} and {max(i, j)} are the same point (less than "
+                    f"{MIN_SEGMENT:g} m apart)")
+    crossing = _first_crossing(points)
+    if crossing is not None:
+        return (f"edges {crossing[0]} and {crossing[1]} cross; a region's outline must not "
+                "cross itself")
+    if abs(_signed_area(points)) < MIN_SEGMENT**2:
+        return "its vertices lie on one line; a region needs an area"
+    return None
 
 
 def _signed_area(points: list[tuple[float, float]]) -> float:
@@ -717,11 +725,127 @@ class FenceSpec(Section):
         return list(self.polyline)
 
 
+class UntilCows(Section):
+    """``goal.until: {cows: F}``: the run ends when this share of the cows is inside the goal."""
+
+    cows: Annotated[float, Strict(), _interval(0, 1, True, False)]
+    described: ClassVar[str] = "{cows: F}, F in (0, 1]"
+    """What an error message says this kind of value is."""
+
+
 class GoalSpec(Section):
-    """Point B: the run ends when the herd centre is inside this circle."""
+    """Point B: a disc (``center``, ``radius``) or a pen (``polygon``, its inside), and the
+    rule that ends the run (``until``).
+
+    A polygon goal's ``center`` is the point controllers and planning aim at (a pen has no
+    centre of its own); left out, it is the polygon's centroid, or, for a pen shaped so that
+    its centroid is outside it, the middle of the widest stretch inside it along the centroid's
+    line (:func:`representative_point`). Given, it must lie inside the polygon."""
 
     center: Vec2
-    radius: Positive
+    radius: Positive | None = None
+    """The disc's radius (m); a polygon goal has none."""
+    polygon: Annotated[list[Vec2], Field(min_length=3)] | None = None
+    """The pen whose inside is the goal, instead of a disc."""
+    until: Literal["center"] | UntilCows = "center"
+    """When the run ends: ``center``, when the herd centre is inside the goal (the default,
+    as before the key existed), or ``{cows: F}``, when that share of the cows is."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _aim_inside(cls, data: Any) -> Any:
+        """A polygon goal without ``center`` aims at its representative point (computed here
+        so that the resolved world file says where controllers aim)."""
+        if isinstance(data, dict) and "center" not in data and data.get("polygon") is not None:
+            points = _points_or_none(data["polygon"])
+            ok = points is not None and len(points) >= 3 and _outline_problem(points) is None
+            # A polygon that is wrong gets a stand-in, so that only its own problem is said.
+            return {**data, "center": representative_point(points) if ok and points else (0, 0)}
+        return data
+
+    @model_validator(mode="after")
+    def _one_shape(self) -> GoalSpec:
+        if (self.radius is None) == (self.polygon is None):
+            raise ValueError("give radius (a disc about center) or polygon (a pen)"
+                             + (", not both" if self.polygon is not None else ""))
+        if self.polygon is not None:
+            problem = _outline_problem(self.polygon)
+            if problem is not None:
+                raise ValueError(f"polygon: {problem}")
+            if not inside_polygon(self.polygon, self.center):
+                x, y = self.center
+                raise ValueError(f"center: ({x:g}, {y:g}) is outside the polygon; a polygon "
+                                 "goal's center is the point controllers aim at (leave it out "
+                                 "for the polygon's own)")
+        return self
+
+    @model_serializer(mode="wrap")
+    def _given(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """Only the keys in use: a disc goal with today's end rule resolves to the same file
+        as before ``polygon`` and ``until`` existed."""
+        out: dict[str, Any] = handler(self)
+        for key, unset in (("radius", None), ("polygon", None), ("until", "center")):
+            if out.get(key) == unset:
+                out.pop(key, None)
+        return out
+
+    @property
+    def until_cows(self) -> float | None:
+        """The share of the cows inside the goal that ends the run, or None (the herd centre
+        inside ends it)."""
+        return None if self.until == "center" else self.until.cows
+
+
+def _points_or_none(raw: Any) -> list[tuple[float, float]] | None:
+    """A raw polygon as points, or None if it is not a list of number pairs (then the field's
+    own checks say what is wrong)."""
+    if not isinstance(raw, (list, tuple)):
+        return None
+    points = []
+    for p in raw:
+        if (not isinstance(p, (list, tuple)) or len(p) != 2
+                or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                           and math.isfinite(v) and abs(v) <= MAX_COORDINATE for v in p)):
+            return None
+        points.append((float(p[0]), float(p[1])))
+    return points
+
+
+def inside_polygon(points: list[tuple[float, float]], p: tuple[float, float]) -> bool:
+    """Even-odd rule, as the compiled metrics count a point inside a region."""
+    x, y = p
+    inside = False
+    j = len(points) - 1
+    for i in range(len(points)):
+        (xi, yi), (xj, yj) = points[i], points[j]
+        if (yi > y) != (yj > y) and x < (xj - xi) * (y - yi) / (yj - yi) + xi:
+            inside = not inside
+        j = i
+    return inside
+
+
+def representative_point(points: list[tuple[float, float]]) -> tuple[float, float]:
+    """A point inside a simple polygon to aim at: its area centroid when that is inside,
+    else the middle of the widest stretch inside the polygon along the centroid's horizontal
+    line (an L- or U-shaped pen's centroid can lie outside it)."""
+    n = len(points)
+    area = _signed_area(points)
+    cx = cy = 0.0
+    for i in range(n):
+        (x0, y0), (x1, y1) = points[i], points[(i + 1) % n]
+        cross = x0 * y1 - x1 * y0
+        cx += (x0 + x1) * cross
+        cy += (y0 + y1) * cross
+    cx, cy = cx / (6.0 * area), cy / (6.0 * area)
+    if inside_polygon(points, (cx, cy)):
+        return (cx, cy)
+    crossings = sorted(
+        x0 + (cy - y0) * (x1 - x0) / (y1 - y0)
+        for (x0, y0), (x1, y1) in ((points[i], points[(i + 1) % n]) for i in range(n))
+        if (y0 > cy) != (y1 > cy))
+    stretches = [(crossings[k + 1] - crossings[k], k) for k in range(0, len(crossings) - 1, 2)]
+    _, k = max(stretches)
+    return (0.5 * (crossings[k] + crossings[k + 1]), cy)
 
 
 class CowSubset(Section):
@@ -940,7 +1064,9 @@ def _points_outside_map(world: World) -> Iterator[tuple[Loc, str]]:
     if world.path is not None:
         points += [(("path", "waypoints", i), p) for i, p in enumerate(world.path.waypoints)]
     if world.goal is not None:
-        points.append((("goal", "center"), world.goal.center))
+        if world.goal.polygon is None:   # a pen's center is inside it: its corners say
+            points.append((("goal", "center"), world.goal.center))
+        points += [(("goal", "polygon", i), p) for i, p in enumerate(world.goal.polygon or [])]
     for loc, (x, y) in points:
         if not (0.0 <= x <= width and 0.0 <= y <= height):
             yield loc, f"({x:g}, {y:g}) is outside the {width:g} x {height:g} map"

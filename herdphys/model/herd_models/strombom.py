@@ -32,6 +32,7 @@ from typing import ClassVar, Literal
 
 import numpy as np
 
+from herdphys.model.goal import Goal
 from herdphys.model.herd_models import HerdContext, SteeringModel
 from herdphys.model.kernels import njit
 from herdphys.model.neighbours import nearest_centres, repulsion
@@ -199,8 +200,8 @@ class Strombom(SteeringModel):
         self.centres = np.zeros((m, 2))
         self.apart = np.zeros((m, 2))
         goal = context.world.goal
-        self.leave = goal if spec.delivered_cows_leave() else None
-        """The goal disc that delivered cows leave the herd in, or None (they stay)."""
+        self.leave = Goal.of(goal) if goal is not None and spec.delivered_cows_leave() else None
+        """The goal (disc or pen) that delivered cows leave the herd in, or None (they stay)."""
         self.delivered = np.zeros(m, dtype=bool)
         """Which cows have been inside the goal disc (with ``delivered: leave``)."""
 
@@ -222,10 +223,9 @@ class Strombom(SteeringModel):
             out[self.delivered] = 0.0
 
     def _deliver(self, cows: np.ndarray) -> bool:
-        """Mark the cows inside the goal disc as delivered; whether any cow is."""
+        """Mark the cows inside the goal as delivered; whether any cow is."""
         assert self.leave is not None
-        gap = cows - np.asarray(self.leave.center)
-        self.delivered |= np.einsum("ij,ij->i", gap, gap) < self.leave.radius ** 2
+        self.delivered |= self.leave.contains(cows)
         return bool(self.delivered.any())
 
     def _neighbours_of_the_rest(self, cows: np.ndarray) -> None:
