@@ -2,9 +2,9 @@
 
 An alias of ``herdphys compare layers`` (the shipped variants file) that also writes the
 study's own ``DIR/report.md`` and ``report.json`` (a table per world and method); the
-comparison's report is ``DIR/compare.md``. On ``crossing.yaml``, ``gate.yaml`` and
-``paper-fenced-lane.yaml``, in contact mode, paired by seed. ``--plugin my_layer.py`` adds each
-layer the plugin defines to the study. See :mod:`herdphys.experiments.layer_study` and
+comparison's report is ``DIR/compare.md``. On ``crossing.yaml``, ``gate.yaml``,
+``paper-fenced-lane.yaml`` and the two yards, in contact mode, paired by seed.
+``--plugin my_layer.py`` adds each layer the plugin defines to the study. See :mod:`herdphys.experiments.layer_study` and
 docs/collision-aware.md.
 """
 

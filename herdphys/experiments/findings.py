@@ -312,7 +312,8 @@ def fig12(world: World) -> dict[str, Any]:
     assert world.goal is not None
     gap = math.dist(low, world.goal.center)
     balance = {d.name: balance_distance(world, k) for k, d in enumerate(world.danger)}
-    ok = gap <= Goal.of(world.goal).radius and all(v is not None and v > 0 for v in balance.values())
+    ok = gap <= Goal.of(world.goal).radius and all(v is not None and v > 0
+                                                   for v in balance.values())
     shown = ", ".join(f"{k} {v:.0f} m" if v is not None else f"{k} none"
                       for k, v in balance.items())
     return {

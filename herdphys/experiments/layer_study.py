@@ -4,7 +4,8 @@ matter.
 The study is a variants file that ships with herdphys, ``studies/layers.yaml``
 (``herdphys compare layers`` runs it as any comparison): on each study world
 (``crossing.yaml``: robots start behind the herd; ``gate.yaml``: the herd through a gate into
-a pen; ``paper-fenced-lane.yaml``: the paper's map with the path fenced in), all in contact
+a pen; ``paper-fenced-lane.yaml``: the paper's map with the path fenced in; ``yard-pen.yaml``
+and ``yard-race.yaml``: a pen filled through a 6 m gate, and along a 4 m race), all in contact
 mode, each method is a world entry and each layer set a variant, so a method's runs with and
 without a layer share their herd start and noise: they are compared **paired by seed**, each
 layer's effect being the mean of its per-seed differences from the bare method, with a 95% t
@@ -52,6 +53,7 @@ METRICS: tuple[tuple[str, str, str], ...] = (
     ("leader_blocked_seconds", "leader blocked", " s"),
     ("formation_error_mean", "formation error", " m"),
     ("time_to_goal", "time to goal", " s"),
+    ("cows_in_goal", "cows in goal", ""),
     ("danger_entries", "danger entries", ""),
 )
 """What the study's report shows: (metrics.json key, label, unit)."""

@@ -1,6 +1,7 @@
 # The collision-aware layer study as a variants file: every method with and without each
-# shipped layer, on three worlds where bodies matter, all in contact mode, paired by seed
-# (docs/collision-aware.md has its numbers over 20 seeds).
+# shipped layer, on five worlds where bodies matter, all in contact mode, paired by seed
+# (docs/collision-aware.md has its numbers over 20 seeds; the yards', yard-pen and
+# yard-race, over the seeds it says).
 #
 #   python -m herdphys compare layers --out runs/layers       # or: herdphys layer-study
 #
@@ -23,6 +24,15 @@ worlds:
   - {file: worlds/paper-fenced-lane.yaml, name: paper-fenced-lane-m1, set: {controller: *m1}}
   - {file: worlds/paper-fenced-lane.yaml, name: paper-fenced-lane-m2, set: {controller: *m2}}
   - {file: worlds/paper-fenced-lane.yaml, name: paper-fenced-lane-m3, set: {controller: *m3}}
+  # The yards' files carry their own layers and controllers: each entry takes them off.
+  - {file: worlds/yard-pen.yaml, name: yard-pen-m1,
+     set: {controller: {method: fixed_gain, k_L: 3.0, collision_aware: []}}}
+  - {file: worlds/yard-pen.yaml, name: yard-pen-m2,
+     set: {controller: {method: adaptive_gain, alpha: 10.0, collision_aware: []}}}
+  - {file: worlds/yard-pen.yaml, name: yard-pen-m3,
+     set: {controller: {method: potential_field, k_L: 3.0, collision_aware: []}}}
+  - {file: worlds/yard-race.yaml, name: yard-race-collect-drive,
+     set: {controller: {method: collect_drive, collision_aware: []}}}
 seeds: 20
 baseline: none
 variants:
@@ -33,5 +43,5 @@ variants:
   all three: {controller: {collision_aware: [unblock, slide, gentle]}}
 metrics: [robot_cow_strikes, robot_cow_contacts, robot_cow_impulse_max, robot_cow_impulse_total,
           robot_fence_contacts, cow_fence_seconds, leader_blocked_seconds, formation_error_mean,
-          time_to_goal, danger_entries, reached_goal]
+          time_to_goal, danger_entries, reached_goal, cows_in_goal]
 quick: {seeds: 3, duration: 1500, worlds: [crossing-m1, gate-m1, paper-fenced-lane-m1]}
