@@ -94,3 +94,19 @@ def test_a_study_of_no_seeds_is_refused_before_anything_is_written(tmp_path):
     assert done.returncode == 2
     assert done.stderr.strip().splitlines() == ["error: --seeds 0: must be >= 1"]
     assert not out.exists()
+
+
+def test_the_yards_run_bare_in_the_study_whatever_layers_their_files_carry():
+    """yard-pen ships Method 3 with the three layers: its study entries take them off, so the
+    study's ``none`` is the bare method there as on every other world."""
+    plan = plan_layer_study(StudySettings(seeds=1, worlds=("yard-pen", "yard-race"),
+                                          layer_sets=("gentle",)))
+    names = {w.name: w for w in plan.worlds}
+    assert set(names) == {"yard-pen-m1", "yard-pen-m2", "yard-pen-m3",
+                          "yard-race-collect-drive"}
+    for world in names.values():
+        bare, gentle = world.plan.combos
+        assert bare.world.controller.collision_aware == []
+        assert [layer.name for layer in gentle.world.controller.collision_aware] == ["gentle"]
+        assert bare.world.goal is not None and bare.world.goal.until_cows == 0.9
+    assert names["yard-pen-m3"].plan.combos[0].world.controller.method == "potential_field"

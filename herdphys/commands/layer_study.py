@@ -4,8 +4,8 @@ An alias of ``herdphys compare layers`` (the shipped variants file) that also wr
 study's own ``DIR/report.md`` and ``report.json`` (a table per world and method); the
 comparison's report is ``DIR/compare.md``. On ``crossing.yaml``, ``gate.yaml``,
 ``paper-fenced-lane.yaml`` and the two yards, in contact mode, paired by seed.
-``--plugin my_layer.py`` adds each layer the plugin defines to the study. See :mod:`herdphys.experiments.layer_study` and
-docs/collision-aware.md.
+``--plugin my_layer.py`` adds each layer the plugin defines to the study. See
+:mod:`herdphys.experiments.layer_study` and docs/collision-aware.md.
 """
 
 from __future__ import annotations

@@ -131,7 +131,7 @@ class LeadHerd(CollectDrive):
         ``hold_margin``)."""
         self.leading = False
         self.delivered = np.zeros(world.herd.size, dtype=bool)
-        """Cows that have been inside the goal disc: delivered for good, as the 2026 code
+        """Cows that have been inside the goal: delivered for good, as the 2026 code
         removes them (a follower that walks back out after its robot does not call it back)."""
         self._lengths: dict[int, Lengths] = {}
 
@@ -210,7 +210,7 @@ class LeadHerd(CollectDrive):
         self.telemetry[1] = float(np.count_nonzero(near))
 
     def holds(self, gap: np.ndarray, outside: np.ndarray) -> bool:
-        """Whether the cows ``outside`` (the goal disc, and not following the robot; ``gap``:
+        """Whether the cows ``outside`` (the goal, and not following the robot; ``gap``:
         every cow's offset from the goal's centre) are too few, or too near, to keep the herd
         centre off the goal once the rest stand at its centre: then the robot keeps its
         delivered followers in (leads them to the goal's centre) rather than taking them back

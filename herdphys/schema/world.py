@@ -213,7 +213,7 @@ class HerdModelSpec(Section):
         return None
 
     def delivered_cows_leave(self) -> bool:
-        """Whether a cow that has been inside the goal disc leaves the herd (stands, felt by
+        """Whether a cow that has been inside the goal leaves the herd (stands, felt by
         none): what a controller that keeps delivered cows with it must know. False by
         default."""
         return False

@@ -81,7 +81,7 @@ class StrombomSpec(HerdModelSpec):
     """Weight of the herd's pull on a cow that follows a robot it takes as a member (the
     2026 paper's followers: 0)."""
     delivered: Literal["stay", "leave"] = "stay"
-    """What a cow does once it has been inside the goal disc: ``stay`` in the herd (herdphys's
+    """What a cow does once it has been inside the goal: ``stay`` in the herd (herdphys's
     default: every cow goes on moving and being felt), or ``leave`` it, as the 2026 code
     removes a delivered sheep: it stands where it is, and no other cow feels it (in contact
     mode its body still takes up room). Needs a ``goal``."""
@@ -96,7 +96,7 @@ class StrombomSpec(HerdModelSpec):
         return self.delivered == "leave"
 
     def needs_goal(self) -> tuple[str, ...] | None:
-        """``delivered: leave`` is leaving the herd in the goal disc: it needs the goal."""
+        """``delivered: leave`` is leaving the herd in the goal: it needs the goal."""
         return ("delivered",) if self.delivered_cows_leave() else None
 
 
@@ -203,7 +203,7 @@ class Strombom(SteeringModel):
         self.leave = Goal.of(goal) if goal is not None and spec.delivered_cows_leave() else None
         """The goal (disc or pen) that delivered cows leave the herd in, or None (they stay)."""
         self.delivered = np.zeros(m, dtype=bool)
-        """Which cows have been inside the goal disc (with ``delivered: leave``)."""
+        """Which cows have been inside the goal (with ``delivered: leave``)."""
 
     def velocities(self, state: SimState, out: np.ndarray) -> None:
         m = state.m
