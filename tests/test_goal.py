@@ -133,3 +133,19 @@ def test_the_default_rule_on_a_disc_is_todays():
     metrics = run_world(world).metrics
     assert metrics["time_to_goal"] == 12503.0
     assert 0.0 < metrics["cows_in_goal"] < 1.0
+
+
+def test_a_pen_goal_is_drawn_as_its_polygon_and_a_disc_as_a_disc():
+    pytest.importorskip("matplotlib")
+    from matplotlib import patches
+    from matplotlib.figure import Figure
+
+    from herdphys.render.plots import draw_map
+
+    for goal, kind in (({"polygon": PEN}, patches.Polygon),
+                       ({"center": [150, 100], "radius": 10}, patches.Circle)):
+        ax = Figure().add_subplot()
+        draw_map(ax, world_with(goal))
+        (shape,) = [p for p in ax.patches if isinstance(p, kind)]
+        if kind is patches.Polygon:
+            assert np.allclose(shape.get_xy()[:4], PEN)

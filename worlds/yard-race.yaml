@@ -9,7 +9,7 @@
 # - The race opens into the pen, 40 m x 40 m (x 160 to 200, y 40 to 80), fenced on every
 #   other side. The goal is the pen's inside, `until: {cows: 0.9}`.
 # - 30 of Strömbom's sheep (they flee the robot) start in a 12 m disc about (50, 60), 40 m
-#   before the funnel's mouth; the robot starts between them and the funnel.
+#   before the funnel's mouth; the robot starts 30 m behind them, on the race's axis.
 # - One robot drives them from behind (collect_drive), the path straight along the race's
 #   axis to the pen's far side giving it the way. The paper's herd follows its robots and
 #   holds together, and no shipped leader gets a cow of it along the race into the pen
@@ -25,7 +25,7 @@ herd:
   model: {kind: strombom}     # robots_as: threat is this model's default
 robots:
   count: 1
-  start: {center: [75, 60], radius: 0}
+  start: {center: [20, 60], radius: 0}
   drive: {max_speed: 2.0, max_accel: 0.5}
 path:
   waypoints: [[50, 60], [190, 60]]

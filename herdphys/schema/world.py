@@ -742,6 +742,9 @@ class GoalSpec(Section):
     its centroid is outside it, the middle of the widest stretch inside it along the centroid's
     line (:func:`representative_point`). Given, it must lie inside the polygon."""
 
+    model_config = ConfigDict(json_schema_extra={"required": []})
+    """A pen's ``center`` may be left out (:meth:`_aim_inside`), which the JSON Schema says."""
+
     center: Vec2
     radius: Positive | None = None
     """The disc's radius (m); a polygon goal has none."""
