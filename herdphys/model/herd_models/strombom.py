@@ -32,6 +32,7 @@ from typing import ClassVar, Literal
 
 import numpy as np
 
+from herdphys.model.goal import Goal
 from herdphys.model.herd_models import HerdContext, SteeringModel
 from herdphys.model.kernels import njit
 from herdphys.model.neighbours import nearest_centres, repulsion
@@ -80,7 +81,7 @@ class StrombomSpec(HerdModelSpec):
     """Weight of the herd's pull on a cow that follows a robot it takes as a member (the
     2026 paper's followers: 0)."""
     delivered: Literal["stay", "leave"] = "stay"
-    """What a cow does once it has been inside the goal disc: ``stay`` in the herd (herdphys's
+    """What a cow does once it has been inside the goal: ``stay`` in the herd (herdphys's
     default: every cow goes on moving and being felt), or ``leave`` it, as the 2026 code
     removes a delivered sheep: it stands where it is, and no other cow feels it (in contact
     mode its body still takes up room). Needs a ``goal``."""
@@ -95,7 +96,7 @@ class StrombomSpec(HerdModelSpec):
         return self.delivered == "leave"
 
     def needs_goal(self) -> tuple[str, ...] | None:
-        """``delivered: leave`` is leaving the herd in the goal disc: it needs the goal."""
+        """``delivered: leave`` is leaving the herd in the goal: it needs the goal."""
         return ("delivered",) if self.delivered_cows_leave() else None
 
 
@@ -199,10 +200,10 @@ class Strombom(SteeringModel):
         self.centres = np.zeros((m, 2))
         self.apart = np.zeros((m, 2))
         goal = context.world.goal
-        self.leave = goal if spec.delivered_cows_leave() else None
-        """The goal disc that delivered cows leave the herd in, or None (they stay)."""
+        self.leave = Goal.of(goal) if goal is not None and spec.delivered_cows_leave() else None
+        """The goal (disc or pen) that delivered cows leave the herd in, or None (they stay)."""
         self.delivered = np.zeros(m, dtype=bool)
-        """Which cows have been inside the goal disc (with ``delivered: leave``)."""
+        """Which cows have been inside the goal (with ``delivered: leave``)."""
 
     def velocities(self, state: SimState, out: np.ndarray) -> None:
         m = state.m
@@ -222,10 +223,9 @@ class Strombom(SteeringModel):
             out[self.delivered] = 0.0
 
     def _deliver(self, cows: np.ndarray) -> bool:
-        """Mark the cows inside the goal disc as delivered; whether any cow is."""
+        """Mark the cows inside the goal as delivered; whether any cow is."""
         assert self.leave is not None
-        gap = cows - np.asarray(self.leave.center)
-        self.delivered |= np.einsum("ij,ij->i", gap, gap) < self.leave.radius ** 2
+        self.delivered |= self.leave.contains(cows)
         return bool(self.delivered.any())
 
     def _neighbours_of_the_rest(self, cows: np.ndarray) -> None:
