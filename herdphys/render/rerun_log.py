@@ -156,9 +156,11 @@ def log_map(world: World, rec: rr.RecordingStream) -> None:
         rec.log("map/A", rr.Points2D([start], labels=["A"], show_labels=True, radii=[1.0],
                                      colors=[style.TEXT]), static=True)
     if world.goal is not None:
-        rec.log("map/goal", rr.LineStrips2D(
-            [_circle(world.goal.center, world.goal.radius)], colors=[style.GOAL], radii=[0.6],
-            labels=["B"], show_labels=True), static=True)
+        goal = world.goal
+        outline = (_closed(goal.polygon) if goal.polygon is not None
+                   else _circle(goal.center, goal.radius or 0.0))
+        rec.log("map/goal", rr.LineStrips2D([outline], colors=[style.GOAL], radii=[0.6],
+                                            labels=["B"], show_labels=True), static=True)
 
 
 # -- the bodies ------------------------------------------------------------------------------
