@@ -11,11 +11,11 @@ import pytest
 import yaml
 
 from herdphys import cli
-from herdphys.commands.common import world_warnings
 from herdphys.engine.sim import Simulation
 from herdphys.engine.substeps import safe_substeps
 from herdphys.io.loading import dump_world, load_world, parse_world
 from herdphys.io.maps import MapOptions, random_map
+from herdphys.io.world_warnings import world_warnings
 from herdphys.model.fields import Field
 from herdphys.model.mapedge import keep_on_map
 from herdphys.run import run_world
