@@ -8,22 +8,13 @@ import yaml
 
 from herdphys.io.record import load_events, load_trajectory
 from tests.conftest import run_cli
+from tests.test_determinism import CROWD as DETERMINISM_CROWD
 
-# One robot leading a half-follower Strömbom herd through itself: contacts and strikes, in a
-# run short enough for a test; recorded every 10 steps, so strikes fall between rows.
-CROWD = {
-    "name": "view-crowd", "seed": 1,
-    "map": {"width": 320, "height": 160},
-    "time": {"dt": 1.0, "duration": 300},
-    "physics": {"collisions": True},
-    "herd": {"count": 30, "start": {"center": [80, 80], "radius": 12},
-             "model": {"kind": "strombom"}, "robots_as": {"mixed": {"followers": 0.5}}},
-    "robots": {"count": 1, "start": {"center": [60, 80], "radius": 0}},
-    "goal": {"center": [280, 80], "radius": 15},
-    "controller": {"method": "lead_herd"},
-    "output": {"record_every": 10},
-}
-
+# One robot leading a half-follower Strömbom herd through itself (the determinism test's crowd,
+# without layers): contacts and strikes, in a run short enough for a test; recorded every 10
+# steps, so strikes fall between rows.
+CROWD = {**DETERMINISM_CROWD, "name": "view-crowd", "controller": {"method": "lead_herd"},
+         "output": {"record_every": 10}}
 
 
 def test_every_strike_is_in_the_event_table_even_between_recorded_rows(tmp_path):

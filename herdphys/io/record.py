@@ -51,6 +51,7 @@ from herdphys.schema.rows import (
 
 if TYPE_CHECKING:
     from herdphys.engine.sim import Simulation
+    from herdphys.schema.world import World
 
 
 def _umask() -> int:
@@ -230,6 +231,27 @@ def load_events(run_dir: Path) -> dict[str, np.ndarray]:
         return {name: np.zeros(0, dtype=dtype) for name, dtype in ContactLog.COLUMNS}
     with np.load(path, allow_pickle=False) as data:
         return {key: data[key] for key in data.files}
+
+
+def read_run_folder(run_dir: Path) -> tuple[World, dict[str, np.ndarray]]:
+    """A saved run's resolved world and trajectory, for drawing it again without simulating;
+    a folder that is not a run, or recorded nothing, is one line (:class:`UsageError`)."""
+    from herdphys.io.loading import load_world
+
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise UsageError(f"{run_dir}: no such run folder")
+    for name in ("world.yaml", "trajectory.npz"):
+        if not (run_dir / name).is_file():
+            raise UsageError(f"{run_dir}: not a run folder (no {name})")
+    world = load_world(run_dir / "world.yaml")
+    try:
+        trajectory = load_trajectory(run_dir)
+    except (OSError, ValueError) as exc:
+        raise UsageError(f"{run_dir / 'trajectory.npz'}: cannot read: {exc}") from None
+    if len(trajectory.get("t", ())) == 0:
+        raise UsageError(f"{run_dir}: the run recorded nothing")
+    return world, trajectory
 
 
 def load_trajectory(path: Path) -> dict[str, np.ndarray]:

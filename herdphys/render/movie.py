@@ -165,22 +165,9 @@ def render_run(run_dir: Path, video: Path | None, frames: Path | None,
     """Render a saved run folder (its ``world.yaml`` and ``trajectory.npz``) without
     simulating, optionally only sim times ``start`` to ``end``. ``progress`` gets (rows done,
     rows in all)."""
-    from herdphys.io.loading import load_world
-    from herdphys.io.record import load_trajectory
+    from herdphys.io.record import read_run_folder
 
-    run_dir = Path(run_dir)
-    if not run_dir.is_dir():
-        raise UsageError(f"{run_dir}: no such run folder")
-    for name in ("world.yaml", "trajectory.npz"):
-        if not (run_dir / name).is_file():
-            raise UsageError(f"{run_dir}: not a run folder (no {name})")
-    world = load_world(run_dir / "world.yaml")
-    try:
-        trajectory = load_trajectory(run_dir)
-    except (OSError, ValueError) as exc:
-        raise UsageError(f"{run_dir / 'trajectory.npz'}: cannot read: {exc}") from None
-    if len(trajectory.get("t", ())) == 0:
-        raise UsageError(f"{run_dir}: the run recorded nothing")
+    world, trajectory = read_run_folder(run_dir)
     t = trajectory["t"]
     if start is not None and start > float(t[-1]):
         raise UsageError(f"--start {start:g}: the run ends at t = {float(t[-1]):g} s")

@@ -56,24 +56,14 @@ class SavedRun:
 
     @classmethod
     def read(cls, folder: Path) -> SavedRun:
-        from herdphys.io.loading import load_world
-        from herdphys.io.record import load_events, load_trajectory
+        from herdphys.io.record import load_events, read_run_folder
 
-        folder = Path(folder)
-        if not folder.is_dir():
-            raise UsageError(f"{folder}: no such run folder")
-        for name in ("world.yaml", "trajectory.npz"):
-            if not (folder / name).is_file():
-                raise UsageError(f"{folder}: not a run folder (no {name})")
-        world = load_world(folder / "world.yaml")
+        world, trajectory = read_run_folder(folder)
         try:
-            trajectory = load_trajectory(folder)
             events = load_events(folder)
         except (OSError, ValueError) as exc:
-            raise UsageError(f"{folder}: cannot read: {exc}") from None
-        if len(trajectory.get("t", ())) == 0:
-            raise UsageError(f"{folder}: the run recorded nothing")
-        return cls(folder, world, trajectory, events)
+            raise UsageError(f"{Path(folder) / 'events.npz'}: cannot read: {exc}") from None
+        return cls(Path(folder), world, trajectory, events)
 
 
 def blueprint() -> rrb.Blueprint:
