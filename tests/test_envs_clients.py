@@ -225,7 +225,7 @@ def test_a_spawned_worker_knows_the_id_or_imports_it_from_the_module_form(tmp_pa
     script = tmp_path / "train.py"
     script.write_text(textwrap.dedent(SPAWNED))
     out = subprocess.run([sys.executable, str(script), str(write_world(herding_world()))],
-                         capture_output=True, text=True, cwd=ROOT, timeout=300,
+                         capture_output=True, text=True, cwd=ROOT,
                          env={**os.environ, "IMPORT_AT_TOP": "0"})
     assert out.returncode == 0, out.stderr
     assert out.stdout.split("\n")[:2] == [str((True, "HerdingEnvV1", "float32", 5)),

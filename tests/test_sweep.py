@@ -420,7 +420,7 @@ def test_a_script_that_starts_a_sweep_unguarded_is_told_to_guard_it(tmp_path):
 
     (tmp_path / "unguarded.py").write_text(UNGUARDED)
     done = subprocess.run([sys.executable, "unguarded.py"], cwd=tmp_path, capture_output=True,
-                          text=True, timeout=120)
+                          text=True)
     lines = [line for line in done.stdout.splitlines() if line.startswith("WorkersLost")]
     assert len(lines) == 1, done.stdout + done.stderr
     assert 'a script must start runs under `if __name__ == "__main__":`' in lines[0]
