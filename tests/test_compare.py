@@ -389,3 +389,42 @@ def test_the_walkthrough_s_comparison_runs_on_quick(tmp_path):
     runs = rows_of(out / "runs.csv")
     assert len(runs) == 5 * 3 * 2
     assert all(r["mean_ease_capped"] != "" for r in runs if r["variant"] == "ease")
+
+
+OLD_LOWER = (  # the names compare marked lower-is-better before metrics declared it themselves
+    "time_to_goal", "steps", "sim_time", "max_path_deviation", "fraction_outside_bounds",
+    "danger_entries", "danger_cow_seconds", "robot_cow_contacts", "robot_cow_strikes",
+    "robot_cow_strikes_commanded", "robot_cow_impulse_max", "robot_cow_impulse_total",
+    "robot_fence_contacts", "cow_fence_seconds", "leader_blocked_seconds",
+    "robot_blocked_seconds", "formation_error_mean", "tracking_error_mean",
+    "tracking_error_max", "leader_speed_limited_seconds", "leader_turn_limited_seconds",
+    "cows_left_behind", "longest_apart", "cows_apart_at_end", "timing.wall_time_s",
+    "danger.D1.entries", "danger.D1.cow_seconds", "danger.D1.touches")
+
+
+def test_every_metric_says_which_way_is_better_as_compare_marked_it_before():
+    from herdphys.experiments.paired import better
+
+    assert all(better(name) == "lower" for name in OLD_LOWER)
+    for name in ("reached_goal", "timing.steps_per_second", "danger.D3.closest_approach",
+                 "cows_in_goal"):
+        assert better(name) == "higher", name
+    for name in ("mean_lead_distance", "min_cow_distance", "gain", "unknown_telemetry"):
+        assert better(name) is None, name
+    for name in ("cows_outside_map_seconds", "cow_flight_seconds", "cow_deep_flight_seconds"):
+        assert better(name) == "lower", name      # newer metrics declare it themselves
+
+
+def test_a_plugin_metric_declares_which_way_is_better_and_compare_reads_it():
+    from herdphys import Reporter, register_metric
+    from herdphys.experiments.paired import better
+
+    class Calmness(Reporter):
+        name = "calmness_declared_higher"
+        better = "higher"
+
+        def result(self) -> float:
+            return 1.0
+
+    register_metric(Calmness)
+    assert better("calmness_declared_higher") == "higher"

@@ -80,6 +80,7 @@ from __future__ import annotations
 import math
 from collections import namedtuple
 from collections.abc import Mapping
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
@@ -159,6 +160,7 @@ class Shipped(Reporter):
 
 class ReachedGoal(Shipped):
     name = "reached_goal"
+    better = "higher"
     headline = True
     meaning = ("the goal's end rule was met (goal.until: by default the herd centre entered "
                "the goal)")
@@ -169,6 +171,7 @@ class ReachedGoal(Shipped):
 
 class TimeToGoal(Shipped):
     name = "time_to_goal"
+    better = "lower"
     unit = "s"
     headline = True
     meaning = "when it did (s), or null"
@@ -179,6 +182,7 @@ class TimeToGoal(Shipped):
 
 class CowsInGoal(Shipped):
     name = "cows_in_goal"
+    better = "higher"
     meaning = "the share of the cows inside the goal (disc or polygon) at the end, or null"
 
     def result(self) -> float | None:
@@ -188,6 +192,7 @@ class CowsInGoal(Shipped):
 
 class Steps(Shipped):
     name = "steps"
+    better = "lower"
     meaning = "the steps the run went"
 
     def result(self) -> int:
@@ -201,6 +206,7 @@ class Steps(Shipped):
 
 class SimTime(Shipped):
     name = "sim_time"
+    better = "lower"
     unit = "s"
     terminal = False
     elsewhere = "on the steps' line"
@@ -212,6 +218,7 @@ class SimTime(Shipped):
 
 class MaxPathDeviation(Shipped):
     name = "max_path_deviation"
+    better = "lower"
     unit = "m"
     headline = True
     tallied = True
@@ -223,6 +230,7 @@ class MaxPathDeviation(Shipped):
 
 class FractionOutsideBounds(Shipped):
     name = "fraction_outside_bounds"
+    better = "lower"
     headline = True
     tallied = True         # steps outside
     meaning = "share of steps with that distance above the bound d"
@@ -244,6 +252,8 @@ class MeanLeadDistance(Shipped):
 
 class Danger(Shipped):
     name = "danger"
+    better_within = MappingProxyType({"entries": "lower", "cow_seconds": "lower",
+                                      "touches": "lower", "closest_approach": "higher"})
     meaning = "per danger region: entries, cow_seconds, closest_approach (and touches)"
 
     def result(self) -> dict[str, dict[str, Any]]:
@@ -272,6 +282,7 @@ class Danger(Shipped):
 
 class DangerEntries(Shipped):
     name = "danger_entries"
+    better = "lower"
     terminal = False
     elsewhere = "the sum of the danger lines' entries"
     meaning = "times a cow's centre went from outside to inside a region, over all regions"
@@ -282,6 +293,7 @@ class DangerEntries(Shipped):
 
 class DangerCowSeconds(Shipped):
     name = "danger_cow_seconds"
+    better = "lower"
     unit = "cow s"
     terminal = False
     elsewhere = "the sum of the danger lines' cow s"
@@ -311,23 +323,27 @@ class SplitNumber(Shipped):
 
 class CowsLeftBehind(SplitNumber):
     name = "cows_left_behind"
+    better = "lower"
     meaning = ("most cows apart from the main group at once for as long as the herd takes to "
                "walk its radius (herdphys/model/split.py; 0: the herd held together)")
 
 
 class LongestApart(SplitNumber):
     name = "longest_apart"
+    better = "lower"
     unit = "s"
     meaning = "the longest time one cow was apart from the main group (s)"
 
 
 class CowsApartAtEnd(SplitNumber):
     name = "cows_apart_at_end"
+    better = "lower"
     meaning = "cows apart from the main group in the last observed state"
 
 
 class FormationErrorMean(Shipped):
     name = "formation_error_mean"
+    better = "lower"
     label = "formation error mean"
     unit = "m"
     tallied = True
@@ -356,18 +372,21 @@ class ContactCount(ContactTally):
 
 class RobotCowContacts(ContactCount):
     name = "robot_cow_contacts"
+    better = "lower"
     label = "robot-cow contacts"
     meaning = "robot-cow contacts begun (contact mode)"
 
 
 class RobotCowStrikes(ContactCount):
     name = "robot_cow_strikes"
+    better = "lower"
     label = "robot-cow strikes"
     meaning = "of those, begun with the robot moving at the cow faster than metrics.strike_speed"
 
 
 class RobotCowStrikesCommanded(ContactCount):
     name = "robot_cow_strikes_commanded"
+    better = "lower"
     label = "strikes commanded"
     meaning = ("of those, the ones where the robot's own command also pointed at the cow "
                "faster than metrics.strike_speed (the rest the herd caused)")
@@ -375,6 +394,7 @@ class RobotCowStrikesCommanded(ContactCount):
 
 class RobotCowImpulseMax(ContactTally):
     name = "robot_cow_impulse_max"
+    better = "lower"
     label = "robot-cow impulse max"
     unit = "N s"
     meaning = "impact impulse of the hardest robot-cow contact begun (N s)"
@@ -382,6 +402,7 @@ class RobotCowImpulseMax(ContactTally):
 
 class RobotCowImpulseTotal(ContactTally):
     name = "robot_cow_impulse_total"
+    better = "lower"
     label = "robot-cow impulse total"
     unit = "N s"
     meaning = "the robots' push on cows, summed over the run (N s)"
@@ -389,12 +410,14 @@ class RobotCowImpulseTotal(ContactTally):
 
 class RobotFenceContacts(ContactCount):
     name = "robot_fence_contacts"
+    better = "lower"
     label = "robot-fence contacts"
     meaning = "robot-fence contacts begun"
 
 
 class CowFenceSeconds(ContactTally):
     name = "cow_fence_seconds"
+    better = "lower"
     label = "cow-fence contact"
     unit = "cow s"
     meaning = "cow-seconds in contact with a fence"
@@ -402,6 +425,7 @@ class CowFenceSeconds(ContactTally):
 
 class LeaderBlockedSeconds(ContactTally):
     name = "leader_blocked_seconds"
+    better = "lower"
     label = "leader blocked"
     unit = "s"
     meaning = "time the leader got less than metrics.blocked_ratio of its free velocity (s)"
@@ -409,6 +433,7 @@ class LeaderBlockedSeconds(ContactTally):
 
 class RobotBlockedSeconds(ContactTally):
     name = "robot_blocked_seconds"
+    better = "lower"
     label = "robots blocked"
     unit = "robot s"
     meaning = "the same summed over every robot (robot s)"
@@ -416,6 +441,7 @@ class RobotBlockedSeconds(ContactTally):
 
 class TrackingErrorMean(Shipped):
     name = "tracking_error_mean"
+    better = "lower"
     label = "tracking error mean"
     unit = "m"
     tallied = True         # the sum
@@ -428,6 +454,7 @@ class TrackingErrorMean(Shipped):
 
 class TrackingErrorMax(Shipped):
     name = "tracking_error_max"
+    better = "lower"
     unit = "m"
     tallied = True
     meaning = "the largest such distance (m)"
@@ -438,6 +465,7 @@ class TrackingErrorMax(Shipped):
 
 class LeaderSpeedLimitedSeconds(Shipped):
     name = "leader_speed_limited_seconds"
+    better = "lower"
     label = "leader at speed limit"
     unit = "s"
     tallied = True
@@ -449,12 +477,14 @@ class LeaderSpeedLimitedSeconds(Shipped):
 
 class LeaderTurnLimitedSeconds(LeaderSpeedLimitedSeconds):
     name = "leader_turn_limited_seconds"
+    better = "lower"
     label = "leader at turn limit"
     meaning = "time the leader's command asked for more than its turn rate (unicycles, s)"
 
 
 class CowFlightSeconds(Shipped):
     name = "cow_flight_seconds"
+    better = "lower"
     unit = "cow s"
     tallied = True
     meaning = "cow-seconds inside the flight zone of a robot the cow fears"
@@ -465,6 +495,7 @@ class CowFlightSeconds(Shipped):
 
 class HerdPressureMean(Shipped):
     name = "herd_pressure_mean"
+    better = "lower"
     tallied = True
     meaning = ("mean over cows and steps of the depth inside feared robots' flight zones "
                "(0 outside, 1 at a robot)")
@@ -475,6 +506,7 @@ class HerdPressureMean(Shipped):
 
 class CowDeepFlightSeconds(Shipped):
     name = "cow_deep_flight_seconds"
+    better = "lower"
     unit = "cow s"
     tallied = True
     meaning = ("cow-seconds with a feared robot it sees within half the cow's flight-zone "
@@ -486,6 +518,7 @@ class CowDeepFlightSeconds(Shipped):
 
 class BlindSpotSeconds(Shipped):
     name = "blind_spot_seconds"
+    better = "lower"
     unit = "cow s"
     tallied = True
     meaning = "cow-seconds with a feared robot inside the cow's zone in its blind spot"
@@ -496,6 +529,7 @@ class BlindSpotSeconds(Shipped):
 
 class CowRunningSeconds(Shipped):
     name = "cow_running_seconds"
+    better = "lower"
     unit = "cow s"
     tallied = True
     meaning = "cow-seconds faster than metrics.running_speed"
@@ -506,6 +540,7 @@ class CowRunningSeconds(Shipped):
 
 class MaxCowSpeed(Shipped):
     name = "max_cow_speed"
+    better = "lower"
     unit = "m/s"
     tallied = True
     meaning = "the largest speed of any cow in any step (m/s)"
@@ -516,6 +551,7 @@ class MaxCowSpeed(Shipped):
 
 class CowsOutsideMapSeconds(Shipped):
     name = "cows_outside_map_seconds"
+    better = "lower"
     label = "cows outside map"
     unit = "cow s"
     tallied = True
@@ -527,6 +563,7 @@ class CowsOutsideMapSeconds(Shipped):
 
 class MaxOutsideMapDistance(Shipped):
     name = "max_outside_map_distance"
+    better = "lower"
     label = "max outside map"
     unit = "m"
     tallied = True
@@ -538,6 +575,7 @@ class MaxOutsideMapDistance(Shipped):
 
 class RobotOutsideMapSeconds(Shipped):
     name = "robot_outside_map_seconds"
+    better = "lower"
     label = "robots outside map"
     unit = "robot s"
     tallied = True

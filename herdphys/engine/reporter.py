@@ -40,7 +40,7 @@ from __future__ import annotations
 import math
 import traceback
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, ClassVar, Protocol, TypeVar
+from typing import TYPE_CHECKING, Any, ClassVar, Literal, Protocol, TypeVar
 
 import numpy as np
 
@@ -124,6 +124,10 @@ class MetricState:
         return self.sim.herd_center
 
 
+Better = Literal["lower", "higher"] | None
+"""Which way a metric is better (:attr:`Reporter.better`)."""
+
+
 class Reporter:
     """One key of ``metrics.json``, measured over a run (see the module's docs)."""
 
@@ -144,6 +148,13 @@ class Reporter:
     """Shown in the terminal's summary even without a value (as ``-``)."""
     contact_only: ClassVar[bool] = False
     """Only contact mode can make it non-zero (the terminal hides it in paper mode)."""
+    better: ClassVar[Better] = None
+    """Which way is better when two runs are compared: ``"lower"``, ``"higher"``, or None for
+    neither (a matter of taste, such as the lead distance). ``compare`` marks a clear
+    difference ✓ or ✗ by it and writes it in ``paired.csv``, for a plugin's metric too."""
+    better_within: ClassVar[Mapping[str, Better]] = {}
+    """For a metric whose value is a mapping (``danger``: a region's ``entries``, ...): which
+    way each leaf key is better, by the leaf's name."""
 
     def reset(self, state: MetricState) -> None:
         """Start measuring: ``state`` is the run's start state."""

@@ -30,37 +30,31 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from herdphys.engine import metrics as _shipped  # noqa: F401  (registers the shipped metrics)
+from herdphys.engine.reporter import METRICS, Better
 from herdphys.experiments.results import parse_cell
 from herdphys.experiments.stats import summarize
 
-LOWER = frozenset({
-    "time_to_goal", "steps", "sim_time", "max_path_deviation", "fraction_outside_bounds",
-    "danger_entries", "danger_cow_seconds", "robot_cow_contacts", "robot_cow_strikes",
-    "robot_cow_strikes_commanded", "robot_cow_impulse_max", "robot_cow_impulse_total",
-    "robot_fence_contacts", "cow_fence_seconds", "leader_blocked_seconds",
-    "robot_blocked_seconds", "formation_error_mean", "tracking_error_mean",
-    "tracking_error_max", "leader_speed_limited_seconds", "leader_turn_limited_seconds",
-    "cows_left_behind", "longest_apart", "cows_apart_at_end", "timing.wall_time_s",
-})
-HIGHER = frozenset({"reached_goal", "timing.steps_per_second"})
-DANGER_LOWER = ("entries", "cow_seconds", "touches")
-DANGER_HIGHER = ("closest_approach",)
+RUN_HEADER_BETTER: dict[str, Better] = {
+    "timing.wall_time_s": "lower", "timing.steps_per_second": "higher"}
+"""The run header's numbers that are no metric of their own (every metric says its own way,
+:attr:`~herdphys.engine.reporter.Reporter.better`)."""
 
 
-def better(metric: str) -> str | None:
-    """Which way a metric is better, ``lower`` or ``higher``; None when it is a matter of
-    taste (lead distance, a controller's telemetry)."""
-    if metric in LOWER:
-        return "lower"
-    if metric in HIGHER:
-        return "higher"
-    if metric.startswith("danger."):
-        last = metric.rpartition(".")[2]
-        if last in DANGER_LOWER:
-            return "lower"
-        if last in DANGER_HIGHER:
-            return "higher"
-    return None
+def better(metric: str) -> Better:
+    """Which way a metric is better, ``lower`` or ``higher``, as its reporter declares (a
+    plugin's too); None when it declares neither (lead distance), or for a controller's
+    telemetry. ``danger.D1.entries`` asks the ``danger`` reporter about ``entries``."""
+    if metric in RUN_HEADER_BETTER:
+        return RUN_HEADER_BETTER[metric]
+    head, _, rest = metric.partition(".")
+    found = METRICS.get(head)
+    if found is None:
+        return None
+    reporter = found.build
+    if rest:
+        return reporter.better_within.get(rest.rpartition(".")[2])
+    return reporter.better
 
 
 @dataclass(frozen=True)
