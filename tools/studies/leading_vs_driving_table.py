@@ -12,9 +12,13 @@ pressure. Failed runs are counted in a column of their own, never in a mean.
 from __future__ import annotations
 
 import argparse
-import csv
 import math
+import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))   # tools.shared.runs_table
+
+from tools.shared.runs_table import groups, number
 
 MEANS = (("cows_left_behind", 1), ("robot_cow_strikes", 1), ("cow_flight_seconds", 0),
          ("cow_running_seconds", 0), ("max_cow_speed", 2), ("herd_pressure_mean", 3))
@@ -23,17 +27,10 @@ HEADER = ("| world | variant | reached | time (s) | left behind | strikes | flig
           "running (cow s) | max speed (m/s) | pressure |")
 
 
-def number(value: float, decimals: int) -> str:
-    """``13 162``, ``0.0``: a space between thousands, as the docs write numbers."""
-    return f"{value:,.{decimals}f}".replace(",", " ")
-
 
 def table(runs: Path) -> list[str]:
-    groups: dict[tuple[str, str], list[dict[str, str]]] = {}
-    for row in csv.DictReader(runs.open()):
-        groups.setdefault((row["world"], row["variant"]), []).append(row)
     lines = [HEADER, "|" + "---|" * HEADER.count(" | ") + "---|"]
-    for (world, variant), rows in groups.items():
+    for (world, variant), rows in groups(runs).items():
         done = [r for r in rows if r["status"] == "ok"]
         reached = [r for r in done if r["reached_goal"] == "true"]
         times = [float(r["time_to_goal"]) for r in reached]

@@ -16,10 +16,14 @@ row of panels per map.
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import re
+import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))   # tools.shared.runs_table
+
+from tools.shared.runs_table import groups, number
 
 MEANS = (("cows_left_behind", 1), ("cows_apart_at_end", 1), ("robot_cow_strikes", 1),
          ("cow_flight_seconds", 0), ("cow_deep_flight_seconds", 0), ("blind_spot_seconds", 0),
@@ -31,16 +35,6 @@ PANELS = ("time_to_goal", "cows_left_behind", "robot_cow_strikes", "cow_flight_s
           "cow_deep_flight_seconds")
 
 
-def number(value: float, decimals: int) -> str:
-    """``13 162``, ``0.0``: a space between thousands, as the docs write numbers."""
-    return f"{value:,.{decimals}f}".replace(",", " ")
-
-
-def groups(runs: Path) -> dict[tuple[str, str], list[dict[str, str]]]:
-    found: dict[tuple[str, str], list[dict[str, str]]] = {}
-    for row in csv.DictReader(runs.open()):
-        found.setdefault((row["world"], row["variant"]), []).append(row)
-    return found
 
 
 def mean(rows: list[dict[str, str]], name: str) -> float:

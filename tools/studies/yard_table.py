@@ -13,8 +13,12 @@ strike per cow). Failed runs are counted in a column of their own, never in a me
 from __future__ import annotations
 
 import argparse
-import csv
+import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))   # tools.shared.runs_table
+
+from tools.shared.runs_table import groups, number
 
 TARGET_COWS = 0.9
 """The mean share of the cows in the pen the target asks for."""
@@ -24,17 +28,10 @@ HEADER = ("| world | variant | cows in goal (each seed) | filled | time to fill 
           "most strikes per cow | target |")
 
 
-def number(value: float, decimals: int) -> str:
-    """``13 162``, ``0.0``: a space between thousands, as the docs write numbers."""
-    return f"{value:,.{decimals}f}".replace(",", " ")
-
 
 def table(runs: Path) -> list[str]:
-    groups: dict[tuple[str, str], list[dict[str, str]]] = {}
-    for row in csv.DictReader(runs.open()):
-        groups.setdefault((row["world"], row["variant"]), []).append(row)
     lines = [HEADER, "|" + "---|" * (HEADER.count(" | ") + 1)]
-    for (world, variant), rows in groups.items():
+    for (world, variant), rows in groups(runs).items():
         done = [r for r in rows if r["status"] == "ok"]
         shares = [float(r["cows_in_goal"]) for r in done]
         filled = [r for r in done if r["reached_goal"] == "true"]
