@@ -127,3 +127,13 @@ def test_without_the_extra_view_names_it(monkeypatch, capsys, crowd_run):
                         lambda name, *a: None if name == "rerun" else real(name, *a))
     assert main(["view", str(crowd_run), "--save", "x.rrd"]) == 2
     assert "pip install 'herdphys[viewer]'" in capsys.readouterr().err
+
+
+def test_a_zoom_box_is_given_north_up_and_lands_in_the_mirrored_view():
+    """The map view draws the root's space, where the map's mirror has put y = height - north:
+    a box in world metres becomes that box turned over, so what is north shows at the top."""
+    from herdphys.render.rerun_log import MapBox
+
+    box = MapBox(x=(50.0, 100.0), y=(10.0, 40.0), map_height=160.0)
+    assert box.bounds().range.as_arrow_array().to_pylist() == [
+        {"x_range": [50.0, 100.0], "y_range": [120.0, 150.0]}]

@@ -43,6 +43,7 @@ TIMELINE = "sim_time"
 CIRCLE_SEGMENTS = 72
 STRIKE_COLOR = style.COW_STRUCK
 CONTACT_COLOR = (150, 150, 150)
+ABOVE_BODIES = 40.0     # contact segments run between two discs' centres: draw them on top
 
 
 @dataclass(frozen=True)
@@ -66,11 +67,35 @@ class SavedRun:
         return cls(Path(folder), world, trajectory, events)
 
 
-def blueprint() -> rrb.Blueprint:
-    """The map beside the plots, the strike log under them."""
+@dataclass(frozen=True)
+class MapBox:
+    """A part of the map for the map view to show, in world metres (x east, y north)."""
+
+    x: tuple[float, float]
+    y: tuple[float, float]
+    map_height: float
+
+    def bounds(self) -> rrb.VisualBounds2D:
+        """The box in the view's space, where the map's mirror has turned y over."""
+        return rrb.VisualBounds2D(x_range=[self.x[0], self.x[1]],
+                                  y_range=[self.map_height - self.y[1],
+                                           self.map_height - self.y[0]])
+
+
+def blueprint(box: MapBox | None = None, side_panels: bool = True) -> rrb.Blueprint:
+    """The map beside the plots, the strike log under them.
+
+    The map view's space is the root, not ``/map``: a view ignores the transform of its own
+    origin, so with ``/map`` as the origin the map's mirror would not apply and north would be
+    drawn at the bottom. ``box`` zooms the map view; without ``side_panels`` the blueprint and
+    selection panels start folded away (a picture of the viewer shows more of the run).
+    """
+    panels = () if side_panels else (rrb.BlueprintPanel(state="collapsed"),
+                                     rrb.SelectionPanel(state="collapsed"))
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Spatial2DView(origin="/map", name="map"),
+            rrb.Spatial2DView(origin="/", contents="/map/**", name="map",
+                              visual_bounds=None if box is None else box.bounds()),
             rrb.Vertical(
                 rrb.TimeSeriesView(origin="/series/herd", name="herd"),
                 rrb.TimeSeriesView(origin="/series/robots", name="robots"),
@@ -79,6 +104,7 @@ def blueprint() -> rrb.Blueprint:
             ),
             column_shares=[3, 2],
         ),
+        *panels,
         collapse_panels=False,
     )
 
@@ -270,7 +296,8 @@ def log_events(events: Mapping[str, np.ndarray], rec: rr.RecordingStream) -> Non
         rec.send_columns(entity, indexes=[when], columns=rr.LineStrips2D.columns(
             strips=list(segments[mask]), colors=np.tile(np.array(color, np.uint8),
                                                         (int(mask.sum()), 1)),
-            radii=np.full(int(mask.sum()), 0.35)))
+            radii=np.full(int(mask.sum()), 0.35),
+            draw_order=np.full(int(mask.sum()), ABOVE_BODIES)))
     when = rr.TimeColumn(TIMELINE, duration=t)
     rec.log("series/events/impulse", rr.SeriesPoints(names=["impact impulse (N s)"]),
             static=True)
