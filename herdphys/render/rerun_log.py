@@ -342,7 +342,7 @@ def show(run_dir: Path, every: int = 1, web: bool = False, web_port: int = 9090)
     log_run(run, rec, every)
     rr.serve_web_viewer(web_port=web_port, open_browser=False, connect_to=uri)
     print(f"{run.world.name}: open http://127.0.0.1:{web_port}/?url={uri} in a browser "
-          "(Ctrl-C to stop)", flush=True)
+          "(Ctrl-C to stop); without a GPU, add &renderer=webgl to the address", flush=True)
     try:
         import time
 
