@@ -19,6 +19,16 @@ the unit vector toward the target and ``R`` the herd's mean flight-zone radius
   leaders. Each robot sweeps its own share of the arc back and forth (droving; a lone robot
   the whole arc), a full sweep in ``sweep_period`` s, or slower, so that its place moves at
   no more than half ``work_speed``.
+* **Choosing the place.** Where a robot's share of the arc, round a herd of ``r_a N^(2/3)``,
+  is wider than a zone's diameter (one robot, or zones small against the herd), a sweep
+  presses a cow or two at a time, mostly stragglers beyond the herd's rear. Such a robot
+  instead weighs places along its share, each where the nearest cow is ``R (1 - depth)``
+  away (and no deeper than half the zone), and takes the one whose pressure drives the herd
+  hardest: the sum over the cows within ``R`` of ``1 - d / R`` times the cosine between the
+  way the herd is pushed and the way away from the place, divided by ``1 + walk / 2R``.
+  Not where half a zone is no wider than ``touch`` (a cow's and a robot's radii and a
+  metre): there no place at half the zone keeps off the cows, and the robots sweep; nor for
+  a herd with no zone, which is pushed by contact.
 * **Pressure and release.** ``depth`` is ``pressure`` times how far the herd's speed toward
   the target (its centre's, averaged over ``settle`` s) falls short of ``herd_speed``: 0 (the
   zone's edge, released) when the herd moves as fast as wanted, ``pressure`` when it stands.
@@ -59,6 +69,9 @@ Degrees = Annotated[float, Strict(), AfterValidator(Interval(0, 360, False, Fals
 
 DRIVE, COLLECT, ROUND = 0, 1, 2
 """What a robot does this step: works its slot, collects a stray, or goes round the herd."""
+PLACE_STEP = 10.0
+"""Degrees between the places a robot that chooses its place weighs along its share of the
+arc."""
 
 
 class StockmanSpec(ControllerSpec):
@@ -103,6 +116,31 @@ def working_radius(world: World) -> float:
     return radius if radius is not None else 2.0 * interaction_distance(world)
 
 
+def edge_distance(rel: np.ndarray, rays: np.ndarray, gap: float) -> np.ndarray:
+    """For each unit ray (k, 2) from the herd centre, how far along it the place lies whose
+    nearest cow (``rel``, (m, 2) from the centre) is ``gap`` away, coming in from outside;
+    a ray that passes farther than ``gap`` from every cow stops ``gap`` beyond the cow
+    farthest along it."""
+    proj = rel @ rays.T                                   # (m, k)
+    off2 = (rel * rel).sum(axis=1)[:, None] - proj * proj
+    inside = off2 < gap * gap
+    t = np.where(inside, proj + np.sqrt(np.maximum(gap * gap - off2, 0.0)), -np.inf)
+    far = t.max(axis=0)
+    return np.where(np.isfinite(far), far, proj.max(axis=0) + gap)
+
+
+def forward_push(places: np.ndarray, cows: np.ndarray, u: np.ndarray, radius: float
+                 ) -> np.ndarray:
+    """How hard a robot at each place (k, 2) would push the herd along ``u``: the sum over
+    the cows within ``radius`` of ``1 - d / radius`` times the cosine between ``u`` and the
+    way away from the place (a cow pushed backward counts against)."""
+    diff = cows[None, :, :] - places[:, None, :]          # (k, m, 2)
+    dist = np.hypot(diff[..., 0], diff[..., 1])
+    weight = np.clip(1.0 - dist / radius, 0.0, None)
+    along = (diff @ u) / np.maximum(dist, 1e-9)
+    return (weight * along).sum(axis=1)
+
+
 def _rotate(x: float, y: float, a: float) -> tuple[float, float]:
     c, s = math.cos(a), math.sin(a)
     return c * x - s * y, s * x + c * y
@@ -125,9 +163,12 @@ class Stockman(Controller):
         lookahead = (3.0 * self.R + bound if isinstance(spec.lookahead, str)
                      else float(spec.lookahead))
         self.target = Target(context, lookahead)
-        n_cows = world.herd.size
-        self.spread_limit = (interaction_distance(world) * n_cows ** (2.0 / 3.0) + self.R
+        herd_size = interaction_distance(world) * world.herd.size ** (2.0 / 3.0)
+        """The herd's size (m): ``r_a N^(2/3)``."""
+        self.spread_limit = (herd_size + self.R
                              if isinstance(spec.spread_limit, str) else float(spec.spread_limit))
+        self.touch = world.herd.radius + world.robots.radius + 1.0
+        """Closer than this (m, centre to centre) a robot does not walk toward a cow."""
         self.travel_speed = (0.75 * world.robots.drive.max_speed
                              if isinstance(spec.travel_speed, str) else float(spec.travel_speed))
         self.work_speed = min(float(spec.work_speed), self.travel_speed)
@@ -137,6 +178,16 @@ class Stockman(Controller):
         """Each slot's angle from the arc's centre."""
         self.sweep = 0.5 * share if self.n > 1 else 0.5 * math.radians(float(spec.flank))
         """How far each robot sweeps either side of its slot (radians)."""
+        self.choose = (mean_flight_radius(world) is not None
+                       and 2.0 * self.sweep * herd_size > 2.0 * self.R
+                       and self.touch < 0.5 * self.R)
+        """Whether each robot picks its place in its share of the arc rather than sweeping it:
+        when the share (round a herd of ``r_a N^(2/3)``) is wider than a zone's diameter, a
+        sweep presses a cow or two at a time, most of it behind stragglers; when half a zone is
+        wider than ``touch``, so that a place at half its depth keeps off the cows; and only
+        for a herd with flight zones (the choice weighs their push)."""
+        self.places = max(3, math.ceil(math.degrees(2.0 * self.sweep) / PLACE_STEP) + 1)
+        """How many places along its share a choosing robot weighs."""
         self.previous: np.ndarray | None = None
         self.speed_toward = 0.0
         """The herd centre's speed toward the target, averaged over ``settle`` s."""
@@ -147,8 +198,6 @@ class Stockman(Controller):
         self.aims = np.zeros((self.n, 2))
         """Each robot's place this step (for tests and drawings)."""
         self.phase = 0.0
-        self.touch = world.herd.radius + world.robots.radius + 1.0
-        """Closer than this (m, centre to centre) a robot does not walk toward a cow."""
         """Where the sweep is (radians)."""
 
     def reset(self, state: SimState) -> None:
@@ -191,18 +240,43 @@ class Stockman(Controller):
         rel = cows - center
         lead = float((rel @ np.array([ux, uy])).max())   # the leaders' shoulder line along u
         gap = max(R * (1.0 - self.depth), self.touch)
-        phase = self._sweep(float(np.hypot(rel[:, 0], rel[:, 1]).max()) + gap)
-        for k in range(self.n):
-            a = push + math.pi + float(self.offsets[k]) + self.sweep * phase
-            dx, dy = math.cos(a), math.sin(a)
-            reach = float((rel @ np.array([dx, dy])).max())
-            px, py = gx + (reach + gap) * dx, gy + (reach + gap) * dy
-            ahead = (px - gx) * ux + (py - gy) * uy - (lead - 0.5 * R)
-            if ahead > 0.0:                           # keep behind the leaders' balance point
-                px, py = px - ahead * ux, py - ahead * uy
-            self.aims[k] = (px, py)
-            self.modes[k] = DRIVE
+        if self.choose:
+            gap = max(R * (1.0 - min(self.depth, 0.5)), self.touch)
+            for k in range(self.n):
+                self.aims[k] = self._best_place(state, k, rel, center, push, gap, lead, ux, uy)
+                self.modes[k] = DRIVE
+        else:
+            phase = self._sweep(float(np.hypot(rel[:, 0], rel[:, 1]).max()) + gap)
+            for k in range(self.n):
+                a = push + math.pi + float(self.offsets[k]) + self.sweep * phase
+                dx, dy = math.cos(a), math.sin(a)
+                reach = float((rel @ np.array([dx, dy])).max())
+                px, py = gx + (reach + gap) * dx, gy + (reach + gap) * dy
+                ahead = (px - gx) * ux + (py - gy) * uy - (lead - 0.5 * R)
+                if ahead > 0.0:                       # keep behind the leaders' balance point
+                    px, py = px - ahead * ux, py - ahead * uy
+                self.aims[k] = (px, py)
+                self.modes[k] = DRIVE
         self._collect(cows, rel, ux, uy)
+
+    def _best_place(self, state: SimState, k: int, rel: np.ndarray, center: np.ndarray, push: float,
+                    gap: float, lead: float, ux: float, uy: float) -> np.ndarray:
+        """Robot ``k``'s place when it chooses one: of the places along its share of the arc
+        (every :data:`PLACE_STEP` degrees) where the nearest cow is ``gap`` away, kept behind
+        the leaders' balance point, the one whose pressure drives the herd hardest the way it
+        must be pushed (:func:`forward_push`), discounted by the walk to it (halved at two
+        mean radii)."""
+        angles = push + math.pi + float(self.offsets[k]) + np.linspace(
+            -self.sweep, self.sweep, self.places)
+        rays = np.column_stack([np.cos(angles), np.sin(angles)])
+        places = center + rays * edge_distance(rel, rays, gap)[:, None]
+        u = np.array([ux, uy])
+        ahead = (places - center) @ u - (lead - 0.5 * self.R)
+        places -= np.maximum(ahead, 0.0)[:, None] * u
+        walk = np.hypot(*(places - state.robots[k]).T)
+        way = np.array([math.cos(push), math.sin(push)])
+        value = forward_push(places, state.cows, way, self.R) / (1.0 + walk / (2.0 * self.R))
+        return places[int(np.argmax(value))]
 
     def _sweep(self, radius: float) -> float:
         """This step's place in the sweep (-1 to 1): the phase advances a full sweep in
