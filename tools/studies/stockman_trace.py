@@ -1,6 +1,7 @@
 """Where the stockman's pressure goes in a target run (tools/studies/stockman_target.py's
 world): every ``--every`` s, the herd centre and its distance from B, the mean pressure depth,
-the herd's speed toward the target, the share of steps the robots drive, collect and go round,
+the herd's speed toward the target, the share of robot-steps spent driving, collecting and going
+round,
 how many cows are in a robot's zone a step (the feared radius is the herd's mean), the herd's
 spread (farthest cow from the centre) and each robot's place from the centre along and across
 the way to the target.
@@ -55,7 +56,7 @@ def main(argv: list[str] | None = None) -> int:
     while sim.state.t < args.duration and not sim.goal_reached:
         sim.step()
         state = sim.state
-        modes[controller.modes] += 1
+        modes += np.bincount(controller.modes, minlength=3)
         depth += controller.depth
         gaps = state.cows[:, None, :] - state.robots[None, :, :]
         in_zone += float(np.count_nonzero(np.hypot(gaps[..., 0], gaps[..., 1]).min(axis=1)
@@ -71,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
         rel = state.robots - g
         places = " ".join(f"({p @ u:+.1f},{p @ across:+.1f})" for p in rel)
         spread = float(np.hypot(*(state.cows - g).T).max())
-        share = modes / steps
+        share = modes / (steps * len(state.robots))
         print(f"{state.t:.0f}  {g[0]:.1f} {g[1]:.1f}  {math.dist(g, goal.center):.1f}  "
               f"{depth / steps:.2f}  {controller.speed_toward:+.3f}  "
               f"{share[0]:.2f} {share[1]:.2f} {share[2]:.2f}  {in_zone / steps:.1f}  "
