@@ -39,6 +39,7 @@ _PUBLIC = {
     "Layer": "herdphys.controllers.base",
     "register": "herdphys.controllers.base",
     "register_layer": "herdphys.controllers.base",
+    "Telemetry": "herdphys.schema.rows",
     "Reporter": "herdphys.engine.metrics",
     "MetricState": "herdphys.engine.metrics",
     "register_metric": "herdphys.engine.metrics",
@@ -59,9 +60,10 @@ below say the same: tests/test_face.py holds them to it)."""
 __all__ = ["COW", "ROBOT", "Context", "Controller", "ControllerSpec", "Coordinate", "Count",
            "CountOrZero", "Damping", "Dynamics", "Extent", "Fraction", "HerdContext", "HerdModel",
            "HerdModelSpec", "Layer", "LayerSpec", "MetricState", "Name", "NonNegative", "Number",
-           "Positive", "Reporter", "SimState", "Simulation", "SteeringModel", "Vec2", "World",
-           "__version__", "load_world", "njit", "parse_world", "register", "register_dynamics",
-           "register_herd_model", "register_layer", "register_metric", "run_world"]
+           "Positive", "Reporter", "SimState", "Simulation", "SteeringModel", "Telemetry", "Vec2",
+           "World", "__version__", "load_world", "njit", "parse_world", "register",
+           "register_dynamics", "register_herd_model", "register_layer", "register_metric",
+           "run_world"]
 
 if _typing.TYPE_CHECKING:
     from herdphys.controllers.base import Context, Controller, Layer, register, register_layer
@@ -78,6 +80,7 @@ if _typing.TYPE_CHECKING:
     from herdphys.model.kernels import njit
     from herdphys.model.state import COW, ROBOT, SimState
     from herdphys.run import run_world
+    from herdphys.schema.rows import Telemetry
     from herdphys.schema.world import (
         ControllerSpec,
         Coordinate,

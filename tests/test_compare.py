@@ -93,7 +93,8 @@ def test_every_variant_runs_on_the_baseline_s_seeds_and_the_files_say_so(tiny, t
     paired = rows_of(out / "paired.csv")
     assert list(paired[0]) == ["world", "variant", "metric", "n", "baseline_mean",
                                "variant_mean", "diff_mean", "ci_low", "ci_high", "sign_p",
-                               "worst_seed", "worst_world", "worst_diff", "better"]
+                               "worst_seed", "worst_world", "worst_diff", "better", "unit",
+                               "label"]
     assert {r["world"] for r in paired} == {"field", "all"}   # each world, then pooled
     report = (out / "report.md").read_text()
     assert report.index("## What holds everywhere") < report.index("## field")
@@ -427,4 +428,8 @@ def test_a_plugin_metric_declares_which_way_is_better_and_compare_reads_it():
             return 1.0
 
     register_metric(Calmness)
-    assert better("calmness_declared_higher") == "higher"
+    try:
+        assert better("calmness_declared_higher") == "higher"
+    finally:   # no later run of the process reports it
+        from herdphys.engine.reporter import METRICS
+        METRICS.remove("calmness_declared_higher")

@@ -95,13 +95,32 @@ def test_cows_inside_a_danger_region_are_drawn_red_and_the_others_not():
 
 
 def test_the_panel_names_the_controllers_gain_and_s_min_for_method_2():
+    from herdphys.controllers.adaptive_gain import AdaptiveGain
     from herdphys.render.scene import Scene
 
     world = load_world(WORLDS / "paper-adaptive-gain.yaml")
     scene = Scene(world, (640, 432))
-    labels = [label for _, label in scene._panel_rows(["gain", "s_min"])]
+    labels = [label for _, label in scene._panel_rows(AdaptiveGain.telemetry_names)]
     assert labels == ["time", "k_L(s_min)", "s_min", "deviation", "lead", "formation error",
                       "in danger"]
+
+
+def test_the_panel_shows_a_plugin_controllers_telemetry_in_the_units_it_declares():
+    from herdphys.render.scene import Scene
+    from herdphys.render.timeline import History, frame_from_row
+    from herdphys.schema.rows import Telemetry
+
+    world = load_world(WORLDS / "crossing.yaml", ["controller.method=hold"])
+    scene = Scene(world, (640, 432))
+    reach = Telemetry("reach", unit="m", label="reach ahead", digits=2)
+    names = (reach, Telemetry("pushing", label="robots pushing"), "plain_value")
+    rows = scene._panel_rows(names)
+    assert [label for _, label in rows][1:4] == ["reach ahead", "robots pushing", "plain value"]
+    panel = scene._make_panel(names)
+    row = Row.of(t=12.0, cows=np.zeros((2, 2)), robots=np.zeros((1, 2)),
+                 telemetry={reach: 3.14159, "pushing": 2.0, "plain_value": 0.123456})
+    values = [text for text, _ in scene._panel_values(panel, frame_from_row(row, History()))]
+    assert values[1:4] == ["3.14 m", "2", "0.123"]   # a value with no unit: three figures
 
 
 def test_a_part_of_a_run_starts_at_start_ends_at_end_and_keeps_the_earlier_trail():

@@ -33,7 +33,9 @@ class MeanCowSpeed(Reporter):
 
     name = "mean_cow_speed"
     unit = "m/s"
-    meaning = "the cows' mean speed over every step (m/s)"
+    label = "mean cow speed"
+    meaning = "the cows' mean speed over every step"
+    # better: left None, as neither way is better (a calm herd is slow, a herd on its way not)
 
     def reset(self, state: MetricState) -> None:
         self.total = 0.0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Sequence
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -55,7 +56,8 @@ def main(args: argparse.Namespace) -> int:
         print(f"interrupted: what was recorded is in {out}", file=sys.stderr)
     if not args.quiet:
         compiling = result.timing.compiling if result.timing is not None else 0.0
-        print(summary_table(result.metrics, out, compiling))
+        telemetry = result.recorder.telemetry_names if result.recorder is not None else ()
+        print(summary_table(result.metrics, out, compiling, telemetry))
     return result.exit_code
 
 
@@ -104,14 +106,19 @@ class progress_bar:
             self._bar.close()
 
 
-def summary_table(metrics: dict[str, Any], out: Path, compiling: float = 0.0) -> str:
+def summary_table(metrics: dict[str, Any], out: Path, compiling: float = 0.0,
+                  telemetry: Sequence[str] = ()) -> str:
     """The run's headline numbers, one per line, for a person reading the terminal: each
-    metric's own lines (:meth:`herdphys.engine.reporter.Reporter.terminal_rows`), the contact
-    ones in contact mode only. ``compiling`` is the seconds of the wall time numba spent
-    compiling kernels (a cold cache), which the speed leaves out and the line says."""
+    metric's own lines (:meth:`herdphys.engine.reporter.Reporter.terminal_rows`: its label and
+    unit as it declares them, a plugin's too), the contact ones in contact mode only, then
+    the means of the controller's ``telemetry`` in the units it declares
+    (:class:`~herdphys.schema.rows.Telemetry`). ``compiling`` is the seconds of the wall time
+    numba spent compiling kernels (a cold cache), which the speed leaves out and the line
+    says."""
     from herdphys.engine.reporter import RESERVED
     from herdphys.engine.reporter import format_value as fmt
     from herdphys.engine.run_metrics import reporter_classes
+    from herdphys.schema.rows import declared
 
     contact = metrics["mode"] == "contact"
     rows = [
@@ -124,8 +131,9 @@ def summary_table(metrics: dict[str, Any], out: Path, compiling: float = 0.0) ->
         if reporter.name in metrics and (contact or not reporter.contact_only):
             rows += reporter.terminal_rows(metrics)
     # The telemetry means (a controller's or layer's ``mean_<value>``), under their keys.
-    rows += [(key.replace("_", " "), fmt(value)) for key, value in metrics.items()
-             if key not in named]
+    units = {f"mean_{t}": t.unit for t in declared(telemetry)}
+    rows += [(key.replace("_", " "), fmt(value, units.get(key, "")))
+             for key, value in metrics.items() if key not in named]
     rows += [
         ("speed", speed_line(metrics, compiling)),
         ("complete", f"{fmt(metrics['complete'])} ({metrics['end_reason']})"),

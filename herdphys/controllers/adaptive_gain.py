@@ -43,6 +43,7 @@ from herdphys.controllers.fixed_gain import PathSpeedController
 from herdphys.model.geometry import tangent_at
 from herdphys.model.prediction import PAPER_INTERCEPT, PAPER_SLOPE, adaptive_gain, approach_speed
 from herdphys.schema.paths import resolve_path
+from herdphys.schema.rows import Telemetry
 from herdphys.schema.world import ControllerSpec, Number, Positive, Section
 
 if TYPE_CHECKING:
@@ -127,7 +128,10 @@ class AdaptiveGainSpec(ControllerSpec):
 class AdaptiveGain(PathSpeedController):
     """Method 1's speed law with the gain ``alpha * s_min / d``."""
 
-    telemetry_names = ("gain", "s_min")
+    telemetry_names = (Telemetry("gain", label="k_L(s_min)", tex="$k_L(s_{\\min})$", digits=2,
+                                 stands_for="k_L"),
+                       Telemetry("s_min", unit="m", label="s_min", tex="$s_{\\min}$",
+                                 bound=True))
 
     def __init__(self, spec: AdaptiveGainSpec, context: Context) -> None:
         super().__init__(spec, context)  # type: ignore[arg-type]

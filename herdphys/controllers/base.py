@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING, Any, ClassVar, get_args
 import numpy as np
 
 from herdphys.schema.registry import RegistrationError, Registry
+from herdphys.schema.rows import Telemetry
 from herdphys.schema.world import ControllerSpec, LayerSpec, World
 
 if TYPE_CHECKING:
@@ -70,6 +71,8 @@ class _Built:
     """What controllers and layers share: built once with a :class:`Context`, with telemetry."""
 
     telemetry_names: tuple[str, ...] = ()
+    """The per-step values, in the order of ``self.telemetry``: names, or :class:`Telemetry`
+    declarations with a unit and labels."""
 
     def __init__(self, spec: Any, context: Context) -> None:
         self.spec = spec
@@ -89,7 +92,9 @@ class Controller(_Built):
 
     ``telemetry_names`` lists per-step values (the gain, say) the controller writes into
     ``self.telemetry`` each step; they are recorded in the trajectory and averaged in the
-    metrics as ``mean_<name>``.
+    metrics as ``mean_<name>``. Declare each as a :class:`~herdphys.schema.rows.Telemetry`
+    (``Telemetry("s_min", unit="m")``) to give it a unit and labels, which the frame's panel
+    and the plots show; a plain name has none.
     """
 
     keeps_robots_on_map: ClassVar[bool] = False
@@ -156,7 +161,8 @@ class Layered(Controller):
 
     def __init__(self, base: Controller, layers: list[Layer], context: Context) -> None:
         self.telemetry_names = (*base.telemetry_names, *(
-            f"{layer.spec.name}_{name}" for layer in layers for name in layer.telemetry_names))
+            Telemetry.of(name).renamed(f"{layer.spec.name}_{name}")
+            for layer in layers for name in layer.telemetry_names))
         super().__init__(base.spec, context)
         self.base = base
         self.layers = layers

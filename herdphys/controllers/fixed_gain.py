@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, ClassVar, Literal
 
 from herdphys.controllers.base import Context, Controller, register
 from herdphys.controllers.tracking import PathFollower
+from herdphys.schema.rows import Telemetry
 from herdphys.schema.world import ControllerSpec, Positive
 
 if TYPE_CHECKING:
@@ -39,7 +40,8 @@ class PathSpeedController(Controller):
 
     keeps_robots_on_map = True
 
-    telemetry_names: tuple[str, ...] = ("gain",)
+    telemetry_names: tuple[str, ...] = (Telemetry("gain", label="k_L", tex="gain $k_L$",
+                                                  digits=2, stands_for="k_L"),)
 
     def __init__(self, spec: FixedGainSpec, context: Context) -> None:
         super().__init__(spec, context)

@@ -62,6 +62,7 @@ from herdphys.schema.fields import (
     FieldConstants,
     Repulsion,
 )
+from herdphys.schema.rows import Telemetry
 from herdphys.schema.world import ControllerSpec, NonNegative, Positive, Section, World
 
 if TYPE_CHECKING:
@@ -167,16 +168,22 @@ def _metres(x: float) -> str:
     return f"{x:.0f} m" if abs(x) < 1e6 else f"{x:.3g} m"
 
 
+SEPARATION = Telemetry("separation", unit="m", tex="separation $d_{fL}$")
+"""The leader's distance from the herd centre."""
+EXPLORE_GAIN = Telemetry("gain", label="k_L", tex="gain $k_L$", digits=2, stands_for="k_L")
+"""The exploring gain (with ``explore`` only)."""
+
+
 class PotentialField(Controller):
     """Keeps the leader ahead of the herd centre along the field's unit direction."""
 
     keeps_robots_on_map = True
 
-    telemetry_names: tuple[str, ...] = ("separation",)
+    telemetry_names: tuple[str, ...] = (SEPARATION,)
 
     def __init__(self, spec: PotentialFieldSpec, context: Context) -> None:
         if spec.explore is not None:
-            self.telemetry_names = ("separation", "gain")
+            self.telemetry_names = (SEPARATION, EXPLORE_GAIN)
         super().__init__(spec, context)
         self.field = Field.from_world(context.world)
         self.k_L = float(spec.k_L)

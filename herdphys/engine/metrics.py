@@ -254,6 +254,7 @@ class Danger(Shipped):
     name = "danger"
     better_within = MappingProxyType({"entries": "lower", "cow_seconds": "lower",
                                       "touches": "lower", "closest_approach": "higher"})
+    unit_within = MappingProxyType({"cow_seconds": "cow s", "closest_approach": "m"})
     meaning = "per danger region: entries, cow_seconds, closest_approach (and touches)"
 
     def result(self) -> dict[str, dict[str, Any]]:

@@ -40,6 +40,7 @@ from __future__ import annotations
 import math
 import traceback
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar, Literal, Protocol, TypeVar
 
 import numpy as np
@@ -155,6 +156,8 @@ class Reporter:
     better_within: ClassVar[Mapping[str, Better]] = {}
     """For a metric whose value is a mapping (``danger``: a region's ``entries``, ...): which
     way each leaf key is better, by the leaf's name."""
+    unit_within: ClassVar[Mapping[str, str]] = {}
+    """For a metric whose value is a mapping: each leaf key's unit, by the leaf's name."""
 
     def reset(self, state: MetricState) -> None:
         """Start measuring: ``state`` is the run's start state."""
@@ -178,6 +181,37 @@ class Reporter:
         if not cls.terminal or (value is None and not cls.headline):
             return []
         return [(cls.label or cls.name.replace("_", " "), format_value(value, cls.unit))]
+
+
+@dataclass(frozen=True)
+class Described:
+    """What a key of ``metrics.json`` (or a flattened leaf, ``danger.D1.entries``) declares of
+    itself through its reporter: what the comparison's tables, figures and report show."""
+
+    key: str
+    label: str
+    """For people: the reporter's label (``robot-cow strikes``), else the key with spaces."""
+    unit: str
+    better: Better
+    meaning: str
+
+
+def describe(key: str) -> Described | None:
+    """``key``'s declaration, from the reporter registered under its first part (a plugin's
+    too; ``danger.D1.entries`` asks the ``danger`` reporter about ``entries``); None for a key
+    no reporter owns (the run header's, a controller's telemetry mean)."""
+    head, _, rest = key.partition(".")
+    found = METRICS.get(head)
+    if found is None:
+        return None
+    reporter = found.build
+    if rest:
+        leaf = rest.rpartition(".")[2]
+        return Described(key, key.replace(".", " ").replace("_", " "),
+                         reporter.unit_within.get(leaf, ""), reporter.better_within.get(leaf),
+                         "")
+    return Described(key, reporter.label or key.replace("_", " "), reporter.unit,
+                     reporter.better, reporter.meaning)
 
 
 METRICS: Registry[type[Reporter], type[Reporter]] = Registry("metric")

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from herdphys.engine.reporter import describe
 from herdphys.experiments.paired import Paired
 from herdphys.experiments.variants import ALL
 
@@ -57,7 +58,9 @@ def metric_figure(plan: ComparePlan, metric: str, table: Sequence[Paired]) -> Fi
         ax.axhline(0.5, color="0.8", lw=0.8, ls="--")
     ax.set_yticks(range(len(worlds)), list(reversed(worlds)), fontsize=8)
     ax.set_ylim(-0.6, len(worlds) - 0.4)
-    ax.set_xlabel(f"{metric}: variant - {plan.baseline}, paired by seed (95% interval)",
+    said = describe(metric)   # the reporter's label and unit, a plugin's too
+    name = metric if said is None else f"{said.label} ({said.unit})" if said.unit else said.label
+    ax.set_xlabel(f"{name}: variant - {plan.baseline}, paired by seed (95% interval)",
                   fontsize=9)
     ax.tick_params(axis="x", labelsize=8)
     ax.grid(axis="x", alpha=0.3)

@@ -14,6 +14,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from herdphys.engine.reporter import describe
 from herdphys.experiments.paired import Paired, value
 from herdphys.experiments.plan import shown_path
 from herdphys.experiments.stats import summarize
@@ -159,10 +160,30 @@ def _unpaired(plan: ComparePlan, rows: Rows, world: str, variant: str, metric: s
     return "–" if est.mean is None else f"{num(est.mean)} (the baseline has none)"
 
 
+def heading(metric: str) -> str:
+    """A metric's column heading: its key, with the unit its reporter declares."""
+    said = describe(metric)
+    return f"`{metric}` ({said.unit})" if said is not None and said.unit else f"`{metric}`"
+
+
+def metric_lines(plan: ComparePlan) -> list[str]:
+    """What each compared metric is, as its reporter declares it (a plugin's too): its label,
+    unit, which way is better and what it measures; a key no reporter owns is left out."""
+    lines = []
+    for metric in plan.metrics:
+        said = describe(metric)
+        if said is None or "." in metric:
+            continue
+        facts = [f for f in (said.unit, said.better and f"{said.better} is better") if f]
+        lines.append(f"- `{metric}`, {said.label}" + (f" ({', '.join(facts)})" if facts else "")
+                     + (f": {said.meaning}" if said.meaning else ""))
+    return lines
+
+
 def world_table(plan: ComparePlan, rows: Rows, world: str, table: Sequence[Paired]
                 ) -> list[str]:
     by = {(p.variant, p.metric): p for p in table if p.world == world}
-    lines = ["| variant | " + " | ".join(f"`{m}`" for m in plan.metrics) + " |",
+    lines = ["| variant | " + " | ".join(heading(m) for m in plan.metrics) + " |",
              "|---|" + "---:|" * len(plan.metrics)]
     if world != ALL:
         lines.append(f"| {plan.baseline} (baseline) | " + " | ".join(
@@ -210,6 +231,8 @@ def render(plan: ComparePlan, table: Sequence[Paired], rows: Rows, command: str,
     if command:
         lines += [f"    {command}", ""]
     lines += ["## The variants", "", *variant_lines(plan), ""]
+    if metric_lines(plan):
+        lines += ["## The metrics", "", *metric_lines(plan), ""]
     lines += ["## What holds everywhere", "", " ".join(everywhere(plan, table)), ""]
     for world in [*(w.name for w in plan.worlds), *([ALL] if n_worlds > 1 else [])]:
         if world == ALL:

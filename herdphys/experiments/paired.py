@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from herdphys.engine import metrics as _shipped  # noqa: F401  (registers the shipped metrics)
-from herdphys.engine.reporter import METRICS, Better
+from herdphys.engine.reporter import Better, describe
 from herdphys.experiments.results import parse_cell
 from herdphys.experiments.stats import summarize
 
@@ -47,14 +47,8 @@ def better(metric: str) -> Better:
     telemetry. ``danger.D1.entries`` asks the ``danger`` reporter about ``entries``."""
     if metric in RUN_HEADER_BETTER:
         return RUN_HEADER_BETTER[metric]
-    head, _, rest = metric.partition(".")
-    found = METRICS.get(head)
-    if found is None:
-        return None
-    reporter = found.build
-    if rest:
-        return reporter.better_within.get(rest.rpartition(".")[2])
-    return reporter.better
+    found = describe(metric)
+    return None if found is None else found.better
 
 
 @dataclass(frozen=True)
@@ -89,6 +83,10 @@ class Paired:
     worst_world: str | None
     worst_diff: float | None
     better: str | None
+    unit: str = ""
+    """The metric's unit, as its reporter declares it (a plugin's too)."""
+    label: str = ""
+    """The metric's name for people, as its reporter declares it (empty: none declares it)."""
 
     @property
     def significant(self) -> bool:
@@ -119,23 +117,26 @@ class Paired:
 
 
 COLUMNS = ("world", "variant", "metric", "n", "baseline_mean", "variant_mean", "diff_mean",
-           "ci_low", "ci_high", "sign_p", "worst_seed", "worst_world", "worst_diff", "better")
+           "ci_low", "ci_high", "sign_p", "worst_seed", "worst_world", "worst_diff", "better",
+           "unit", "label")
 """``paired.csv``'s columns, in order."""
 
 
 def paired(world: str, variant: str, metric: str, pairs: Sequence[Pair]) -> Paired:
     """The paired difference of ``pairs`` (in seed order) with its interval and tests."""
     direction = better(metric)
+    said = describe(metric)
+    unit, label = ("", "") if said is None else (said.unit, said.label)
     if not pairs:
         return Paired(world, variant, metric, 0, None, None, None, None, None, None, None,
-                      None, None, direction)
+                      None, None, direction, unit, label)
     diffs = [p.diff for p in pairs]
     est = summarize(diffs)
     n = len(pairs)
     worst = max(pairs, key=lambda p: _badness(p.diff, direction))
     return Paired(world, variant, metric, n, math.fsum(p.baseline for p in pairs) / n,
                   math.fsum(p.variant for p in pairs) / n, est.mean, est.low, est.high,
-                  sign_test(diffs), worst.seed, worst.world, worst.diff, direction)
+                  sign_test(diffs), worst.seed, worst.world, worst.diff, direction, unit, label)
 
 
 def _badness(diff: float, direction: str | None) -> float:

@@ -10,9 +10,11 @@ the last), one array per column of :class:`herdphys.schema.rows.Row` (``step``, 
 (T, m, 2), ``robots`` (T, n, 2), ``robot_headings`` (T, n), ``herd_center`` (T, 2),
 ``path_deviation``, ``danger_counts``
 (T, k), ``contacts``, ``last_strike`` (T, m), ...), one (T,) array per controller telemetry
-value (``gain``, ...), ``danger_names`` (k,) and ``telemetry_names``. With ``output.record_cows``
-set to a subset, the per-cow arrays hold only those cows, ``m`` is their number, and
-``cow_ids`` (m,) says which they are; the herd centre and the counts are still the whole herd's.
+value (``gain``, ...), ``danger_names`` (k,), ``telemetry_names`` and ``telemetry_fields``
+(each value's unit and labels as declared, :class:`~herdphys.schema.rows.Telemetry`). With
+``output.record_cows`` set to a subset, the per-cow arrays hold only those cows, ``m`` is their
+number, and ``cow_ids`` (m,) says which they are; the herd centre and the counts are still the
+whole herd's.
 ``cow_roles`` (T, m) (uint8: 0 a follower, 1 an evader that fears the robots) and
 ``cow_flight_seconds`` (T,) are written only when some cow may fear the robots
 (``herd.robots_as`` not ``member``); reading a trajectory without them gives every cow 0 and
@@ -43,9 +45,11 @@ from herdphys.schema.rows import (
     COW_IDS_KEY,
     LEFT_OUT_WITHOUT,
     NAMES_KEY,
+    TELEMETRY_FIELDS_KEY,
     TELEMETRY_KEY,
     Needs,
     Row,
+    declared,
     empty_column,
 )
 
@@ -210,6 +214,8 @@ class Recorder:
             out[name] = np.array([r.telemetry[name] for r in rows], dtype=np.float64)
         out[NAMES_KEY] = np.array(sim.geometry.regions.names, dtype=str)
         out[TELEMETRY_KEY] = np.array(self.telemetry_names, dtype=str)
+        out[TELEMETRY_FIELDS_KEY] = np.array(
+            [json.dumps(t.fields()) for t in declared(self.telemetry_names)], dtype=str)
         if self.cow_ids is not None:
             out[COW_IDS_KEY] = self.cow_ids.copy()
         return out

@@ -32,7 +32,7 @@ from matplotlib.ticker import MaxNLocator
 from herdphys.model.herd import equilibrium_distance, pair_force_magnitude
 from herdphys.render import style
 from herdphys.render.view import world_extent
-from herdphys.schema.rows import COW_IDS_KEY, telemetry_names
+from herdphys.schema.rows import COW_IDS_KEY, Telemetry, telemetry_names
 from herdphys.schema.world import DangerSpec, GoalSpec, TerrainSpec, World
 
 if TYPE_CHECKING:
@@ -274,10 +274,6 @@ def plot_comparison(runs: Sequence[Run], out_dir: Path,
 
 # -- over time ------------------------------------------------------------------------------
 
-TELEMETRY = {"gain": "gain $k_L$", "s_min": "$s_{\\min}$ (m)",
-             "separation": "separation $d_{fL}$ (m)"}
-
-
 def timeseries_figure(world: World, traj: Mapping[str, np.ndarray]) -> Figure:
     t = traj["t"]
     panels: list[tuple[str, Callable[[Axes], None]]] = []
@@ -300,16 +296,14 @@ def timeseries_figure(world: World, traj: Mapping[str, np.ndarray]) -> Figure:
                 ax.axhline(0, color="0.6", lw=0.6)
 
             panels.append(("lead distance (m)", lead))
-    for key in telemetry_names(traj):
+    for key in telemetry_names(traj):   # as the controller declared them (their units)
         if key in traj:
-            def series(ax: Axes, key: str = key) -> None:
+            def series(ax: Axes, key: Telemetry = key) -> None:
                 ax.plot(t, traj[key], color=style.mpl(style.ROBOT), lw=1.0)
-                if key == "s_min" and world.path is not None:
+                if key.bound and world.path is not None:
                     ax.axhline(world.path.bound, color="0.6", ls=":", lw=0.8)
 
-            label = {"gain": "$k_L(s_{\\min})$" if "s_min" in traj else TELEMETRY["gain"]
-                     }.get(key, TELEMETRY.get(key, key.replace("_", " ")))
-            panels.append((label, series))
+            panels.append((key.axis_label, series))
     names = [str(n) for n in traj.get("danger_names", np.array([]))]
     if names:
         def danger(ax: Axes) -> None:

@@ -240,7 +240,8 @@ def log_series(world: World, saved: Mapping[str, np.ndarray], traj: Mapping[str,
         _scalar(rec, f"series/herd/{column.name}", times, traj[column.name][rows],
                 f"{label} ({unit})" if unit else label)
     for name in telemetry_names(saved):
-        _scalar(rec, f"series/controller/{name}", times, saved[name][rows], name)
+        _scalar(rec, f"series/controller/{name}", times, saved[name][rows],
+                f"{name.panel_label} ({name.unit})" if name.unit else name.panel_label)
     commands, velocities = traj["robot_commands"][rows], traj["robot_velocities"][rows]
     for j in range(commands.shape[1]):
         who = "leader" if j == 0 else f"robot {j}"

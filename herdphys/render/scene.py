@@ -36,14 +36,13 @@ from herdphys.render import style
 from herdphys.render._pygame import pygame
 from herdphys.render.timeline import Frame, History
 from herdphys.render.view import View, world_extent
-from herdphys.schema.rows import COLUMNS, PANEL_COLUMNS
+from herdphys.schema.rows import COLUMNS, PANEL_COLUMNS, Telemetry, declared
 from herdphys.schema.world import DangerSpec, RobotsAsSpec, TerrainSpec, World
 
 SUPERSAMPLE = 2
 POINT_HERD = 1000
 """The fewest cows drawn as points when a cow is narrower than a pixel (see the module's
 description); fewer keep their discs."""
-TELEMETRY_UNITS = {"s_min": " m", "separation": " m"}
 STRIKE_FLASH = 10.0
 """Sim seconds a struck cow stays marked (at least half a second of playback)."""
 COLUMN_UNITS = {c.name: c.unit for c in COLUMNS if c.label and c.per == "step"}
@@ -74,6 +73,15 @@ def _num(value: float, unit: str = "", digits: int = 1) -> str:
     if value is None or not math.isfinite(float(value)):
         return "–"
     return f"{float(value):.{digits}f}{unit}"
+
+
+def telemetry_text(value: Telemetry, number: float) -> str:
+    """A telemetry value for the panel, in its declared unit and digits (three figures for a
+    value declared with neither)."""
+    if value.unit or value.digits is not None:
+        return _num(number, f" {value.unit}" if value.unit else "",
+                    1 if value.digits is None else value.digits)
+    return f"{number:.3g}" if math.isfinite(number) else "–"
 
 
 def field_direction_for(world: World) -> FieldDirection | None:
@@ -484,19 +492,15 @@ class Scene:
         return min(names, key=lambda n: score(rects[n]))
 
     def _panel_rows(self, telemetry: Iterable[str]) -> tuple[tuple[str, str], ...]:
-        """(what, label) of each panel row, given the run's telemetry names."""
+        """(what, label) of each panel row, given the run's telemetry (as declared: its
+        labels; a plain name is shown as it is)."""
         world = self.world
-        names = list(telemetry)
+        values = declared(telemetry)
         rows = [("time", "time")]
-        if "gain" in names:
-            rows.append(("gain", "k_L(s_min)" if "s_min" in names else "k_L"))
-        elif names and getattr(world.controller, "k_L", None) is not None:
-            rows.append(("k_L", "k_L"))
-        if "s_min" in names:
-            rows.append(("s_min", "s_min"))
-        for name in names:
-            if name not in ("gain", "s_min"):
-                rows.append((name, name.replace("_", " ")))
+        shown = {t.stands_for for t in values}
+        if values and "k_L" not in shown and getattr(world.controller, "k_L", None) is not None:
+            rows.append(("k_L", "k_L"))   # the method's constant gain, when no value shows it
+        rows += [(t, t.panel_label) for t in values]
         for column in PANEL_COLUMNS:
             if self._shows(column.needs):
                 rows.append((column.name, column.label))
@@ -792,10 +796,10 @@ class Scene:
         row, world = frame.row, self.world
         out: list[tuple[str, bool]] = []
         for what, _ in panel.rows:
-            if what == "time":
+            if isinstance(what, Telemetry):   # the method's and layers' values, as declared
+                out.append((telemetry_text(what, float(row.telemetry[what])), False))
+            elif what == "time":
                 out.append((format_time(frame.t), False))
-            elif what == "gain":
-                out.append((_num(row.telemetry["gain"], digits=2), False))
             elif what == "k_L":
                 out.append((_num(world.controller.k_L, digits=2), False))  # type: ignore[attr-defined]
             elif what == "path_deviation":
@@ -818,10 +822,7 @@ class Scene:
             elif what in COLUMN_UNITS:
                 out.append((_num(float(getattr(row, what)), COLUMN_UNITS[what]), False))
             else:
-                value = float(row.telemetry[what])
-                unit = TELEMETRY_UNITS.get(what)
-                out.append((_num(value, unit) if unit is not None else
-                            (f"{value:.3g}" if math.isfinite(value) else "–"), False))
+                raise AssertionError(f"no panel row '{what}'")
         return out
 
     def _draw_panel(self, surf: pygame.Surface, frame: Frame) -> None:

@@ -5,7 +5,9 @@ A :class:`Row` is the state of a run at one recorded step. Its fields are declar
 each with what it is (:class:`Column`: the array it becomes in ``trajectory.npz``, its label and
 unit in the frame's panel, and when it means something), so that the recorder writes, and the
 renderer, the timeline and the plots read, the same names. A controller's telemetry (``gain``,
-...) travels in :attr:`Row.telemetry` and is saved as one (T,) array per name.
+...) travels in :attr:`Row.telemetry` and is saved as one (T,) array per name; each value is
+declared once as a :class:`Telemetry` (its name, unit and labels), which the recorder saves
+beside the names (``telemetry_fields``) for the renderer and the plots to read.
 
 The per-cow columns (``cows``, ``cow_velocities``, ``last_strike``, ``cow_roles``) hold the
 recorded cows only: every cow by default, or the subset ``output.record_cows`` names, whose ids
@@ -16,11 +18,76 @@ danger counts, ...) are the simulation's, over the whole herd.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Iterator, Mapping
+import json
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
+
+
+class Telemetry(str):
+    """One per-step value a controller or layer exposes, declared once: its name (this string
+    itself, so a declaration stands wherever a name does: ``telemetry_names``, a row's keys),
+    its ``unit`` (``m``; empty for a gain, a count or a flag), its ``label`` in the frame's panel
+    (``k_L(s_min)``; empty: the name with spaces), its ``tex`` label on the plots' axes
+    (matplotlib's mathtext, ``gain $k_L$``; empty: the label), the ``digits`` the panel
+    shows (None: three figures, or one decimal with a unit), ``stands_for``, the controller's
+    field it is the running value of (``k_L``: the panel shows it instead of the field's
+    constant), and ``bound``, whether the plots draw the path's bound ``d`` beside it (a
+    distance the method compares with ``d``)."""
+
+    unit: str
+    label: str
+    tex: str
+    digits: int | None
+    stands_for: str
+    bound: bool
+
+    def __new__(cls, name: str, unit: str = "", label: str = "", tex: str = "",
+                digits: int | None = None, stands_for: str = "", bound: bool = False
+                ) -> Telemetry:
+        self = super().__new__(cls, name)
+        self.unit, self.label, self.tex, self.digits = unit, label, tex, digits
+        self.stands_for, self.bound = stands_for, bound
+        return self
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (Telemetry, (str(self), *self._declared()))
+
+    def _declared(self) -> tuple[Any, ...]:
+        return (self.unit, self.label, self.tex, self.digits, self.stands_for, self.bound)
+
+    @classmethod
+    def of(cls, name: str) -> Telemetry:
+        """``name``'s declaration: itself if it is one, else a value with no unit."""
+        return name if isinstance(name, Telemetry) else cls(name)
+
+    def renamed(self, name: str) -> Telemetry:
+        """The same value under another name (a layer's, prefixed with the layer's name)."""
+        return Telemetry(name, *self._declared())
+
+    @property
+    def panel_label(self) -> str:
+        """Its name in the frame's panel."""
+        return self.label or self.replace("_", " ")
+
+    @property
+    def axis_label(self) -> str:
+        """Its label on a plot's axis, with the unit in brackets."""
+        text = self.tex or self.panel_label
+        return f"{text} ({self.unit})" if self.unit else text
+
+    def fields(self) -> dict[str, Any]:
+        """What ``trajectory.npz`` keeps of it (:data:`TELEMETRY_FIELDS_KEY`)."""
+        return {"name": str(self), "unit": self.unit, "label": self.label, "tex": self.tex,
+                "digits": self.digits, "stands_for": self.stands_for, "bound": self.bound}
+
+
+def declared(names: Iterable[str]) -> tuple[Telemetry, ...]:
+    """Each telemetry name as its declaration (a plain name: no unit)."""
+    return tuple(Telemetry.of(name) for name in names)
+
 
 Per = Literal["step", "cow", "robot", "region", "cow_scalar", "robot_scalar"]
 """What one row holds of a column: a number, (m, 2) per cow, (n, 2) per robot, (k,) per
@@ -136,6 +203,9 @@ COLUMN_NAMES = frozenset(c.name for c in COLUMNS)
 PANEL_COLUMNS = tuple(c for c in COLUMNS if c.label)
 NAMES_KEY = "danger_names"
 TELEMETRY_KEY = "telemetry_names"
+TELEMETRY_FIELDS_KEY = "telemetry_fields"
+"""Each telemetry value's declaration (:meth:`Telemetry.fields`) as one JSON text, in the order
+of ``telemetry_names``; absent from files written before telemetry declared units."""
 COW_IDS_KEY = "cow_ids"
 """The recorded cows' ids (int64, ascending), in a trajectory that holds only some of the herd
 (``output.record_cows``); absent when it holds every cow."""
@@ -161,14 +231,17 @@ def empty_column(column: Column, steps: int, m: int, n: int, k: int) -> np.ndarr
     return np.full(shape, fill, dtype=column.dtype)
 
 
-def telemetry_names(trajectory: Mapping[str, np.ndarray]) -> tuple[str, ...]:
-    """The telemetry arrays of a saved trajectory (older files: every other (T,) array)."""
+def telemetry_names(trajectory: Mapping[str, np.ndarray]) -> tuple[Telemetry, ...]:
+    """The telemetry arrays of a saved trajectory, as declared (older files: without units;
+    older still: every other (T,) array)."""
+    if TELEMETRY_FIELDS_KEY in trajectory:
+        return tuple(Telemetry(**json.loads(str(x))) for x in trajectory[TELEMETRY_FIELDS_KEY])
     if TELEMETRY_KEY in trajectory:
-        return tuple(str(x) for x in trajectory[TELEMETRY_KEY])
+        return declared(str(x) for x in trajectory[TELEMETRY_KEY])
     steps = len(trajectory["t"])
-    return tuple(key for key, value in trajectory.items()
-                 if key not in COLUMN_NAMES and key not in (NAMES_KEY, COW_IDS_KEY)
-                 and value.shape == (steps,))
+    return declared(key for key, value in trajectory.items()
+                    if key not in COLUMN_NAMES and key not in (NAMES_KEY, COW_IDS_KEY)
+                    and value.shape == (steps,))
 
 
 def complete_trajectory(trajectory: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:

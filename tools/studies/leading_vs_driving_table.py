@@ -18,13 +18,15 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))   # tools.shared.runs_table
 
-from tools.shared.runs_table import groups, number
+from tools.shared.runs_table import groups, heading, number
 
-MEANS = (("cows_left_behind", 1), ("robot_cow_strikes", 1), ("cow_flight_seconds", 0),
-         ("cow_running_seconds", 0), ("max_cow_speed", 2), ("herd_pressure_mean", 3))
-"""The columns averaged over every seed, and their decimals."""
-HEADER = ("| world | variant | reached | time (s) | left behind | strikes | flight (cow s) | "
-          "running (cow s) | max speed (m/s) | pressure |")
+MEANS = (("cows_left_behind", "left behind", 1), ("robot_cow_strikes", "strikes", 1),
+         ("cow_flight_seconds", "flight", 0), ("cow_running_seconds", "running", 0),
+         ("max_cow_speed", "max speed", 2), ("herd_pressure_mean", "pressure", 3))
+"""The columns averaged over every seed: the metric, its heading (with the unit its reporter
+declares) and its decimals."""
+HEADER = ("| world | variant | reached | " + heading("time", "time_to_goal") + " | "
+          + " | ".join(heading(short, name) for name, short, _ in MEANS) + " |")
 
 
 
@@ -36,7 +38,7 @@ def table(runs: Path) -> list[str]:
         times = [float(r["time_to_goal"]) for r in reached]
         cells = [world, variant, f"{len(reached)}/{len(done)}",
                  number(sum(times) / len(times), 0) if times else "–"]
-        for name, decimals in MEANS:
+        for name, _, decimals in MEANS:
             values = [float(r[name]) for r in done if r[name] not in ("", "nan")]
             mean = sum(values) / len(values) if values else math.nan
             cells.append(number(mean, decimals) if values else "–")

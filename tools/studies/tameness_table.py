@@ -23,14 +23,16 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))   # tools.shared.runs_table
 
-from tools.shared.runs_table import groups, number
+from tools.shared.runs_table import groups, heading, number
 
-MEANS = (("cows_left_behind", 1), ("cows_apart_at_end", 1), ("robot_cow_strikes", 1),
-         ("cow_flight_seconds", 0), ("cow_deep_flight_seconds", 0), ("blind_spot_seconds", 0),
-         ("cow_running_seconds", 0))
-"""The columns averaged over every seed, and their decimals."""
-HEADER = ("| world | variant | reached | time (s) | left behind | apart at end | strikes | "
-          "flight (cow s) | deep flight (cow s) | blind spot (cow s) | running (cow s) |")
+MEANS = (("cows_left_behind", "left behind", 1), ("cows_apart_at_end", "apart at end", 1),
+         ("robot_cow_strikes", "strikes", 1), ("cow_flight_seconds", "flight", 0),
+         ("cow_deep_flight_seconds", "deep flight", 0), ("blind_spot_seconds", "blind spot", 0),
+         ("cow_running_seconds", "running", 0))
+"""The columns averaged over every seed: the metric, its heading (with the unit its reporter
+declares) and its decimals."""
+HEADER = ("| world | variant | reached | " + heading("time", "time_to_goal") + " | "
+          + " | ".join(heading(short, name) for name, short, _ in MEANS) + " |")
 PANELS = ("time_to_goal", "cows_left_behind", "robot_cow_strikes", "cow_flight_seconds",
           "cow_deep_flight_seconds")
 
@@ -49,7 +51,7 @@ def table(runs: Path) -> list[str]:
         reached = [r for r in done if r["reached_goal"] == "true"]
         cells = [world, variant, f"{len(reached)}/{len(done)}",
                  number(mean(reached, "time_to_goal"), 0) if reached else "–"]
-        for name, decimals in MEANS:
+        for name, _, decimals in MEANS:
             value = mean(done, name)
             cells.append("–" if math.isnan(value) else number(value, decimals))
         if len(done) < len(rows):

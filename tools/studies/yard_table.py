@@ -18,14 +18,15 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))   # tools.shared.runs_table
 
-from tools.shared.runs_table import groups, number
+from tools.shared.runs_table import groups, heading, number
 
 TARGET_COWS = 0.9
 """The mean share of the cows in the pen the target asks for."""
 TARGET_STRIKES_PER_COW = 1.0
 """The most robot-cow strikes per cow any run may have."""
-HEADER = ("| world | variant | cows in goal (each seed) | filled | time to fill (s) | strikes | "
-          "most strikes per cow | target |")
+HEADER = ("| world | variant | cows in goal (each seed) | filled | "
+          + heading("time to fill", "time_to_goal")
+          + " | strikes | most strikes per cow | target |")
 
 
 
