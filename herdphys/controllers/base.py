@@ -280,6 +280,12 @@ def register_layer(spec: type[LayerSpec], layer: type[Layer]) -> None:
     _register(LAYERS, "name", spec, layer)
 
 
+def method_label(method: str) -> str:
+    """How tables and figures name the method registered as ``method`` (its spec's
+    :attr:`~herdphys.schema.world.ControllerSpec.label`, else the name itself)."""
+    return CONTROLLERS[method].spec.label or method
+
+
 def build_controller(world: World, context: Context) -> Controller:
     """The world's controller with its layers, ready for :meth:`Controller.reset`."""
     spec = world.controller

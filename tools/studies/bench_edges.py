@@ -35,7 +35,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-METHOD_LABELS = {"fixed_gain": "Method 1", "adaptive_gain": "Method 2"}
+from herdphys.controllers.base import method_label
+
+METHODS = ("fixed_gain", "adaptive_gain")
+"""The methods measured, in the table's order (each named by its spec's label)."""
 
 
 @dataclass(frozen=True)
@@ -95,13 +98,13 @@ def report(rows: list[dict[str, Any]]) -> str:
              "reached the goal |",
              "|---|---|---|---:|---:|---:|---:|---:|---:|---:|"]
     for (label, method, mode), group in sorted(groups.items(), key=lambda kv: (
-            kv[0][0] == "generated", kv[0][0], list(METHOD_LABELS).index(kv[0][1]), kv[0][2])):
+            kv[0][0] == "generated", kv[0][0], list(METHODS).index(kv[0][1]), kv[0][2])):
         ran = [r for r in group if r["no_path"] is None]
         samples = sum(r["samples"] for r in ran)
         off = sum(r["off"] for r in ran)
         worst = max((r["off"] / r["samples"] for r in ran), default=0.0)
         lines.append(
-            f"| {label} | {METHOD_LABELS[method]} | {mode} | {len(group)} | "
+            f"| {label} | {method_label(method)} | {mode} | {len(group)} | "
             f"{len(group) - len(ran)} | {sum(r['off'] > 0 for r in ran)} | "
             f"{_pct(off / samples if samples else 0.0)} | {_pct(worst)} | "
             f"{max((r['beyond'] for r in ran), default=0.0):.1f} | "
@@ -138,8 +141,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--modes", nargs="+", default=["paper", "contact"],
                         choices=["paper", "contact"], help="modes of the generated maps")
-    parser.add_argument("--methods", nargs="+", default=list(METHOD_LABELS),
-                        choices=list(METHOD_LABELS))
+    parser.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)
     parser.add_argument("--workers", type=int, default=None)
     args = parser.parse_args(argv)
 

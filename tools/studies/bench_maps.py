@@ -39,8 +39,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-METHOD_LABELS = {"fixed_gain": "Method 1", "adaptive_gain": "Method 2",
-                 "potential_field": "Method 3"}
+from herdphys.controllers.base import method_label
+
+METHODS = ("fixed_gain", "adaptive_gain", "potential_field")
+"""The methods benchmarked, in the table's order (each named by its spec's label)."""
 
 
 @dataclass(frozen=True)
@@ -74,7 +76,7 @@ def run_one(task: Task) -> dict[str, Any]:
     overrides = []
     for text in task.overrides:
         method, sep, rest = text.partition(":")
-        if sep and method in METHOD_LABELS:
+        if sep and method in METHODS:
             if method == task.method:
                 overrides.append(rest)
         else:
@@ -126,7 +128,7 @@ def report(rows: list[dict[str, Any]], maps: int) -> str:
              "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     failures = []
     for (method, mode), group in sorted(groups.items(), key=lambda kv: (
-            list(METHOD_LABELS).index(kv[0][0]), kv[0][1])):
+            list(METHODS).index(kv[0][0]), kv[0][1])):
         ok = sum(r["success"] for r in group)
         missed = sum(not r["reached_goal"] for r in group)
         danger = sum(r["danger_entries"] > 0 for r in group)
@@ -135,7 +137,7 @@ def report(rows: list[dict[str, Any]], maps: int) -> str:
         sep = [r["separation"] for r in group if r["separation"] is not None]
         plans = [r["planning_s"] for r in group]
         lines.append(
-            f"| {METHOD_LABELS.get(method, method)} | {mode} | {ok} of {len(group)} | {missed} "
+            f"| {method_label(method)} | {mode} | {ok} of {len(group)} | {missed} "
             f"| {danger} | {split} | {_fmt(_median(times))} | "
             f"{_fmt(statistics.mean(sep) if sep else None, 1)} | "
             f"{_fmt(_median(plans), 3)} / {_fmt(max(plans) if plans else None, 3)} | "
@@ -154,7 +156,7 @@ def report(rows: list[dict[str, Any]], maps: int) -> str:
                     why.append(f"{r['cows_left_behind']} cows left behind (apart up to "
                                f"{r['longest_apart']:.0f} s; {r['cows_apart_at_end']} at the "
                                "end)")
-                failures.append(f"- {METHOD_LABELS.get(method, method)}, {mode}, seed "
+                failures.append(f"- {method_label(method)}, {mode}, seed "
                                 f"{r['seed']}: {'; '.join(why)}")
     return "\n".join([*lines, "", f"Failed runs ({len(failures)}):", *failures])
 
@@ -168,8 +170,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--modes", nargs="+", default=["paper", "contact"],
                         choices=["paper", "contact"])
-    parser.add_argument("--methods", nargs="+", default=list(METHOD_LABELS),
-                        choices=list(METHOD_LABELS))
+    parser.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)
     parser.add_argument("--regions", type=int, default=4)
     parser.add_argument("--fences", action="store_true")
     parser.add_argument("--size", default="600x400", metavar="WxH")

@@ -34,10 +34,11 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from herdphys.controllers.base import method_label
+
 ROOT = Path(__file__).resolve().parents[2]
-LABELS = {"potential_field": "Method 3", "fixed_gain": "Method 1",
-          "adaptive_gain": "Method 2", "collect_drive": "collect_drive",
-          "lead_herd": "lead_herd"}
+METHODS = ("potential_field", "fixed_gain", "adaptive_gain", "collect_drive", "lead_herd")
+"""The methods the study may run (each named by its spec's label in the table)."""
 
 
 def world_text(seed: int, fences: bool, contact: bool, method: str, duration: float,
@@ -161,7 +162,7 @@ def table(rows: list[dict[str, Any]], codes: list[str]) -> str:
         g = groups[key]
         n = len(g)
         lines.append(
-            f"| {LABELS.get(key[0], key[0])} | {key[1]} | {key[2]} | {key[3]} | {key[4]} | {n} | "
+            f"| {method_label(key[0])} | {key[1]} | {key[2]} | {key[3]} | {key[4]} | {n} | "
             f"{sum(r['reached'] for r in g)} | {sum(r['cow_s'] > 0 for r in g)} | "
             f"{sum(r['cow_s'] for r in g) / n:.1f} | {max(r['far'] for r in g):.1f} | "
             f"{sum(r['robot_s'] > 0 for r in g)} | {sum(r['robot_s'] for r in g) / n:.1f} | "
@@ -175,7 +176,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--maps", type=int, default=30)
     parser.add_argument("--first-seed", type=int, default=8000)
     parser.add_argument("--methods", nargs="+", default=["potential_field"],
-                        choices=list(LABELS))
+                        choices=METHODS)
     parser.add_argument("--modes", nargs="+", default=["paper", "contact"],
                         choices=["paper", "contact"])
     parser.add_argument("--duration", type=float, default=15000.0,
