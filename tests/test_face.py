@@ -123,3 +123,17 @@ assert herdphys.Controller is Controller and herdphys.ControllerSpec is Controll
 assert herdphys.load_world is load_world and herdphys.Simulation is Simulation
 """
     loaded_by(code)
+
+
+def test_the_names_that_now_say_which_plan_they_are_keep_their_old_names_with_a_warning():
+    import herdphys.io.loading as loading
+    import herdphys.planning as planning
+
+    for module, old, new in ((planning, "PlanResult", "PathPlan"),
+                             (planning, "resolved_plan", "resolved_path_plan"),
+                             (loading, "plan_for", "path_plan_for")):
+        vars(module).pop(old, None)          # as if no earlier test had asked for it
+        with pytest.warns(DeprecationWarning, match=f"{old} is now .*{new}"):
+            assert getattr(module, old) is getattr(module, new)
+    with pytest.raises(AttributeError):
+        planning.plan_result  # noqa: B018

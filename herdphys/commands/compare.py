@@ -80,7 +80,7 @@ def main(args: argparse.Namespace) -> int:
         spec = inline_spec(args.world, args.variant, args.baseline, args.metric, args.common)
     plan = plan_compare(spec, quick=args.quick, seeds=args.seeds, base_seed=args.seed,
                         out=args.out)
-    return run_planned(plan, args, command_line(args))
+    return run_compare_plan(plan, args, command_line(args))
 
 
 def run_study(plan: object, args: argparse.Namespace, command: str,
@@ -102,11 +102,11 @@ def run_study(plan: object, args: argparse.Namespace, command: str,
         write_json(args.out / "report.json", json.loads(json.dumps(report)))
         atomic_write_text(args.out / "report.md", render(report, line))
 
-    return run_planned(plan, args, line, report_name="compare.md", then=write,
+    return run_compare_plan(plan, args, line, report_name="compare.md", then=write,
                        report_file="report.md")
 
 
-def run_planned(plan: object, args: argparse.Namespace, command: str,
+def run_compare_plan(plan: object, args: argparse.Namespace, command: str,
                 report_name: str = "report.md", then: Callable[[Any], None] | None = None,
                 report_file: str | None = None) -> int:
     """Print what will run, then run it (or, with ``--dry-run``, stop there); ``then`` gets

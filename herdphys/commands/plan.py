@@ -27,7 +27,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.io.loading import load_world, plan_for
+    from herdphys.io.loading import load_world, path_plan_for
     from herdphys.planning import planned_world
 
     out: Path | None = args.out
@@ -44,7 +44,7 @@ def main(args: argparse.Namespace) -> int:
                          "bound: D}})")
     if world.path.plan is not None:
         given = world.path.plan
-        result = plan_for(world, args.world, args.overrides)
+        result = path_plan_for(world, args.world, args.overrides)
         world = planned_world(world, result)
         lines = planned_lines(result, given, world.path.bound if world.path else 0.0)
     else:
@@ -58,12 +58,12 @@ def main(args: argparse.Namespace) -> int:
     for x, y in points:
         print(f"  [{x:g}, {y:g}]")
     if out is not None:
-        from herdphys.render.plan_plot import plan_figure, save
+        from herdphys.render.plan_plot import path_plan_figure, save
 
         planned = world.path.planned
         clearance = planned.plan.clearance if planned is not None else None
         fence = planned.plan.fence_clearance if planned is not None else None
-        save(plan_figure(world, clearance, fence, title(world)), out)
+        save(path_plan_figure(world, clearance, fence, title(world)), out)
         print(f"drawn: {out}")
     return 0
 

@@ -1,7 +1,7 @@
 """A comparison planned: every world's sweep, one combination per variant, validated first.
 
 Each world of a :class:`~herdphys.experiments.variants.CompareSpec` becomes one sweep
-(:func:`~herdphys.experiments.plan.plan_world`) whose combinations are the variants: variant
+(:func:`~herdphys.experiments.plan.plan_world_sweep`) whose combinations are the variants: variant
 ``v`` on world ``w`` is ``w`` with the comparison's ``set``, the world entry's own ``set``, a
 ``--quick`` cut and ``v``'s partial world applied, in that order, as ``--set`` applies them.
 Every variant of a world runs on the same seeds (the world's seed, or the file's ``seed``, is
@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from herdphys.experiments.columns import TIMING
-from herdphys.experiments.plan import Axis, SweepPlan, check_seeds, plan_world, shown_path
+from herdphys.experiments.plan import Axis, SweepPlan, check_seeds, plan_world_sweep, shown_path
 from herdphys.experiments.results import TEXT_COLUMNS
 from herdphys.experiments.variants import (
     CompareSpec,
@@ -203,7 +203,7 @@ def _plan_one(spec: CompareSpec, source: WorldSource, seeds: int, base_seed: int
         quick = f"time.duration={cut:g}"
         common.append(quick)
         groups.append(("--quick", (quick,)))
-    plan = plan_world(raw, name, digest, folder, common, (Axis(VARIANT_KEY, tuple(combos)),),
+    plan = plan_world_sweep(raw, name, digest, folder, common, (Axis(VARIANT_KEY, tuple(combos)),),
                       [((v,), a) for v, a in combos.items()], seeds, base_seed, explain,
                       every_problem=True)
     duration = min(full, cut) if cut is not None else full

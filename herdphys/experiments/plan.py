@@ -252,7 +252,7 @@ def plan_sweep(world_path: str | Path, grid: GridInput | Sequence[Axis] = (), se
     def explain(exc: WorldError, values: tuple[str, ...] | None) -> WorldError:
         return exc if values is None else _grid_error(exc, axes, values)
 
-    return plan_world(raw, str(world_path), digest, Path(world_path).parent, overrides, axes,
+    return plan_world_sweep(raw, str(world_path), digest, Path(world_path).parent, overrides, axes,
                       combos, seeds, base_seed, explain)
 
 
@@ -269,7 +269,7 @@ Explain = Callable[[WorldError, "tuple[str, ...] | None"], WorldError]
 (None for the world with the common overrides only), the error to raise."""
 
 
-def plan_world(raw: dict[str, Any], source: str, digest: str, folder: Path,
+def plan_world_sweep(raw: dict[str, Any], source: str, digest: str, folder: Path,
                overrides: Sequence[str], axes: Sequence[Axis],
                combos: Sequence[tuple[tuple[str, ...], tuple[str, ...]]], seeds: int,
                base_seed: int | None, explain: Explain, every_problem: bool = False

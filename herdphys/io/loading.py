@@ -21,18 +21,21 @@ from pydantic import BaseModel, ValidationError
 from herdphys.controllers.base import CONTROLLERS, DEFAULT_METHOD, LAYERS
 from herdphys.io import plugins
 from herdphys.io.overrides import SET_SOURCE, apply_override, set_by, source_of
-from herdphys.io.path_plan import plan_for, plan_world_path, planned, planning_module
+from herdphys.io.path_plan import path_plan_for, plan_world_path, planned, planning_module
 from herdphys.io.safe_yaml import MAX_DEPTH, MAX_VALUES, dump_world, read_world_file, read_yaml
 from herdphys.schema.errors import Problem, WorldError
 from herdphys.schema.limits import world_limits
 from herdphys.schema.messages import did_you_mean, problems
 from herdphys.schema.paths import FOLDERS, find_world
+from herdphys.schema.renames import old_names
 from herdphys.schema.wording import Loc, key_path, show
 from herdphys.schema.world import SECTIONS_ONLY, World
 
 __all__ = ["MAX_DEPTH", "MAX_VALUES", "SET_SOURCE", "apply_override", "dump_world",
-           "load_world", "parse_world", "plan_for", "plan_world_path", "planning_module",
+           "load_world", "parse_world", "path_plan_for", "plan_world_path", "planning_module",
            "read_world_file", "read_yaml", "validate_world"]
+
+__getattr__ = old_names(__name__, {"plan_for": "path_plan_for"}, globals())
 
 Add = Callable[[Loc, str], None]
 """Records one problem at a key path."""

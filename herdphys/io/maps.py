@@ -32,7 +32,7 @@ from herdphys.planning import (
     herd_start_centre,
     plan_path,
     planned_world,
-    resolved_plan,
+    resolved_path_plan,
 )
 from herdphys.planning import obstacles as obs
 from herdphys.schema.world import World
@@ -303,7 +303,7 @@ def _solvable(raw: dict[str, Any], o: MapOptions) -> World | None:
     results = []
     for mode in (not contact, contact):        # the world's own mode last
         world = parse_world({**raw, "physics": {"collisions": mode}}, "generated", plan=False)
-        spec, _ = resolved_plan(world)
+        spec, _ = resolved_path_plan(world)
         assert spec.clearance is not None and spec.fence_clearance is not None
         assert world.goal is not None
         if not obs.connected(obs.Obstacles.from_world(world), herd_start_centre(world),

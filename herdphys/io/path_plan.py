@@ -3,8 +3,8 @@ into waypoints.
 
 :func:`herdphys.io.loading.load_world` takes this step itself (``plan=True``, the default), so a
 run folder's ``world.yaml`` holds the planned waypoints and reruns without planning;
-``herdphys plan`` loads with ``plan=False`` and calls :func:`plan_for` to show the plan. A world
-with no path, or with waypoints of its own, is left as it is. When no path exists the error
+``herdphys plan`` loads with ``plan=False`` and calls :func:`path_plan_for` to show the plan. A
+world with no path, or with waypoints of its own, is left as it is. When no path exists the error
 names ``path.plan`` (or ``path.plan.method`` when OMPL is missing), as the file's or as
 ``--set``'s, like every loading error.
 """
@@ -16,13 +16,16 @@ from typing import TYPE_CHECKING, Any
 
 from herdphys.io.overrides import set_paths_of, source_of
 from herdphys.schema.errors import WorldError
+from herdphys.schema.renames import old_names
 from herdphys.schema.wording import Loc, key_path
 from herdphys.schema.world import World
 
 if TYPE_CHECKING:
-    from herdphys.planning import PlanResult
+    from herdphys.planning import PathPlan
 
-__all__ = ["plan_for", "plan_world_path", "planned", "planning_module"]
+__all__ = ["path_plan_for", "plan_world_path", "planned", "planning_module"]
+
+__getattr__ = old_names(__name__, {"plan_for": "path_plan_for"}, globals())
 
 Fail = Callable[[Loc, str], WorldError]
 """Makes the error for a problem at a key (naming the file or ``--set``)."""
@@ -44,8 +47,8 @@ def planned(world: World, source: str, set_paths: Sequence[Loc] = ()) -> World:
     return planning_module().planned_world(world, result)
 
 
-def plan_world_path(world: World, fail: Fail) -> PlanResult:
-    """Plan ``world``'s ``path.plan``: a :class:`herdphys.planning.PlanResult`, or a
+def plan_world_path(world: World, fail: Fail) -> PathPlan:
+    """Plan ``world``'s ``path.plan``: a :class:`herdphys.planning.PathPlan`, or a
     WorldError at ``path.plan`` (from ``fail(loc, message)``) when there is no path."""
     planning = planning_module()
     try:
@@ -56,7 +59,7 @@ def plan_world_path(world: World, fail: Fail) -> PlanResult:
         raise fail(("path", "plan"), str(exc)) from None
 
 
-def plan_for(world: World, source: str, overrides: Sequence[str] = ()) -> PlanResult:
+def path_plan_for(world: World, source: str, overrides: Sequence[str] = ()) -> PathPlan:
     """:func:`plan_world_path` with errors naming ``source``, or ``--set`` where one of the
     ``overrides`` set the key, as the loader names them."""
     return plan_world_path(world, _failing(source, set_paths_of(overrides)))

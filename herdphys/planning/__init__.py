@@ -34,14 +34,18 @@ from herdphys.planning import obstacles as obs
 from herdphys.planning.sampling import PlannerMissing
 from herdphys.planning.smoothing import rounded, tightest_turn
 from herdphys.planning.visibility import shortest_path
+from herdphys.schema.renames import old_names
 from herdphys.schema.world import PathSpec, PlannedSpec, PlanSpec, World
 
 RRT_ITERATIONS = 5000
 """Default RRT* iterations: on the shipped maps its paths are then within a few per cent of
 the visibility graph's shortest path (docs/planning.md)."""
 
-__all__ = ["NoPath", "PlanResult", "PlannerMissing", "herd_start_centre", "plan_path",
-           "planned_world", "resolved_plan"]
+__all__ = ["NoPath", "PathPlan", "PlannerMissing", "herd_start_centre", "plan_path",
+           "planned_world", "resolved_path_plan"]
+
+__getattr__ = old_names(__name__, {"PlanResult": "PathPlan",
+                                   "resolved_plan": "resolved_path_plan"}, globals())
 
 
 class NoPath(Exception):
@@ -49,7 +53,7 @@ class NoPath(Exception):
 
 
 @dataclass(frozen=True)
-class PlanResult:
+class PathPlan:
     """A planned path and how it was made."""
 
     waypoints: list[tuple[float, float]]
@@ -84,7 +88,7 @@ def herd_start_centre(world: World) -> tuple[float, float]:
     return (sum(p[0] for p in points) / len(points), sum(p[1] for p in points) / len(points))
 
 
-def resolved_plan(world: World) -> tuple[PlanSpec, float]:
+def resolved_path_plan(world: World) -> tuple[PlanSpec, float]:
     """The world's plan with every default filled in, and the herd radius behind them."""
     assert world.path is not None and world.path.plan is not None
     spec = world.path.plan
@@ -100,12 +104,12 @@ def resolved_plan(world: World) -> tuple[PlanSpec, float]:
     }), radius
 
 
-def plan_path(world: World) -> PlanResult:
+def plan_path(world: World) -> PathPlan:
     """Plan the world's path; raises :class:`NoPath` or :class:`PlannerMissing`."""
     began = time.perf_counter()
     if world.goal is None:
         raise NoPath("needs a goal section: the planned path ends at the goal centre")
-    spec, radius = resolved_plan(world)
+    spec, radius = resolved_path_plan(world)
     assert spec.clearance is not None and spec.fence_clearance is not None
     assert spec.turn_radius is not None
     start = herd_start_centre(world)
@@ -150,7 +154,7 @@ def plan_path(world: World) -> PlanResult:
     kept = inner if len(inner) >= 2 else waypoints
     danger, fence = obs.measured_clearance(field, kept)
     length = sum(math.dist(a, b) for a, b in itertools.pairwise(waypoints))
-    return PlanResult(
+    return PathPlan(
         waypoints=waypoints, plan=spec, herd_radius=radius,
         clearance=danger if math.isfinite(danger) else None,
         fence_clearance=fence, edge_clearance=obs.edge_clearance(field, kept),
@@ -158,7 +162,7 @@ def plan_path(world: World) -> PlanResult:
         seconds=time.perf_counter() - began)
 
 
-def planned_world(world: World, result: PlanResult) -> World:
+def planned_world(world: World, result: PathPlan) -> World:
     """The world with its path's waypoints filled in and the plan recorded."""
     assert world.path is not None
     path = PathSpec(waypoints=result.waypoints, bound=world.path.bound, planned=result.record)

@@ -19,7 +19,7 @@ from herdphys.render.plots import DPI, trajectory_figure
 from herdphys.schema.world import World
 
 
-def plan_figure(world: World, clearance: float | None, fence_clearance: float | None,
+def path_plan_figure(world: World, clearance: float | None, fence_clearance: float | None,
                 title: str) -> Figure:
     """The planned ``world`` (waypoints filled in); clearances None draw no outline."""
     fig = trajectory_figure(world, None)

@@ -34,7 +34,7 @@ from shapely.geometry.polygon import orient
 
 from herdphys.io.loading import parse_world
 from herdphys.io.maps import MapOptions, parse_size, random_map
-from herdphys.planning import herd_start_centre, plan_path, resolved_plan
+from herdphys.planning import herd_start_centre, plan_path, resolved_path_plan
 from herdphys.planning import obstacles as obs
 from herdphys.planning.sampling import available as ompl_available
 from herdphys.planning.sampling import rrt_star_path
@@ -102,7 +102,7 @@ def main() -> None:
         generation.append(time.perf_counter() - began)
         attempts.append(made.attempts)
         world = parse_world({**made.raw, "physics": {"collisions": True}}, "bench", plan=False)
-        spec, _ = resolved_plan(world)
+        spec, _ = resolved_path_plan(world)
         assert spec.clearance is not None and spec.fence_clearance is not None
         assert world.goal is not None
         start, goal = herd_start_centre(world), tuple(world.goal.center)
