@@ -2,7 +2,7 @@
 
 ``pymunk.batch.get_space_bodies`` and ``get_space_arbiters`` allocate a C struct on every call,
 and turning their buffers into numpy arrays (``np.frombuffer`` then ``reshape``) costs as much
-again: about 4 us a call together, several percent of a 30-cow step. A :class:`BulkReader`
+again, a cost a small herd's step notices (docs/speed.md). A :class:`BulkReader`
 makes the struct once, calls the same native iterator pymunk's functions call, and keeps numpy
 views of pymunk's buffer that it rebuilds only when pymunk grows the buffer (which changes its
 capacity). It reads what ``pymunk.batch`` would, in the same layout

@@ -1,72 +1,21 @@
 """What a run measured: the shipped metrics, each declared once as a :class:`Reporter`, and the
 compiled per-step observe that feeds the cheap ones.
 
-The interface (:class:`Reporter`, :func:`register_metric`, :class:`MetricState`) is
-:mod:`herdphys.engine.reporter`'s, re-exported here; a plugin's metrics are written the same way
-(docs/controllers.md, "Metrics").
+What each metric means, and its unit, is in docs/run-folder.md ("Metrics"); each reporter below
+declares its own (``unit``, ``label``, ``better``, ``meaning``), and the terminal, ``compare``'s
+tables and figures read those. The interface (:class:`Reporter`, :func:`register_metric`,
+:class:`MetricState`) is :mod:`herdphys.engine.reporter`'s, re-exported here; a plugin's
+metrics are written the same way (docs/controllers.md, "Metrics").
 
 Why one compiled call for most of them: the simulation hands :func:`observe` each step's facts
 (the state after the bodies moved, the contact sensor's events, which robots were blocked) and
-it updates a float tally and a per-region table in one call, 1 to 2 us at 30 cows, where a
-Python call per metric and step would cost more than the rest of the step. A shipped reporter
-with ``tallied = True`` owns the tally's slot of its own name, ``SLOT.<name>`` (its running
-sum, count or maximum: the layout is built from these declarations, below), and its
-``result()`` reads that slot by name; so a new shipped metric is its class here and its lines
-in :func:`observe`. ``min_cow_distance`` comes from the herd-force pass, the split numbers
-from :class:`~herdphys.model.split.HerdSplit`, every ``output.record_every`` steps.
-
-Definitions (per simulation step, after the bodies moved):
-
-* ``max_path_deviation``: the largest distance of the herd centre from the path (m);
-  ``fraction_outside_bounds``: the share of steps with that distance above the bound ``d``.
-* ``mean_lead_distance``: the mean of ``s(leader) - s(herd centre)``, both projected to their
-  nearest path point, ``s`` the arc length: how far ahead the leader scouts (m).
-* ``danger.<name>.entries``: times a cow's centre went from outside to inside the region;
-  ``cow_seconds``: time cows' centres spent inside, summed over cows; ``closest_approach``:
-  the smallest distance of the herd centre from the region (0 inside); ``touches`` (contact
-  mode): times a cow's body began to overlap the region (its centre closer than its radius).
-* ``min_cow_distance``: the smallest centre distance between two cows in any step's state.
-* ``reached_goal`` / ``time_to_goal``: whether and when the goal's end rule was met
-  (``goal.until``: by default the herd centre entered the goal); ``cows_in_goal``: the share
-  of the cows inside the goal (disc or polygon, :mod:`herdphys.model.goal`) in the last state.
-* Contact mode (0 in paper mode, where nothing touches; see :mod:`herdphys.engine.contacts` for
-  when a contact begins and how closing speed is measured): ``robot_cow_contacts`` robot-cow
-  contacts begun; ``robot_cow_strikes`` those begun with the robot moving toward the cow
-  faster than ``metrics.strike_speed``, and ``robot_cow_strikes_commanded`` those of them
-  where the robot's own command of the step also pointed at the cow faster than that (the
-  rest the herd caused: a robot shoved onto a cow); ``robot_cow_impulse_max`` the impact
-  impulse of the hardest of them and ``robot_cow_impulse_total`` the robots' push on cows
-  summed over the run (N s); ``robot_fence_contacts`` robot-fence contacts begun;
-  ``cow_fence_seconds`` cow-seconds in contact with a fence; ``leader_blocked_seconds`` (and
-  ``robot_blocked_seconds``, summed over robots) the time a robot achieved less than
-  ``metrics.blocked_ratio`` of the velocity its drive would have reached without contacts.
-* ``formation_error_mean``: the followers' mean distance from their formation slots (the
-  leader's position plus their starting offset; ``rigid`` formation only, else null).
-* ``tracking_error_mean`` / ``tracking_error_max``: the leader's distance, after each step,
-  from where its command would have taken it, ``|p' - (p + u dt)|`` (m): 0 for the paper's
-  ideal robots, the cost of a drive's limits, of contacts and of a unicycle's heading
-  otherwise (:mod:`herdphys.model.unicycle`).
-* ``leader_speed_limited_seconds`` / ``leader_turn_limited_seconds``: the time the leader's
-  command asked for more than its top speed (``drive.max_speed`` in contact mode, the terrain's
-  share of it, a unicycle's ``max_speed``) or, for a unicycle, its turn rate.
-
-* Welfare (every run, whatever the herd model and the controller; docs/welfare.md):
-  ``cow_flight_seconds`` the cow-seconds spent inside the flight zone of a robot the cow fears
-  (``herd.robots_as``: 0 when every robot is a member); ``herd_pressure_mean`` the mean over
-  cows and steps of how deep inside feared robots' zones a cow is (``1 - d / radius`` summed
-  over the robots: 0 outside, 1 at a robot's centre; :func:`herdphys.model.perception.cow_zone`,
-  each cow with its own radius);
-  ``cow_deep_flight_seconds`` the cow-seconds with a feared robot it sees deeper than half
-  the cow's radius inside its zone; ``blind_spot_seconds`` the cow-seconds with a feared
-  robot inside the zone in the cow's blind spot (not seen, so not counted in the others);
-  ``cow_running_seconds`` the cow-seconds faster than ``metrics.running_speed``;
-  ``max_cow_speed`` the fastest any cow went in any step (m/s).
-* The map's edge (every run, whatever ``map.edge``): ``cows_outside_map_seconds`` the
-  cow-seconds with a cow's centre outside the rectangle [0, width] x [0, height];
-  ``max_outside_map_distance`` the farthest any cow's centre was outside it (m, 0 if none
-  left); ``robot_outside_map_seconds`` the robot-seconds outside it.
-
-Per-step values a controller exposes (its gain, say) are averaged as ``mean_<name>``.
+it updates a float tally and a per-region table in one call, where a Python call per metric and
+step would cost more than the rest of the step. A shipped reporter with ``tallied = True`` owns
+the tally's slot of its own name, ``SLOT.<name>`` (its running sum, count or maximum: the layout
+is built from these declarations, below), and its ``result()`` reads that slot by name; so a
+new shipped metric is its class here and its lines in :func:`observe`. ``min_cow_distance``
+comes from the herd-force pass, the split numbers from
+:class:`~herdphys.model.split.HerdSplit`, every ``output.record_every`` steps.
 
 A state that stops being physical ends the run as a fault: a non-finite position or velocity,
 a cow faster than ``MAX_COW_SPEED``, a robot faster than ten times ``robots.drive.max_speed`` or
@@ -793,7 +742,8 @@ def observe(positions: np.ndarray, velocities: np.ndarray, m: int,
         y = positions[i, 1]
         for k in range(n_regions):
             if kinds[k] == CIRCLE:
-                # Inline the common case: a compiled call per cow and region costs ~25 ns.
+                # Inline the common case: a compiled call per cow and region costs more than
+                # the test itself.
                 dx = x - circles[k, 0]
                 dy = y - circles[k, 1]
                 d2 = dx * dx + dy * dy

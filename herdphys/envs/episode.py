@@ -59,7 +59,7 @@ GOAL_FLAG, FAULT_FLAG = 1, 2
 def pack(builder: ObservationBuilder, weights: np.ndarray, observers: np.ndarray, m: int,
          dt: float) -> np.ndarray:
     """Everything :func:`settle` needs that is the environment's own, in one flat array: a
-    compiled call costs ~0.1 us per argument, and the step is ~20 us."""
+    compiled call costs time per argument, a share a small environment's step notices."""
     kinds, circles, verts, offsets = builder._regions
     head = np.zeros(K_CONSTANTS)
     head[K_M], head[K_DT] = m, dt

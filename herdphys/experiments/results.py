@@ -37,7 +37,8 @@ if TYPE_CHECKING:
 
 TEXT_COLUMNS = {"status", "error", "world", "method", "mode", "end_reason", "herdphys_version"}
 SYNC_EVERY_S = 1.0
-"""Rows are flushed at once and synced to disk at most this often (a sync costs ~1 ms)."""
+"""Rows are flushed at once and synced to disk at most this often (a sync is slow next to
+writing a row)."""
 STATS = ("n", "mean", "std", "ci95_low", "ci95_high")
 
 Row = dict[str, str]

@@ -56,9 +56,10 @@ PARALLEL_FROM = 2000
 """Herd size from which the kernel runs its walks on all of numba's threads."""
 
 # OpenMP threads that wait for work by spinning take the cores from everyone else on a shared
-# machine, and from each other when a sweep runs a kernel in every worker: measured on two
-# busy cores, a 1 000-cow force took 12 ms on spinning threads, 1.2 ms on sleeping ones and
-# 1.1 ms on one thread. Set before numba starts its OpenMP threads; a user's choice stands.
+# machine, and from each other when a sweep runs a kernel in every worker: on busy cores a
+# force on spinning threads takes ten times as long as on sleeping ones (docs/scale.md, from
+# tools/benchmarks/bench_farfield_threads.py). Set before numba starts its OpenMP threads; a
+# user's choice stands.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 

@@ -69,7 +69,8 @@ if TYPE_CHECKING:
 
 COMPILE_ABOVE = 200_000
 """Point-corner pairs of one :meth:`Field.evaluate` above which the kernels are compiled: a
-geodesic pull costs about 2 us per pair in plain Python, 100 times less compiled."""
+geodesic pull in plain Python is slow per pair, but compiling costs seconds, so only a large
+evaluation (a figure's grid) pays for it."""
 
 
 

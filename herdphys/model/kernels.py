@@ -26,7 +26,8 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 INTERPRETED_BUDGET = 0.25
 """Seconds of plain-Python kernel work a run may cost before compiling pays (numba's start-up
-is about 0.45 s, and compiled kernels then run 50-100 times faster)."""
+costs more than that, and compiled kernels then run far faster: docs/speed.md, "Start-up",
+measured by tools/benchmarks/bench_startup.py)."""
 PAIR_COST = 1.5e-6
 """Seconds a plain-Python kernel spends per body pair per step (herd force, measured)."""
 STEP_COST = 2e-4
