@@ -18,7 +18,6 @@ shapes that collide with nothing (see ``DANGER_FILTER``).
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,6 +27,7 @@ import pymunk.batch as batch
 
 from herdphys.engine.bulk import BulkReader
 from herdphys.model.kernels import njit
+from herdphys.model.mapgeometry import Fences
 from herdphys.schema.world import World
 
 COW = 1
@@ -165,11 +165,13 @@ them with a matching filter), while a body's overlap with a region is measured e
 the geometry each step (:mod:`herdphys.engine.metrics`), not from sensor callbacks."""
 
 
-def build_space(world: World, cows: np.ndarray, robots: np.ndarray, contact: bool) -> Bodies:
+def build_space(world: World, cows: np.ndarray, robots: np.ndarray, contact: bool,
+                fences: Fences | None = None) -> Bodies:
     """The pymunk space of a world, with bodies at the given start positions, at rest.
 
-    ``contact``: cows and robots get circle shapes and fences solid segments; without it
-    (paper mode) bodies have no shapes and robots are kinematic, so nothing collides.
+    ``contact``: cows and robots get circle shapes and fences solid segments (``fences``, the
+    map geometry's: the one place a fence is cut into segments); without it (paper mode)
+    bodies have no shapes and robots are kinematic, so nothing collides.
     """
     space = pymunk.Space()
     space.damping = world.herd.model.damping ** (1.0 / world.time.dt)
@@ -201,12 +203,19 @@ def build_space(world: World, cows: np.ndarray, robots: np.ndarray, contact: boo
             _add_circle(out, body, world.robots.radius, ROBOT, world)
 
     if contact:
-        for fence in world.all_fences:
+        # The fences' segments as the map's geometry cut them (the run's own, when given),
+        # grouped by the fence they belong to.
+        fences = Fences.from_world(world) if fences is None else fences
+        pieces: list[list[tuple[list[float], float]]] = [[] for _ in world.all_fences]
+        for segment, half, owner in zip(fences.segments.tolist(), fences.half.tolist(),
+                                        fences.owner.tolist(), strict=True):
+            pieces[owner].append((segment, half))
+        for own in pieces:
             body = pymunk.Body(body_type=pymunk.Body.STATIC)
             space.add(body)
             out.fences.append(body)
-            for a, b in itertools.pairwise(fence.points):
-                seg = pymunk.Segment(body, a, b, fence.thickness / 2.0)
+            for (ax, ay, bx, by), half in own:
+                seg = pymunk.Segment(body, (ax, ay), (bx, by), half)
                 seg.friction = world.physics.friction
                 seg.elasticity = world.physics.elasticity
                 seg.collision_type = FENCE

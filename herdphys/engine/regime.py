@@ -57,7 +57,7 @@ class Regime:
         self.substeps = substeps
         """pymunk steps per ``dt`` (:func:`herdphys.engine.substeps.substeps`)."""
         self.h = self.dt / substeps
-        self.bodies = build_space(world, cows, robots, self.has_contacts)
+        self.bodies = build_space(world, cows, robots, self.has_contacts, geometry.fences)
         self.space = self.bodies.space
         self.table = BodyTable(self.space, [*self.bodies.cows, *self.bodies.robots])
         self.robot_reach = world.robots.radius
