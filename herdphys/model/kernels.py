@@ -6,9 +6,11 @@ operations in the same order, so the same bits) until :func:`compile_kernels` is
 imports numba, wraps every kernel in ``numba.njit(cache=True)`` and rebinds the kernels' names in
 every herdphys module that holds one, so that compiled kernels call compiled kernels.
 
-Why: numba costs about 0.45 s before the first compiled step (0.25 s to import, 0.2 s to set up
-its compiler and load the first cached kernel), three times what numpy, pymunk and yaml take to
-import. ``check`` and short runs never need it; a long run gains far more than it pays.
+Why: numba costs a good part of a second before the first compiled step (importing it,
+setting up its compiler, loading the first cached kernel), more than numpy, pymunk and yaml
+take to import. ``check`` and short runs never need it; a long run gains far more than it pays
+(what each command pays at start-up: docs/speed.md, "Start-up", from
+tools/benchmarks/bench_startup.py).
 :func:`compile_if_worth_it` decides from the work a run will do (see ``INTERPRETED_BUDGET``).
 ``HERDPHYS_JIT=always`` or ``never`` overrides the choice (tests and benchmarks).
 """
@@ -25,9 +27,8 @@ from typing import Any, TypeVar
 F = TypeVar("F", bound=Callable[..., Any])
 
 INTERPRETED_BUDGET = 0.25
-"""Seconds of plain-Python kernel work a run may cost before compiling pays (numba's start-up
-costs more than that, and compiled kernels then run far faster: docs/speed.md, "Start-up",
-measured by tools/benchmarks/bench_startup.py)."""
+"""Seconds of plain-Python kernel work a run may cost before compiling pays (numba's start-up,
+above, costs more than that, and compiled kernels then run far faster)."""
 PAIR_COST = 1.5e-6
 """Seconds a plain-Python kernel spends per body pair per step (herd force, measured)."""
 STEP_COST = 2e-4

@@ -14,8 +14,8 @@ cannot be placed at random. Measured with coverage counted against the start dis
 every herd of 2 to 39 cows and at 50, 80, 120, 200 and 500 (10 seeds at 3 000): no
 placement failed up to 54 %, and at 56 % 41 of 4 310 did (27 of the 100 at 500 cows, all 10
 at 3 000). The limit, :data:`PLACEABLE_COVERAGE` = 50 %, keeps a tenth below where failures
-begin. Near it, large herds take a while: 300 000 cows took 11.5 s at 50 % and 2.5 s at
-45 % on two busy cores. Counting against the disc itself, not the disc grown by ``s/2``,
+begin. Near it, large herds take a while (docs/scale.md has the times and the failures,
+from the same tool). Counting against the disc itself, not the disc grown by ``s/2``,
 matters for small herds: two cows in a disc hardly wider than their spacing fail whenever the
 first lands near the centre.
 
