@@ -123,9 +123,10 @@ def test_the_terminal_summary_shows_a_plugin_metric_and_telemetry_in_their_units
 
 
 @pytest.fixture
-def forget_creep():
-    """The plugin registers in this process: forget it afterwards, so no later run of the
-    process reports its metric."""
+def forget_creep(monkeypatch):
+    """The plugin registers in this process: forget it afterwards, so that no later run of
+    the process reports its metric and no later sweep ships it to its workers."""
+    monkeypatch.setattr("herdphys.io.plugins._loaded", {})
     yield
     from herdphys.controllers.base import CONTROLLERS
     from herdphys.engine.reporter import METRICS
