@@ -156,3 +156,30 @@ def test_a_robot_the_herd_shoves_onto_a_cow_strikes_it_but_did_not_command_it():
 def test_a_robot_that_drives_into_a_cow_commanded_its_strike():
     m = shoved((1.0, 0.0), 0.0)                 # driving east into the east cow
     assert m["robot_cow_strikes"] == 1 and m["robot_cow_strikes_commanded"] == 1
+
+
+def test_gentle_on_the_followers_only_leaves_the_leaders_command_to_the_method():
+    # Two robots, each with a cow touching it dead ahead: with `applies_to: followers` the
+    # leader (robot 0) keeps the method's command, the follower is held to the touch speed;
+    # with the default both are.
+    robots = [[100.0, 100.0], [100.0, 120.0]]
+    cows = [[r[0] + CONTACT, r[1]] for r in robots]
+
+    def commands(**gentle: object) -> np.ndarray:
+        raw = minimal_world(
+            physics={"collisions": True},
+            herd={"positions": cows, "model": {"noise_var": 0.0}},
+            robots={"positions": robots},
+            controller={"method": "drive", "velocity": [1.0, 0.0],
+                        "collision_aware": [{"name": "gentle", **gentle}]})
+        sim = Simulation(parse_world(raw, "two"))
+        layer = sim.controller.layers[0]           # type: ignore[attr-defined]
+        out = np.ones((2, 2)) * [1.0, 0.0]
+        layer.adjust(sim.state, out)
+        return out
+
+    both = commands()
+    np.testing.assert_allclose(both[:, 0], TOUCH_SPEED, rtol=1e-9)
+    followers = commands(applies_to="followers")
+    np.testing.assert_array_equal(followers[0], [1.0, 0.0])
+    np.testing.assert_allclose(followers[1], both[1], rtol=1e-12)

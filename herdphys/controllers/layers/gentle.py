@@ -68,6 +68,11 @@ class GentleSpec(LayerSpec):
     """Whether a robot may push back on a cow that presses on it (touching and walking at it)
     at up to the cow's own speed toward it: a contact already begun is no strike, and a
     robot that yields to every cow pressing on it is shoved wherever the crowd goes."""
+    applies_to: Literal["all", "followers"] = "all"
+    """Which robots it limits: ``all``, or ``followers`` (every robot but the leader, whose
+    command is left to the method). ``followers`` is a measurement of where the limit costs
+    progress, not a way to keep the leader gentle: a leader it leaves alone strikes as a bare
+    one does (docs/collision-aware.md, "Crowds")."""
 
 
 @njit(cache=True)
@@ -150,15 +155,16 @@ def limit_closing(robots: np.ndarray, velocities: np.ndarray, cows: np.ndarray,
                   cow_velocities: np.ndarray, contact_gap: float, touch_speed: float,
                   braking: float, dt: float, reach: float, sideways: float, touching: float,
                   press: float, recede: float, commands: np.ndarray, normals: np.ndarray,
-                  bounds: np.ndarray, buf: np.ndarray) -> int:
-    """Apply the barrier (module docs) to every robot's command in place; returns how many
-    commands it changed. ``press`` is 1 or 0 (the spec's switch), ``recede`` the most a
-    receding cow's walk may widen its gap by per second (0 or -inf, negated)."""
+                  bounds: np.ndarray, buf: np.ndarray, first: int) -> int:
+    """Apply the barrier (module docs) to the command of every robot from ``first`` on, in
+    place; returns how many commands it changed. ``press`` is 1 or 0 (the spec's switch),
+    ``recede`` the most a receding cow's walk may widen its gap by per second (0 or -inf,
+    negated); ``first`` is 0 (every robot) or 1 (the followers)."""
     changed = 0
     m = cows.shape[0]
     root = math.sqrt(sideways)
     bdt = braking * dt
-    for i in range(robots.shape[0]):
+    for i in range(first, robots.shape[0]):
         ux = commands[i, 0]
         uy = commands[i, 1]
         speed = math.sqrt(ux * ux + uy * uy)
@@ -236,6 +242,7 @@ class Gentle(Layer):
         self._normals = np.zeros((m, 2))
         self._bounds = np.zeros(m)
         self._buf = np.zeros((4, m + 4))
+        self._first = 0 if spec.applies_to == "all" else 1
 
     def adjust(self, state: SimState, commands: np.ndarray) -> None:
         spec = self.spec
@@ -244,7 +251,7 @@ class Gentle(Layer):
             self.contact_gap, self.touch_speed, self.braking, self.dt, self.reach,
             float(spec.sideways), _TOUCHING, 1.0 if spec.press else 0.0,
             -math.inf if spec.receding else 0.0, commands, self._normals, self._bounds,
-            self._buf)
+            self._buf, self._first)
 
 
 register_layer(GentleSpec, Gentle)
