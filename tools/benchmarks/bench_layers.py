@@ -21,7 +21,7 @@ from pathlib import Path
 from herdphys.io.loading import load_world
 from herdphys.run import run_world
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 HERDS = {
     "members": [],
     "followers": ["herd.model={kind: strombom}", "herd.robots_as={mixed: {followers: 1.0}}"],
