@@ -153,18 +153,41 @@ def test_the_papers_map_plans_from_its_own_a_and_b():
     assert edge_distance(points[1:-1], 600.0, 400.0) >= 58.0
 
 
-def test_the_default_clearance_on_the_papers_map_is_refused_for_its_gaps_not_its_ends():
-    """92 m (the bound 48 plus the herd's clearance) is wider than the gap between D1 and the
-    south edge allows: the message names the clearance that works and no end."""
+def test_the_papers_map_plans_from_a_and_b_at_the_default_clearance():
+    """92 m (the bound 48 plus the herd's clearance) leaves of the paper's map only pockets
+    between its regions and the edges; the one both A and B can reach by a straight leg lies
+    south of D2 and D4, its nearest point to B its tip. The path leaves A's band into that
+    pocket and B's band out of it, and the part between keeps the 92 m."""
     raw = read_yaml(Path("worlds/paper-fixed-gain.yaml").read_text(), "paper.yaml")
     raw["path"] = {"plan": {}, "bound": raw["path"]["bound"]}
-    with pytest.raises(WorldError) as caught:
-        parse_world(raw, "paper.yaml")
-    message = str(caught.value)
-    assert "the largest clearance that works is" in message and "herd start is" not in message
-    workable = float(message.split("works is ")[1].split(" m")[0])
-    raw["path"] = {"plan": {"clearance": workable}, "bound": raw["path"]["bound"]}
-    assert parse_world(raw, "paper.yaml").path.planned.clearance >= workable
+    world = parse_world(raw, "paper.yaml")
+    planned = world.path.planned
+    asked = planned.plan.clearance
+    assert asked > 92.0
+    points = world.path.waypoints
+    assert points[0] == (50.0, 50.0) and points[-1] == (550.0, 340.0)
+    assert planned.clearance >= asked and planned.edge_clearance >= asked
+    assert edge_distance(points[1:-1], 600.0, 400.0) >= asked
+    discs = raw["danger"]
+    for region in discs:                        # the legs cross no region
+        assert distance_to(region, LineString(points)) > 0.0
+
+
+def test_a_leg_to_the_tip_of_a_pocket_ends_inside_the_pocket():
+    """A narrow spike of free space whose nearest point to an end is its tip: the leg carried
+    straight on past the tip would miss the spike, so it ends at the nearest point 2 cm inside
+    it instead."""
+    from herdphys.planning import obstacles as obs
+
+    spike = Polygon([(-1.0, 0.0), (1.0, 0.0), (0.0, 10.0)])
+    open_map = Polygon([(-50.0, -50.0), (50.0, -50.0), (50.0, 50.0), (-50.0, 50.0)])
+    end = (5.0, 12.0)
+    entry = obs._way_in(spike, end, False, open_map)
+    assert entry is not None
+    assert spike.buffer(-obs.ENTRY_DEPTH + 1e-9).covers(Point(entry))
+    assert math.dist(entry, (0.0, 10.0)) < 0.5            # just inside the tip
+    assert obs._way_in(spike, (0.0, 20.0), False, open_map) == pytest.approx(
+        (0.0, 10.0 - obs.ENTRY_DEPTH), abs=1e-9)          # in line with the tip: straight on
 
 
 def test_the_shipped_s_bends_keep_their_clearance_from_the_maps_edge_in_both_modes():

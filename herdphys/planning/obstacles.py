@@ -227,8 +227,8 @@ def route(obstacles: Obstacles, start: Sequence[float], goal: Sequence[float],
 def _way_in(piece: Polygon, point: tuple[float, float], free: bool,
             open_map: BaseGeometry | None) -> tuple[float, float] | None:
     """``point`` if the piece holds it; else, for a point in no piece of the free space
-    (``free`` false), the end of the shortest straight leg from it into the piece that crosses
-    no obstacle; else None."""
+    (``free`` false), the end of the shortest straight leg from it into the piece (ending
+    :data:`ENTRY_DEPTH` inside it) that crosses no obstacle; else None."""
     p = Point(point)
     if piece.covers(p):
         return point
@@ -241,7 +241,16 @@ def _way_in(piece: Polygon, point: tuple[float, float], free: bool,
         return None
     depth = 1.0 + ENTRY_DEPTH / length
     entry = (point[0] + dx * depth, point[1] + dy * depth)
-    if not piece.covers(Point(entry)) or not open_map.covers(LineString([point, entry])):
+    if not piece.covers(Point(entry)):
+        # The nearest point is a corner of the piece (a pocket's tip between two grown
+        # obstacles), so the leg carried on past it misses the piece: end the leg instead at
+        # the nearest point of the piece shrunk by the entry depth, which lies inside it.
+        inner = piece.buffer(-ENTRY_DEPTH)
+        if inner.is_empty:
+            return None
+        near = shapely.ops.nearest_points(inner, p)[0]
+        entry = (float(near.x), float(near.y))
+    if not open_map.covers(LineString([point, entry])):
         return None
     return entry
 

@@ -2,10 +2,12 @@
 
     python tools/studies/edge_study.py [--maps 30] [--first-seed 8000] [--methods potential_field]
                                [--modes paper contact] [--duration 15000]
-                               [--before REF] [--edge-fence] [--set KEY=VALUE] [--workers 1]
+                               [--before REF] [--edge-fence] [--across no yes]
+                               [--set KEY=VALUE] [--workers 1]
 
 Every map is ``herdphys map random --seed K`` (and the same seed with ``--fences``, one or two
-fences across the map with a gate), for ``K`` from ``--first-seed``, with its controller
+fences across the map with a gate; ``--across no`` leaves these out), for ``K`` from
+``--first-seed``, with its controller
 replaced by each of ``--methods``, in each of ``--modes``, cut at ``--duration`` simulated
 seconds (or the map's own, if shorter). Each run is stepped here, and after every step it
 counts, as the run's metrics of the same names do: the cow-seconds with a cow's centre
@@ -184,6 +186,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="also run the worlds with herdphys as at this git commit")
     parser.add_argument("--edge-fence", action="store_true",
                         help="add every contact-mode map with map.edge: fence")
+    parser.add_argument("--across", nargs="+", default=["no", "yes"], choices=["no", "yes"],
+                        help="maps without (no) and with (yes) fences across them")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="change every world as --set does (after the controller)")
     parser.add_argument("--workers", type=int, default=1, help="processes per code")
@@ -196,7 +200,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     fenced: list[dict[str, Any]] = []
     for k in range(args.maps):
         seed = args.first_seed + k
-        for fences in (False, True):
+        for fences in (answer == "yes" for answer in args.across):
             for mode in args.modes:
                 contact = mode == "contact"
                 for method in args.methods:
