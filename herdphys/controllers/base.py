@@ -92,12 +92,13 @@ class Controller(_Built):
     metrics as ``mean_<name>``.
     """
 
-    keeps_robots_on_map: ClassVar[bool] = False
+    keeps_robots_on_map: bool = False
     """Whether the simulation cuts this controller's commands (after its layers) so that no
     robot is sent beyond the map's edge (:func:`herdphys.model.mapedge.keep_on_map`). The
-    paper's three methods and ``hold`` do; ``collect_drive`` and ``lead_herd`` do not (a
-    shepherd kept on an open map loses a herd it has driven across the edge: docs/maps.md);
-    a plugin's commands are its own unless it says so."""
+    paper's three methods and ``hold`` do, and ``collect_drive`` and ``lead_herd`` with their
+    ``edge`` on (their aims keep the herd off the edge, so a robot held on the map does not
+    lose it: docs/shepherding.md); a plugin's commands are its own unless it says so. Read once,
+    when the simulation is built."""
 
     def leader_velocity(self, state: SimState) -> tuple[float, float]:
         """The leader's velocity command for this step (m/s)."""

@@ -36,6 +36,13 @@ is commanded.
 ``r_a`` is its pair equilibrium distance ``theta2 / theta1`` and the speed half the drive's
 top speed. Every length can be given instead.
 
+**The map's edge** (``edge``, on by default; :mod:`herdphys.controllers.herding_edge`): where
+the herd centre is within ``2 f(N)`` of a side, the driving points lie behind the herd
+opposite the target's pull plus a push off the side, a robot whose push on the herd runs
+toward that side goes round the herd instead of at it, and every aim is on the map, where the
+simulation keeps the robot. A herd that never comes that near a side is herded to the bit as
+without it.
+
 What the paper leaves open or the engine changes: the robot heads straight for a point it is
 nearer than one step's travel to (it does not overshoot); in contact mode the drive's
 acceleration limit applies to the commanded velocity; collision-aware layers (``gentle``)
@@ -52,6 +59,7 @@ import numpy as np
 from pydantic import AfterValidator, Strict
 
 from herdphys.controllers.base import Context, Controller, register
+from herdphys.controllers.herding_edge import HerdingEdge
 from herdphys.model.geometry import point_at, project_window
 from herdphys.model.herd import equilibrium_distance
 from herdphys.schema.world import (
@@ -106,6 +114,12 @@ class CollectDriveSpec(ControllerSpec):
     lies; ``auto``: the driving offset plus the path's bound."""
     flank: Annotated[float, Strict(), AfterValidator(Interval(0, 360, False, False))] = 120.0
     """Several robots: the arc (degrees) their driving slots span behind the herd."""
+    edge: Annotated[bool, Strict()] = True
+    """Whether the robots keep the herd, and themselves, on the map: a band ``2 f(N)`` wide
+    along each side turns the driving point, a robot whose push runs toward a side the herd
+    is near goes round the herd, and no robot is sent beyond the edge
+    (:mod:`herdphys.controllers.herding_edge`); false: Strömbom's rules on an open plane,
+    whatever the map."""
 
     needs_goal: ClassVar[bool] = True
     needs_robots: ClassVar[bool] = True
@@ -241,6 +255,13 @@ class CollectDrive(Controller):
         self.modes = np.full(n, DRIVE, dtype=np.int64)
         self.aims = np.zeros((n, 2))
         """Each robot's point this step (for tests and drawings)."""
+        goal = context.geometry.goal
+        self.edge = (HerdingEdge(context.world, self.target.goal) if spec.edge and goal
+                     is not None else None)
+        self.keeps_robots_on_map = self.edge is not None
+        self.push = (0.0, 0.0)
+        """The band's push on the herd centre this step ((0, 0) away from every side)."""
+        self.center = (0.0, 0.0)
 
     def reset(self, state: SimState) -> None:
         self.target.reset(state.herd_center)
@@ -258,6 +279,16 @@ class CollectDrive(Controller):
         bx, by = unit(gx - tx, gy - ty)           # "behind the herd": away from the target
         if bx == 0.0 and by == 0.0:
             bx, by = 1.0, 0.0
+        self.center = (gx, gy)
+        self.push = (0.0, 0.0)
+        edge = self.edge
+        if edge is not None:
+            self.push = fx, fy = edge.push(gx, gy, L.spread_limit)
+            if fx != 0.0 or fy != 0.0:
+                # Behind the herd opposite the target's unit pull plus the side's push.
+                mx, my = fx - bx, fy - by
+                if mx != 0.0 or my != 0.0:
+                    bx, by = unit(-mx, -my)
         behind = math.atan2(by, bx)
         rel = cows - center
         dist = np.hypot(rel[:, 0], rel[:, 1])
@@ -296,6 +327,8 @@ class CollectDrive(Controller):
                 dx, dy = bx * ca - by * sa, bx * sa + by * ca
                 self.aims[k] = (gx + L.drive_offset * dx, gy + L.drive_offset * dy)
                 self.modes[k] = DRIVE
+            if edge is not None:
+                self.aims[k] = edge.onto_map(float(self.aims[k, 0]), float(self.aims[k, 1]))
 
     def near_center(self, robots: np.ndarray, center: np.ndarray) -> np.ndarray:
         """Which robots are within ``f(N)`` of the herd centre ``center`` (none unless
@@ -325,24 +358,35 @@ class CollectDrive(Controller):
     def command(self, state: SimState, out: np.ndarray) -> None:
         self.aim(state)
         near = self.near_cows(state) | self.near_center(state.robots, state.herd_center)
-        self.heads(state, near, np.ones(self.n, dtype=bool), out)
+        self.heads(state, near, np.ones(self.n, dtype=bool), out, around=True)
         self.telemetry[0] = float(np.count_nonzero(self.modes == COLLECT))
         self.telemetry[1] = float(np.count_nonzero(near))
 
     def heads(self, state: SimState, near: np.ndarray, mine: np.ndarray,
-              out: np.ndarray) -> None:
+              out: np.ndarray, around: bool = False) -> None:
         """Commands for the robots in ``mine``: toward their aim at ``speed`` with noise,
-        slowed to ``near_speed`` near a cow."""
+        slowed to ``near_speed`` near a cow; with ``around``, round the herd (at ``speed``)
+        while a robot's push on it runs toward a side it is near (the map's edge)."""
         L, dt = self.lengths, self.dt
+        pushed = around and (self.push[0] != 0.0 or self.push[1] != 0.0)
+        radius = (self.edge.round_radius(L.spread_limit, L.stop_distance)
+                  if self.edge is not None else 0.0)
         for k in np.flatnonzero(mine):
             rx, ry = float(state.robots[k, 0]), float(state.robots[k, 1])
-            dx, dy = float(self.aims[k, 0]) - rx, float(self.aims[k, 1]) - ry
+            ax, ay = float(self.aims[k, 0]), float(self.aims[k, 1])
+            dx, dy = ax - rx, ay - ry
             gap = math.hypot(dx, dy)
-            speed = self.near_speed if near[k] else L.speed
-            if gap == 0.0 or speed == 0.0:
-                out[k] = 0.0
-                continue
-            hx, hy = dx / gap, dy / gap
+            way = (HerdingEdge.round_heading((rx, ry), self.center, (ax, ay), self.push, radius)
+                   if pushed else None)
+            if way is not None:
+                hx, hy = way
+                gap, speed = math.inf, L.speed
+            else:
+                speed = self.near_speed if near[k] else L.speed
+                if gap == 0.0 or speed == 0.0:
+                    out[k] = 0.0
+                    continue
+                hx, hy = dx / gap, dy / gap
             if self.noise > 0.0:
                 phi = self.rng.uniform(-math.pi, math.pi)
                 hx, hy = unit(hx + self.noise * math.cos(phi), hy + self.noise * math.sin(phi))

@@ -206,7 +206,7 @@ class LeadHerd(CollectDrive):
         self.lengths = self.lengths_for(len(rest))
         self.aim_at(rest, center, state.robots)
         near = self.near_cows(state, rest) | self.near_center(state.robots, center)
-        self.heads(state, near, np.ones(self.n, dtype=bool), out)
+        self.heads(state, near, np.ones(self.n, dtype=bool), out, around=True)
         self.telemetry[0] = float(np.count_nonzero(self.modes == 0))
         self.telemetry[1] = float(np.count_nonzero(near))
 
