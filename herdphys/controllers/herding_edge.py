@@ -22,9 +22,9 @@ is herded to the bit as the paper's rules herd it.
   as wide as the herd's flight zone where the cows fear the robot (a dog's outrun: inside
   it every step pushes the herd), and at least ``f(N)`` plus the stop distance (outside
   the collected herd and its stop rules); where the circle crosses the edge the robot runs
-  along the edge, between the herd and the side, pushing the herd in; the shorter way round to its aim, at its full
-  speed (it does not stand there, as a robot pushing the herd out would), until its push no
-  longer runs toward the side.
+  along the edge, between the herd and the side, pushing the herd in. It goes the shorter
+  way round to its aim, at its full speed (it does not stand there, as a robot pushing the
+  herd out would), until its push no longer runs toward the side.
 * **The robot stays on the map**: every aim is moved onto the map (a robot's radius inside it
   in contact mode), and the simulation cuts any command that would still cross a side
   (``Controller.keeps_robots_on_map``).

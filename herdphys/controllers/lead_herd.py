@@ -29,9 +29,10 @@ herding half's parameters are ``collect_drive``'s, and mean the same.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, ClassVar, Literal
+from typing import TYPE_CHECKING, Annotated, ClassVar, Literal
 
 import numpy as np
+from pydantic import Strict
 
 from herdphys.controllers.base import Context, register
 from herdphys.controllers.collect_drive import (
@@ -80,6 +81,14 @@ class LeadHerdSpec(CollectDriveSpec):
     centre (their count over the herd's times their centre's distance from it); 0: never
     hold, the 2026 code's rule (its delivered sheep are removed and cannot follow), and what
     a herd whose delivered cows leave it (``herd.model.delivered: leave``) gets."""
+
+    edge: Annotated[bool, Strict()] = False
+    """The herding half's edge rules, as ``collect_drive``'s (docs/shepherding.md), off by
+    default: where some cows follow, the herd centre lies between the followers by the robot
+    and the evaders away from it, the robot leading its followers pushes the evaders toward
+    the far side, and the rules, which keep the robot from coming at them from inside,
+    lost ``worlds/strombom-mixed.yaml``'s herd on 5 seeds of 5. On a herd that only flees,
+    ``true`` keeps it on the map as ``collect_drive``'s do."""
 
     label: ClassVar[str] = "lead when possible, herd when necessary (Strömbom 2026)"
 
