@@ -72,13 +72,26 @@ def yaml_ready(text: str) -> dict[str, Any]:
 
 
 def run_text(text: str) -> dict[str, Any]:
-    """Run one world file, counting what is outside the map after every step."""
+    """Run one world file, counting what is outside the map after every step: the run's own
+    metrics where herdphys has them (they are summed every step, as below), else counted
+    here."""
     import numpy as np
 
     from herdphys.engine.sim import Simulation
     from herdphys.io.loading import parse_world
+    from herdphys.run import run_world
 
     world = parse_world(yaml_ready(text), "run")
+    result = run_world(world, record=False)
+    m = result.metrics
+    if "cows_outside_map_seconds" in m:
+        error = result.error
+        return {"reached": bool(m["reached_goal"]), "t": float(m["sim_time"]),
+                "cow_s": float(m["cows_outside_map_seconds"]),
+                "far": float(m["max_outside_map_distance"]),
+                "robot_s": float(m["robot_outside_map_seconds"]),
+                "fault": None if error is None else str(error).splitlines()[0]}
+    # An older herdphys without these metrics: run again, counting here.
     width, height, dt = world.map.width, world.map.height, world.time.dt
     sim = Simulation(world)
     cow_seconds = robot_seconds = farthest = 0.0
