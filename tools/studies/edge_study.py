@@ -2,10 +2,12 @@
 
     python tools/studies/edge_study.py [--maps 30] [--first-seed 8000] [--methods potential_field]
                                [--modes paper contact] [--duration 15000]
-                               [--before REF] [--edge-fence] [--set KEY=VALUE] [--workers 1]
+                               [--before REF] [--edge-fence] [--across no yes]
+                               [--set KEY=VALUE] [--workers 1]
 
 Every map is ``herdphys map random --seed K`` (and the same seed with ``--fences``, one or two
-fences across the map with a gate), for ``K`` from ``--first-seed``, with its controller
+fences across the map with a gate; ``--across no`` leaves these out), for ``K`` from
+``--first-seed``, with its controller
 replaced by each of ``--methods``, in each of ``--modes``, cut at ``--duration`` simulated
 seconds (or the map's own, if shorter). Each run is stepped here, and after every step it
 counts, as the run's metrics of the same names do: the cow-seconds with a cow's centre
@@ -71,13 +73,26 @@ def yaml_ready(text: str) -> dict[str, Any]:
 
 
 def run_text(text: str) -> dict[str, Any]:
-    """Run one world file, counting what is outside the map after every step."""
+    """Run one world file, counting what is outside the map after every step: the run's own
+    metrics where herdphys has them (they are summed every step, as below), else counted
+    here."""
     import numpy as np
 
     from herdphys.engine.sim import Simulation
     from herdphys.io.loading import parse_world
+    from herdphys.run import run_world
 
     world = parse_world(yaml_ready(text), "run")
+    result = run_world(world, record=False)
+    m = result.metrics
+    if "cows_outside_map_seconds" in m:
+        error = result.error
+        return {"reached": bool(m["reached_goal"]), "t": float(m["sim_time"]),
+                "cow_s": float(m["cows_outside_map_seconds"]),
+                "far": float(m["max_outside_map_distance"]),
+                "robot_s": float(m["robot_outside_map_seconds"]),
+                "fault": None if error is None else str(error).splitlines()[0]}
+    # An older herdphys without these metrics: run again, counting here.
     width, height, dt = world.map.width, world.map.height, world.time.dt
     sim = Simulation(world)
     cow_seconds = robot_seconds = farthest = 0.0
@@ -185,6 +200,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="also run the worlds with herdphys as at this git commit")
     parser.add_argument("--edge-fence", action="store_true",
                         help="add every contact-mode map with map.edge: fence")
+    parser.add_argument("--across", nargs="+", default=["no", "yes"], choices=["no", "yes"],
+                        help="maps without (no) and with (yes) fences across them")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="change every world as --set does (after the controller)")
     parser.add_argument("--workers", type=int, default=1, help="processes per code")
@@ -197,7 +214,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     fenced: list[dict[str, Any]] = []
     for k in range(args.maps):
         seed = args.first_seed + k
-        for fences in (False, True):
+        for fences in (answer == "yes" for answer in args.across):
             for mode in args.modes:
                 contact = mode == "contact"
                 for method in args.methods:
