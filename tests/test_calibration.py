@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from herdphys.cli import main as cli
-from herdphys.experiments.calibration import calibrate, fit_line, fit_speed
+from herdphys.experiments.paper.calibration import calibrate, fit_line, fit_speed
 from herdphys.io.loading import load_world
 from herdphys.model.prediction import PAPER_SLOPE
 from tests.conftest import WORLDS
@@ -108,6 +108,68 @@ def test_the_command_refuses_bad_input_in_one_line_and_writes_nothing(tmp_path, 
     assert code == 2
     assert stderr.startswith("error: ") and len(stderr.strip().splitlines()) == 1
     assert not out.exists()
+
+
+def test_calibration_json_is_the_same_bytes_whatever_the_executor(tmp_path, capsys):
+    for executor, workers in (("serial", "1"), ("processes", "2")):
+        code, _, stderr = calibrate_cli(capsys, "--leaders", "6", "8", "--runs", "2",
+                                        "--executor", executor, "--workers", workers,
+                                        "--quiet", "--out", tmp_path / executor)
+        assert code == 0, stderr
+    for name in ("calibration.json", "separation.csv"):
+        assert (tmp_path / "serial" / name).read_bytes() == \
+            (tmp_path / "processes" / name).read_bytes()
+
+
+def test_an_interrupted_calibration_goes_on_to_the_same_file(tmp_path, capsys, monkeypatch):
+    from herdphys.commands.calibrate import UNFINISHED
+    from herdphys.experiments.paper import calibration
+
+    args = ("--leaders", "6", "8", "--runs", "2", "--executor", "serial", "--quiet")
+    code, _, _ = calibrate_cli(capsys, *args, "--out", tmp_path / "whole")
+    assert code == 0
+    assert not (tmp_path / "whole" / UNFINISHED).exists()
+
+    real, ran = calibration.separation_curve, []
+
+    def stopped_at_the_third(task):
+        if len(ran) == 2:
+            raise KeyboardInterrupt
+        ran.append(task)
+        return real(task)
+
+    monkeypatch.setattr(calibration, "separation_curve", stopped_at_the_third)
+    code, _, stderr = calibrate_cli(capsys, *args, "--out", tmp_path / "stopped")
+    assert code == 130 and "2 of 4 runs are kept" in stderr
+    assert not (tmp_path / "stopped" / "calibration.json").exists()
+
+    monkeypatch.setattr(calibration, "separation_curve", lambda task: ran.append(task)
+                        or real(task))
+    code, _, stderr = calibrate_cli(capsys, *args, "--out", tmp_path / "stopped")
+    assert code == 0, stderr
+    assert len(ran) == 4                       # two before the stop, the other two after
+    for name in ("calibration.json", "separation.csv"):
+        assert (tmp_path / "whole" / name).read_bytes() == \
+            (tmp_path / "stopped" / name).read_bytes()
+    assert not (tmp_path / "stopped" / UNFINISHED).exists()
+
+
+def test_an_interrupted_calibration_refuses_other_arguments(tmp_path, capsys, monkeypatch):
+    from herdphys.experiments.paper import calibration
+
+    def stopped(task):
+        raise KeyboardInterrupt
+
+    real = calibration.separation_curve
+    calls = []
+    monkeypatch.setattr(calibration, "separation_curve",
+                        lambda task: stopped(task) if calls else calls.append(task) or real(task))
+    out = tmp_path / "cal"
+    code, _, _ = calibrate_cli(capsys, "--leaders", "6", "8", "--runs", "1", "--out", out)
+    assert code == 130
+    code, _, stderr = calibrate_cli(capsys, "--leaders", "6", "8", "--runs", "2", "--out", out)
+    assert code == 2 and "holds a calibration with other arguments" in stderr
+    assert len(stderr.strip().splitlines()) == 1
 
 
 def test_the_command_refuses_a_folder_that_holds_something_else(tmp_path, capsys):

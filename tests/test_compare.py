@@ -18,13 +18,13 @@ import pytest
 import yaml
 
 from herdphys.cli import main as cli_main
-from herdphys.experiments.columns import TIMING
-from herdphys.experiments.compare import read_paired, run_compare
-from herdphys.experiments.compare_plan import plan_compare
-from herdphys.experiments.compare_report import difference, everywhere
-from herdphys.experiments.paired import Pair, Paired, paired
-from herdphys.experiments.results import TEXT_COLUMNS
-from herdphys.experiments.variants import find_variants, load_variants
+from herdphys.experiments.batch.columns import TIMING
+from herdphys.experiments.batch.results import TEXT_COLUMNS
+from herdphys.experiments.compare.paired import Pair, Paired, paired
+from herdphys.experiments.compare.plan import plan_compare
+from herdphys.experiments.compare.report import difference, everywhere
+from herdphys.experiments.compare.run import read_paired, run_compare
+from herdphys.experiments.compare.variants import find_variants, load_variants
 from tests.conftest import ROOT, WORLDS, minimal_world, run_cli
 
 EXAMPLE_LAYER = ROOT / "examples" / "plugins" / "my_layer.py"
@@ -216,7 +216,7 @@ def test_a_shipped_study_is_found_by_its_bare_name():
     assert find_variants("robots").is_file()
     assert find_variants("nosuch").name == "nosuch"
     pyproject = (ROOT / "pyproject.toml").read_text()
-    assert '"herdphys.experiments.studies" = ["*.yaml"]' in pyproject
+    assert '"herdphys.experiments.compare.studies" = ["*.yaml"]' in pyproject
 
 
 # Bad input: one line, exit 2, nothing written
@@ -403,7 +403,7 @@ OLD_LOWER = (  # the names compare marked lower-is-better before metrics declare
 
 
 def test_every_metric_says_which_way_is_better_as_compare_marked_it_before():
-    from herdphys.experiments.paired import better
+    from herdphys.experiments.compare.paired import better
 
     assert all(better(name) == "lower" for name in OLD_LOWER)
     for name in ("reached_goal", "timing.steps_per_second", "danger.D3.closest_approach",
@@ -417,7 +417,7 @@ def test_every_metric_says_which_way_is_better_as_compare_marked_it_before():
 
 def test_a_plugin_metric_declares_which_way_is_better_and_compare_reads_it():
     from herdphys import Reporter, register_metric
-    from herdphys.experiments.paired import better
+    from herdphys.experiments.compare.paired import better
 
     class Calmness(Reporter):
         name = "calmness_declared_higher"

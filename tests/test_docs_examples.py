@@ -64,7 +64,7 @@ def prepare(doc: str, folder: Path) -> None:
     """What the page's blocks read that the page makes with a shell command above them, made
     small: a sweep's folder, a paper study's recorded runs."""
     if doc == "sweeps.md":
-        from herdphys.experiments.sweep import run_sweep
+        from herdphys.experiments.batch.sweep import run_sweep
 
         run_sweep("worlds/paper-fixed-gain.yaml",
                   {"controller.k_L": [1, 2], "physics.collisions": [False, True]}, seeds=2,

@@ -40,8 +40,8 @@ def test_the_tree_as_it_stands_passes(capsys: pytest.CaptureFixture[str]) -> Non
 @pytest.mark.parametrize("text, line_offset", [
     ("from herdphys.render import video", 0),
     ("def later():\n    from herdphys.render.video import write_video\n    return write_video", 1),
-    ("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    import herdphys.experiments.sweep",
-     2),
+    ("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n"
+     "    import herdphys.experiments.batch.sweep", 2),
     ('LAZY = "herdphys.commands.run:main"', 0),
     ('import importlib\nLATER = importlib.import_module("herdphys.envs")', 1),
 ])

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from herdphys.cli import main as cli_main
-from herdphys.experiments.methods import PAPER_WORLDS, worlds_folder
+from herdphys.experiments.paper.methods import PAPER_WORLDS, worlds_folder
 from herdphys.io.loading import dump_world, load_world
 from herdphys.schema.errors import WorldError
 from herdphys.schema.paths import find_world, shipped_worlds
@@ -64,7 +64,7 @@ def test_the_build_maps_the_worlds_folder_into_the_package_and_finds_every_other
 
 
 def test_the_paper_finds_its_worlds_from_an_unrelated_folder(tmp_path, monkeypatch):
-    from herdphys.experiments.paper import PaperSettings, plan_paper
+    from herdphys.experiments.paper.run import PaperSettings, plan_paper
 
     monkeypatch.chdir(tmp_path)
     folder = worlds_folder()

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from herdphys.experiments.compare_plan import plan_compare
-from herdphys.experiments.variants import find_variants, load_variants
+from herdphys.experiments.compare.plan import plan_compare
+from herdphys.experiments.compare.variants import find_variants, load_variants
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 WELFARE = ("cow_flight_seconds", "cow_running_seconds", "max_cow_speed", "herd_pressure_mean")

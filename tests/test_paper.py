@@ -16,7 +16,7 @@ import pytest
 from PIL import Image
 
 from herdphys.cli import main as cli
-from herdphys.experiments.plan import derive_seed
+from herdphys.experiments.batch.plan import derive_seed
 from tests.conftest import WORLDS, run_cli
 
 FIGURES = (

@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from herdphys.controllers import CONTROLLERS
-from herdphys.experiments.sweep import run_sweep
+from herdphys.experiments.batch.sweep import run_sweep
 from herdphys.io import plugins
 from herdphys.io.loading import load_world
 from tests.conftest import ROOT, minimal_world, run_cli

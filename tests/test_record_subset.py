@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from herdphys.cli import main as cli_main
-from herdphys.experiments.trajectory_metrics import trajectory_metrics
+from herdphys.experiments.paper.trajectory_metrics import trajectory_metrics
 from herdphys.io.loading import load_world, parse_world
 from herdphys.io.record import load_trajectory
 from herdphys.run import run_world

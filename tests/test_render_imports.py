@@ -13,7 +13,7 @@ DRAWING = ("pygame", "matplotlib")
 # render/__init__ and render/options stay light so the run command can take rendering options
 # without paying for them.
 DRAWING_MODULES = ("herdphys.render.", "herdphys.commands.render", "herdphys.commands.plot",
-                   "herdphys.experiments.study_plots")
+                   "herdphys.experiments.paper.study_plots")
 LIGHT = ("herdphys.render", "herdphys.render.options")
 
 

@@ -8,18 +8,18 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from herdphys.experiments.executors import SerialExecutor
-from herdphys.experiments.findings import gain_limit, paired_differences
-from herdphys.experiments.methods import FIXED_GAIN
-from herdphys.experiments.report import interval
-from herdphys.experiments.study import (
+from herdphys.experiments.batch.executors import SerialExecutor
+from herdphys.experiments.paper.findings import gain_limit, paired_differences
+from herdphys.experiments.paper.methods import FIXED_GAIN
+from herdphys.experiments.paper.report import interval
+from herdphys.experiments.paper.study import (
     FIXED_KEY,
     StudySweep,
     TableRow,
     plan_study,
     run_study,
 )
-from herdphys.experiments.trajectory_metrics import herd_shape, sharp_turns, turn_speed_ratio
+from herdphys.experiments.paper.trajectory_metrics import herd_shape, sharp_turns, turn_speed_ratio
 from herdphys.io.loading import load_world
 from herdphys.model.geometry import Path
 from tests.conftest import PAPER_WORLD, WORLDS

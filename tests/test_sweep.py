@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 
 from herdphys.cli import main as cli_main
-from herdphys.experiments.columns import TIMING
-from herdphys.experiments.executors import make_executor
-from herdphys.experiments.plan import parse_grid_option, plan_sweep
-from herdphys.experiments.stats import summarize, summarize_proportion, t_quantile_975
-from herdphys.experiments.sweep import (
+from herdphys.experiments.batch.columns import TIMING
+from herdphys.experiments.batch.executors import make_executor
+from herdphys.experiments.batch.plan import parse_grid_option, plan_sweep
+from herdphys.experiments.batch.stats import summarize, summarize_proportion, t_quantile_975
+from herdphys.experiments.batch.sweep import (
     SweepInterrupted,
     comparable,
     load_results,
@@ -403,7 +403,7 @@ def test_run_sweep_finds_a_shipped_world_from_any_folder_as_load_world_does(tmp_
 
 
 UNGUARDED = """
-from herdphys.experiments.sweep import run_sweep
+from herdphys.experiments.batch.sweep import run_sweep
 from herdphys.schema.errors import HerdphysError
 try:
     run_sweep("worlds/paper-fixed-gain.yaml", {"controller.k_L": [1, 2]}, seeds=1,

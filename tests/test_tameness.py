@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from herdphys.experiments.compare_plan import plan_compare
-from herdphys.experiments.variants import find_variants, load_variants
+from herdphys.experiments.compare.plan import plan_compare
+from herdphys.experiments.compare.variants import find_variants, load_variants
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 HERDS = ("tame", "zone-2", "zone-5", "zone-10", "zone-20")

@@ -2,12 +2,14 @@
 
 Section V.A of the paper: n leaders held still, 30 cows in a 25 m disc, the separation tracked
 until it falls to ~20 m, the approach speed fitted per run, averaged per n over seeds, and a
-line fitted over n. See :mod:`herdphys.experiments.calibration` for the details.
+line fitted over n. See :mod:`herdphys.experiments.paper.calibration` for the details.
 
 The output folder gets ``separation.csv`` (every curve), ``fig5_separation.png``,
 ``fig6_mean_separation.png``, ``fig7_speed_vs_leaders.png`` and, last, ``calibration.json``: a
 folder with ``calibration.json`` holds a finished calibration. Method 2 reads the fit with
-``controller.prediction: DIR/calibration.json``.
+``controller.prediction: DIR/calibration.json``. The runs go through the batch runner
+(``--executor``, as sweep's); an interrupted calibration keeps its finished curves in
+``unfinished.jsonl`` and the same command again goes on, to the same ``calibration.json``.
 """
 
 from __future__ import annotations
@@ -19,17 +21,22 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from herdphys.experiments.methods import collisions_override
+from herdphys.commands.common import add_executor_arguments, check_executor_arguments
+from herdphys.experiments.paper.methods import collisions_override
 from herdphys.schema.errors import UsageError
 from herdphys.schema.paths import find_world
 
 DEFAULT_WORLD = "worlds/calibration.yaml"
 OUTPUT_FILES = ("calibration.json", "separation.csv", "fig5_separation.png",
                 "fig6_mean_separation.png", "fig7_speed_vs_leaders.png")
+UNFINISHED = "unfinished.jsonl"
+"""The curves finished so far, one JSON line each: while it is there the calibration is not
+done, and the same command again runs only what it lacks (removed once calibration.json is
+written)."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from herdphys.experiments.calibration import DEFAULT_LEADERS, DEFAULT_RUNS, STOP_DISTANCE
+    from herdphys.experiments.paper.calibration import DEFAULT_LEADERS, DEFAULT_RUNS, STOP_DISTANCE
 
     parser.add_argument("--world", default=DEFAULT_WORLD, metavar="WORLD", type=find_world,
                         help=f"calibration world (default {DEFAULT_WORLD}, shipped with "
@@ -48,8 +55,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", type=Path, default=None, metavar="DIR",
                         help="output folder (default runs/calibration-<mode>-<UTC time>/)")
     parser.add_argument("--force", action="store_true", help="write into a non-empty --out")
-    parser.add_argument("--workers", type=int, default=None, metavar="N",
-                        help="worker processes (default: all cores; 1 runs in this process)")
+    add_executor_arguments(parser)
     parser.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
                         dest="overrides", help="override a world key (repeatable)")
     parser.add_argument("--seed", type=int, default=None, metavar="BASE",
@@ -59,23 +65,35 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.experiments.calibration import calibrate, curves_csv
-    from herdphys.experiments.calibration_plots import write_figures
+    from herdphys.experiments.paper.calibration import calibrate, curves_csv, kept_curves
+    from herdphys.experiments.paper.calibration_plots import write_figures
     from herdphys.io.record import atomic_write_text, write_json
     from herdphys.io.world_warnings import world_warnings
 
+    check_executor_arguments(args)
     worlds = load_worlds(args)
     first = next(iter(worlds.values()))
     for warning in world_warnings(first, args.world):
         print(f"warning: {warning}", file=sys.stderr)
     out = args.out if args.out is not None else default_folder(first.mode)
     check_folder(out, args.force)
+    kept = kept_curves(out / UNFINISHED, worlds, args.runs, args.stop_distance)
+    if args.force:
+        for name in (*OUTPUT_FILES, UNFINISHED):   # an interrupted one must not look finished
+            (out / name).unlink(missing_ok=True)
+    else:
+        kept.load("a calibration")
 
     total = len(worlds) * args.runs
-    bar = _progress(total, enabled=sys.stderr.isatty() and not args.quiet)
+    bar = _progress(total, len(kept.values), enabled=sys.stderr.isatty() and not args.quiet)
     try:
         result = calibrate(worlds, args.runs, args.stop_distance, args.workers,
-                           progress=lambda curve: bar.update(1) if bar is not None else None)
+                           progress=lambda curve: bar.update(1) if bar is not None else None,
+                           executor=args.executor, kept=kept)
+    except KeyboardInterrupt:
+        print(f"interrupted: {len(kept.values)} of {total} runs are kept in {out}; run the "
+              "same command again to go on", file=sys.stderr)
+        return 130
     finally:
         if bar is not None:
             bar.close()
@@ -85,6 +103,7 @@ def main(args: argparse.Namespace) -> int:
     data = result.to_json()
     data["command"] = command_line(args)
     write_json(out / "calibration.json", data)
+    (out / UNFINISHED).unlink(missing_ok=True)
     for curve in result.unfinished():
         print(f"warning: n = {curve.n}, seed {curve.seed}: the separation was still "
               f"{curve.separation[-1]:.1f} m at the world's duration; its speed is fitted to "
@@ -100,8 +119,6 @@ def load_worlds(args: argparse.Namespace) -> dict[int, Any]:
 
     if args.runs < 1:
         raise UsageError(f"--runs {args.runs}: must be >= 1")
-    if args.workers is not None and args.workers < 1:
-        raise UsageError(f"--workers {args.workers}: must be >= 1")
     if not args.stop_distance > 0:
         raise UsageError(f"--stop-distance {args.stop_distance:g}: must be > 0")
     leaders = list(dict.fromkeys(args.leaders))
@@ -133,19 +150,20 @@ def default_folder(mode: str) -> Path:
 
 
 def check_folder(path: Path, force: bool) -> None:
-    """Refuse a file, or a non-empty folder unless ``force``, before any run starts."""
-    if path.exists() and not path.is_dir():
-        raise UsageError(f"--out {path}: exists and is not a folder")
-    if path.is_dir() and any(path.iterdir()) and not force:
-        raise UsageError(f"--out {path}: folder is not empty (use --force to overwrite)")
+    """Refuse a file, or a non-empty folder unless ``force`` or it holds an interrupted
+    calibration (:data:`UNFINISHED`: it goes on), before any run starts."""
+    from herdphys.io.out_folder import check_out_folder
+
+    if not (path / UNFINISHED).is_file() or (path / OUTPUT_FILES[0]).exists():
+        check_out_folder(path, force)
 
 
 def prepare_folder(path: Path) -> None:
-    """Create the folder once the runs are done, clearing what an earlier calibration wrote."""
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"--out {path}: cannot create folder: {exc.strerror}") from None
+    """Create the folder once the runs are done, clearing what an earlier calibration wrote
+    (but not the curves of :data:`UNFINISHED`, removed once ``calibration.json`` is in)."""
+    from herdphys.io.out_folder import make_out_folder
+
+    make_out_folder(path)
     for name in OUTPUT_FILES:   # calibration.json first: it marks a finished calibration
         (path / name).unlink(missing_ok=True)
 
@@ -164,13 +182,13 @@ def command_line(args: argparse.Namespace) -> str:
     return " ".join(parts)
 
 
-def _progress(total: int, enabled: bool) -> Any:
+def _progress(total: int, done: int, enabled: bool) -> Any:
     if not enabled:
         return None
     from tqdm import tqdm
 
-    return tqdm(total=total, unit="run", desc="calibrate", dynamic_ncols=True, leave=False,
-                file=sys.stderr)
+    return tqdm(total=total, initial=done, unit="run", desc="calibrate", dynamic_ncols=True,
+                leave=False, file=sys.stderr)
 
 
 def summary(data: dict[str, Any], out: Path) -> str:
@@ -196,8 +214,8 @@ def summary(data: dict[str, Any], out: Path) -> str:
 
 def _against_paper(data: dict[str, Any]) -> str:
     """Whether the runs can tell the fitted slope from the paper's: its 95% interval (see
-    :meth:`~herdphys.experiments.calibration.Calibration.slope_interval`)."""
-    from herdphys.experiments.calibration import DEFAULT_LEADERS as PAPER_LEADERS  # Fig. 7's
+    :meth:`~herdphys.experiments.paper.calibration.Calibration.slope_interval`)."""
+    from herdphys.experiments.paper.calibration import DEFAULT_LEADERS as PAPER_LEADERS  # Fig. 7's
 
     runs = sum(len(row["speeds"]) for row in data["per_n"])
     interval, paper = data["slope_interval"], data["paper"]["slope"]

@@ -33,13 +33,14 @@ def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def add_study_arguments(parser: argparse.ArgumentParser, *, quick: str, worlds: str) -> None:
-    """What every study command takes: its output folder, seeds, ``--quick``, where its
-    worlds are, an executor, ``--force`` and ``--quiet``."""
+    """What the study aliases (``layer-study``, ``robot-study``) take: compare's output
+    folder, seeds, ``--quick``, executor, ``--force``, ``--quiet`` and ``--dry-run``, and the
+    old ``--worlds`` (refused with what to run instead)."""
     parser.add_argument("--out", type=Path, required=True, metavar="DIR",
-                        help="output folder: report.md, report.json, the comparison's "
-                             "compare.md, runs.csv, paired.csv, figures/, sweeps/")
-    parser.add_argument("--seeds", type=int, default=20, metavar="N",
-                        help="seeds per combination (default 20)")
+                        help="output folder: report.md, runs.csv, paired.csv, figures/, "
+                             "sweeps/ (as compare's)")
+    parser.add_argument("--seeds", type=int, default=None, metavar="N",
+                        help="seeds per combination (default the file's, 20)")
     parser.add_argument("--seed", type=int, default=None, metavar="BASE",
                         help="base seed the runs' seeds derive from (default the worlds' own)")
     parser.add_argument("--quick", action="store_true", help=quick)
@@ -53,16 +54,9 @@ def add_study_arguments(parser: argparse.ArgumentParser, *, quick: str, worlds: 
                              "run nothing")
 
 
-def check_study_arguments(args: argparse.Namespace) -> None:
-    """:func:`add_study_arguments`' values that argparse cannot check (exit 2)."""
-    check_executor_arguments(args)
-    if args.seeds < 1:
-        raise UsageError(f"--seeds {args.seeds}: must be >= 1")
-
-
 def check_executor_arguments(args: argparse.Namespace) -> None:
     """Refuse a bad --executor or --workers before anything starts."""
-    from herdphys.experiments.executors import check_executor_spec
+    from herdphys.experiments.batch.executors import check_executor_spec
 
     check_executor_spec(args.executor)
     if args.workers is not None and args.workers < 1:

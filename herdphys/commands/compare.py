@@ -5,7 +5,7 @@ Or without a file: ``compare --world W [--world W2] [--set KEY=VALUE] --variant
 NAME='{yaml}' ... --baseline NAME --out DIR``. A bare name (``compare layers``) is a study
 that ships with herdphys. The runs go through the sweep machinery (resume, pool or Dask,
 plugins shipped, failed runs as failed rows); ``DIR/report.md``, ``runs.csv``,
-``paired.csv`` and ``figures/`` are the answer. See :mod:`herdphys.experiments.compare`
+``paired.csv`` and ``figures/`` are the answer. See :mod:`herdphys.experiments.compare.run`
 and docs/compare.md.
 """
 
@@ -14,9 +14,7 @@ from __future__ import annotations
 import argparse
 import shlex
 import sys
-from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 from herdphys.commands.common import add_executor_arguments, check_executor_arguments
 from herdphys.schema.errors import UsageError
@@ -62,8 +60,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.experiments.compare_plan import check_seed_options, plan_compare
-    from herdphys.experiments.variants import find_variants, inline_spec, load_variants
+    from herdphys.experiments.compare.plan import check_seed_options, plan_compare
+    from herdphys.experiments.compare.variants import find_variants, inline_spec, load_variants
 
     check_executor_arguments(args)
     check_seed_options(args.seeds, args.seed)
@@ -83,38 +81,42 @@ def main(args: argparse.Namespace) -> int:
     return run_planned(plan, args, command_line(args))
 
 
-def run_study(plan: object, args: argparse.Namespace, command: str,
-              analyse: Callable[[Any, Any], dict[str, Any]],
-              render: Callable[[dict[str, Any], str], str]) -> int:
-    """A study command (``layer-study``, ``robot-study``): the comparison of its shipped
-    variants file, its report as ``compare.md``, then the study's own ``report.md`` and
-    ``report.json`` from the same runs."""
-    import json
+def run_alias(old: str, study: str, args: argparse.Namespace,
+              refused: dict[str, str]) -> int:
+    """A study's old command (``layer-study``): say which comparison it is now, then run it
+    with the same options; an option the comparison has no place for is one line naming
+    what to run instead, and exit 2 (``refused``: the option and that advice)."""
+    for flag, advice in refused.items():
+        if getattr(args, "plugins" if flag == "--plugin" else flag.removeprefix("--"), None):
+            raise UsageError(f"{old} {flag}: {old} is now compare {study}, which takes no "
+                             f"{flag}; {advice}")
+    argv = [study, "--out", str(args.out)]
+    seeds = None if args.quick else args.seeds   # as the study did: --quick's seeds win
+    for flag, value in (("--seeds", seeds), ("--seed", args.seed), ("--workers", args.workers)):
+        if value is not None:
+            argv += [flag, str(value)]
+    if args.executor != "processes":
+        argv += ["--executor", args.executor]
+    argv += [flag for flag, on in (("--quick", args.quick), ("--force", args.force),
+                                   ("--dry-run", args.dry_run), ("--quiet", args.quiet)) if on]
+    plugins = list(getattr(args, "plugins", []))
+    command = shlex.join(["python", "-m", "herdphys", "compare", *argv,
+                          *(part for ref in plugins for part in ("--plugin", ref))])
+    print(f"{old} is now compare {study} (the same runs and numbers; its report is "
+          f"{args.out / 'report.md'}): running {command}", file=sys.stderr)
+    parser = argparse.ArgumentParser(prog="herdphys compare")
+    add_arguments(parser)
+    compare_args = parser.parse_args(argv)
+    compare_args.plugins = plugins
+    return main(compare_args)
 
-    from herdphys.io.record import atomic_write_text, write_json
 
-    line = study_command_line(command, args)
-
-    def write(result: Any) -> None:
-        rows = {name: r.text_rows for name, r in result.results.items()}
-        report = analyse(result.plan, rows)
-        report["command"] = line
-        write_json(args.out / "report.json", json.loads(json.dumps(report)))
-        atomic_write_text(args.out / "report.md", render(report, line))
-
-    return run_planned(plan, args, line, report_name="compare.md", then=write,
-                       report_file="report.md")
-
-
-def run_planned(plan: object, args: argparse.Namespace, command: str,
-                report_name: str = "report.md", then: Callable[[Any], None] | None = None,
-                report_file: str | None = None) -> int:
-    """Print what will run, then run it (or, with ``--dry-run``, stop there); ``then`` gets
-    the result before the last line names the report."""
-    from herdphys.experiments.compare import run_compare
-    from herdphys.experiments.compare_plan import ComparePlan
-    from herdphys.experiments.compare_report import everywhere
-    from herdphys.experiments.sweep import SweepInterrupted
+def run_planned(plan: object, args: argparse.Namespace, command: str) -> int:
+    """Print what will run, then run it (or, with ``--dry-run``, stop there)."""
+    from herdphys.experiments.batch.sweep import SweepInterrupted
+    from herdphys.experiments.compare.plan import ComparePlan
+    from herdphys.experiments.compare.report import everywhere
+    from herdphys.experiments.compare.run import run_compare
     from herdphys.io.world_warnings import world_warnings
 
     assert isinstance(plan, ComparePlan)
@@ -146,7 +148,7 @@ def run_planned(plan: object, args: argparse.Namespace, command: str,
         result = run_compare(
             plan, args.out, executor=args.executor, workers=args.workers, force=args.force,
             progress=report and sys.stdout.isatty(),
-            log=print if report else None, command=command, report_name=report_name)
+            log=print if report else None, command=command)
     except SweepInterrupted as stop:
         print(f"interrupted: {stop.done} of {stop.total} runs of one world are in "
               f"{stop.out}; run the same command again to go on", file=sys.stderr)
@@ -161,32 +163,11 @@ def run_planned(plan: object, args: argparse.Namespace, command: str,
                   + (f": {rate:.2f} runs/s" if rate else ""))
         else:
             print(f"nothing to run: all {plan.size} runs are in {args.out / 'sweeps'}")
-    if then is not None:
-        then(result)
     if report:
-        for line in everywhere(plan, result.paired):
+        for line in [*everywhere(plan, result.paired), *everywhere(plan, result.contrasts)]:
             print(line.replace("**", "").replace("`", ""))
-        print(f"report: {args.out / (report_file or report_name)}")
+        print(f"report: {args.out / 'report.md'}")
     return 0
-
-
-def study_command_line(command: str, args: argparse.Namespace) -> str:
-    """The command that made a study, for its report."""
-    parts = ["python", "-m", "herdphys", command]
-    for p in getattr(args, "plugins", []):
-        parts += ["--plugin", p]
-    if args.quick:
-        parts.append("--quick")
-    elif args.seeds != 20:
-        parts += ["--seeds", str(args.seeds)]
-    if args.seed is not None:
-        parts += ["--seed", str(args.seed)]
-    if getattr(args, "methods", None):
-        parts += ["--methods", *args.methods]
-    if args.worlds is not None:
-        parts += ["--worlds", str(args.worlds)]
-    parts += ["--out", str(args.out)]
-    return shlex.join(parts)
 
 
 def command_line(args: argparse.Namespace) -> str:

@@ -1,37 +1,34 @@
-"""``herdphys layer-study --out DIR``: every method with and without each collision-aware layer.
+"""``herdphys layer-study --out DIR``: an alias of ``herdphys compare layers``.
 
-An alias of ``herdphys compare layers`` (the shipped variants file) that also writes the
-study's own ``DIR/report.md`` and ``report.json`` (a table per world and method); the
-comparison's report is ``DIR/compare.md``. On ``crossing.yaml``, ``gate.yaml``,
-``paper-fenced-lane.yaml`` and the two yards, in contact mode, paired by seed.
-``--plugin my_layer.py`` adds each layer the plugin defines to the study. See
-:mod:`herdphys.experiments.layer_study` and docs/collision-aware.md.
+The study is the shipped variants file ``layers.yaml``; this command says so, then runs the
+comparison with the same seeds, executor and folder (its report is ``DIR/report.md``, with
+``runs.csv``, ``paired.csv`` and ``figures/``). What the comparison cannot take (``--worlds``,
+a plugin's layers) is refused with the command that does it. See docs/collision-aware.md.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from herdphys.commands.common import add_study_arguments, check_study_arguments
+from herdphys.commands.common import add_study_arguments
+
+COPY = ("copy herdphys/experiments/compare/studies/layers.yaml (python -m herdphys compare "
+        "layers --dry-run names it)")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_study_arguments(
         parser, quick="3 seeds, runs cut at 1500 s, Method 1 only: a minute or two",
-        worlds="folder of the study's world files (default the shipped ones)")
+        worlds="(no longer taken: give the worlds in a copy of the variants file)")
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.commands.compare import run_study
-    from herdphys.experiments.layer_study import (
-        StudySettings,
-        analyse,
-        plan_layer_study,
-        plugin_layers,
-        render,
-    )
+    from herdphys.commands.compare import run_alias
 
-    check_study_arguments(args)
-    settings = StudySettings(seeds=args.seeds, base_seed=args.seed, quick=args.quick)
-    plan = plan_layer_study(settings, args.worlds, plugin_layers(), out=args.out)
-    return run_study(plan, args, "layer-study", analyse, render)
+    return run_alias("layer-study", "layers", args, {
+        "--worlds": f"{COPY} beside your worlds, name them under worlds:, and run python -m "
+                    "herdphys compare THAT.yaml --out DIR",
+        "--plugin": f"{COPY}, add NAME: {{controller: {{collision_aware: [NAME]}}}} under "
+                    "variants for each of your layers, and run python -m herdphys compare "
+                    "THAT.yaml --plugin FILE --out DIR",
+    })

@@ -5,7 +5,7 @@ the numbers behind each beside the paper's claim in ``DIR/report.md`` (and ``rep
 and the collision-aware study: every method over the seeds in both modes, with the gain sweeps
 of Methods 1 and 2. ``--quick`` is a reduced run (3 seeds, fewer gains) of about a minute on
 two cores; the full run (20 seeds) takes several. See ``docs/paper.md`` and
-:mod:`herdphys.experiments.paper`.
+:mod:`herdphys.experiments.paper.run`.
 """
 
 from __future__ import annotations
@@ -16,7 +16,6 @@ import sys
 from pathlib import Path
 
 from herdphys.commands.common import add_executor_arguments, check_executor_arguments
-from herdphys.schema.errors import UsageError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -42,50 +41,35 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.experiments.executors import make_executor
-    from herdphys.experiments.methods import worlds_folder
-    from herdphys.experiments.paper import (
+    from herdphys.experiments.batch.runner import executor_for
+    from herdphys.experiments.paper.methods import worlds_folder
+    from herdphys.experiments.paper.run import (
         PaperSettings,
         clear_report,
         plan_paper,
         run_paper,
         write_report,
     )
+    from herdphys.io.out_folder import check_out_folder, make_out_folder
 
     check_executor_arguments(args)
     out: Path = args.out
-    check_folder(out, args.force)
+    check_out_folder(out, args.force)
     settings = PaperSettings.choose(args.quick, args.seeds, args.seed)
     plan = plan_paper(settings, worlds_folder(args.worlds))
     # The workers start before the folder changes: a cluster out of reach changes nothing.
-    executor = make_executor(args.executor, args.workers)
-    try:
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise UsageError(f"--out {out}: cannot create folder: {exc.strerror}") from None
+    with executor_for(args.executor, args.workers) as executor:
+        make_out_folder(out)
         clear_report(out)
         say = (lambda text: None) if args.quiet else (lambda text: print(text, flush=True))
         say(f"paper: {plan.size} runs ({'quick' if settings.quick else 'full'}, "
             f"{settings.seeds} seeds) on {executor.description} -> {out}")
         progress = sys.stdout.isatty() and not args.quiet
         report = run_paper(plan, out, executor, progress=progress, log=say)
-    except BaseException:
-        executor.close(abort=True)
-        raise
-    executor.close()
     write_report(out, report, command_line(args))
     if not args.quiet:
         print(summary(report, out))
     return 0
-
-
-def check_folder(path: Path, force: bool) -> None:
-    """Refuse a file, or a non-empty folder unless ``force``, before anything runs."""
-    if path.exists() and not path.is_dir():
-        raise UsageError(f"--out {path}: exists and is not a folder")
-    if path.is_dir() and any(path.iterdir()) and not force:
-        raise UsageError(f"--out {path}: folder is not empty (use --force to overwrite)")
 
 
 def command_line(args: argparse.Namespace) -> str:

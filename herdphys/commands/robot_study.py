@@ -1,44 +1,37 @@
-"""``herdphys robot-study --out DIR``: the paper's methods with unicycles and mud, paired by seed.
+"""``herdphys robot-study --out DIR``: an alias of ``herdphys compare robots``.
 
-An alias of ``herdphys compare robots`` (the shipped variants file) that also writes the
-study's own ``DIR/report.md`` and ``report.json``; the comparison's report is
-``DIR/compare.md``. Holonomic against unicycle robots, with and without a strip of mud across
-the path, for the three methods on the paper map, in both modes. See
-:mod:`herdphys.experiments.robot_study` and docs/robots.md.
+The study is the shipped variants file ``robots.yaml`` (its unicycle-against-holonomic
+contrasts included); this command says so, then runs the comparison with the same seeds,
+executor and folder (its report is ``DIR/report.md``, with ``runs.csv``, ``paired.csv``,
+``contrasts.csv`` and ``figures/``). What the comparison cannot take (``--worlds``,
+``--methods``) is refused with the command that does it. See docs/robots.md.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from herdphys.commands.common import add_study_arguments, check_study_arguments
-from herdphys.schema.errors import UsageError
+from herdphys.commands.common import add_study_arguments
+
+COPY = ("copy herdphys/experiments/compare/studies/robots.yaml (python -m herdphys compare "
+        "robots --dry-run names it)")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_study_arguments(parser, quick="3 seeds: a few minutes on 2 cores",
-                        worlds="folder of the paper's world files (default the shipped ones)")
+                        worlds="(no longer taken: give the worlds in a copy of the variants "
+                               "file)")
     parser.add_argument("--methods", nargs="+", default=None, metavar="M",
-                        help="which methods: 1 2 3 (default all three)")
+                        help="(no longer taken: keep the methods' worlds you want in a copy "
+                             "of the variants file)")
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.commands.compare import run_study
-    from herdphys.experiments.robot_study import (
-        METHODS,
-        StudySettings,
-        analyse,
-        methods_from,
-        plan_robot_study,
-        render,
-    )
+    from herdphys.commands.compare import run_alias
 
-    check_study_arguments(args)
-    try:
-        methods = methods_from(args.methods) if args.methods else METHODS
-    except ValueError as exc:
-        raise UsageError(f"--methods {exc}") from None
-    settings = StudySettings(seeds=args.seeds, base_seed=args.seed, methods=methods,
-                             quick=args.quick)
-    plan = plan_robot_study(settings, args.worlds, out=args.out)
-    return run_study(plan, args, "robot-study", analyse, render)
+    return run_alias("robot-study", "robots", args, {
+        "--worlds": f"{COPY} beside your worlds, name them under worlds:, and run python -m "
+                    "herdphys compare THAT.yaml --out DIR",
+        "--methods": f"{COPY}, keep the worlds of the methods you want (method1-paper, ...), "
+                     "and run python -m herdphys compare THAT.yaml --out DIR",
+    })

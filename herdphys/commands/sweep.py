@@ -44,8 +44,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from herdphys.experiments.plan import parse_grid_option, plan_sweep
-    from herdphys.experiments.sweep import SweepInterrupted, run_sweep
+    from herdphys.experiments.batch.plan import parse_grid_option, plan_sweep
+    from herdphys.experiments.batch.sweep import SweepInterrupted, run_sweep
     from herdphys.io.world_warnings import world_warnings
 
     check_executor_arguments(args)

@@ -102,14 +102,10 @@ def atomic_savez(path: Path, arrays: dict[str, np.ndarray]) -> None:
 
 def prepare_run_folder(path: Path, force: bool) -> None:
     """Create the folder, refusing a non-empty one unless ``force``."""
-    if path.exists() and not path.is_dir():
-        raise UsageError(f"--out {path}: exists and is not a folder")
-    if path.is_dir() and any(path.iterdir()) and not force:
-        raise UsageError(f"--out {path}: folder is not empty (use --force to overwrite)")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"--out {path}: cannot create folder: {exc.strerror}") from None
+    from herdphys.io.out_folder import check_out_folder, make_out_folder
+
+    check_out_folder(path, force)
+    make_out_folder(path)
     if force:
         for name in ("metrics.json", "trajectory.npz", "events.npz", "world.yaml"):
             (path / name).unlink(missing_ok=True)

@@ -30,9 +30,10 @@ from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from herdphys.experiments.executors import DaskExecutor, ProcessExecutor, SerialExecutor
-from herdphys.experiments.plan import SweepPlan, plan_sweep
-from herdphys.experiments.sweep import run_one, run_sweep
+from herdphys.experiments.batch.executors import DaskExecutor, ProcessExecutor, SerialExecutor
+from herdphys.experiments.batch.plan import SweepPlan, plan_sweep
+from herdphys.experiments.batch.runner import run_tasks
+from herdphys.experiments.batch.sweep import run_one, run_sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 EXECUTORS = ("serial", "processes-1", "processes-2", "dask-local-2")
@@ -77,8 +78,7 @@ def startup_seconds(name: str, workers: int) -> float:
     start = time.perf_counter()
     ex = make(name, workers)
     try:
-        for _ in ex.map_unordered(run_one, runs):
-            pass
+        run_tasks(run_one, runs, executor=ex)
     finally:
         ex.close()
     return time.perf_counter() - start

@@ -128,7 +128,8 @@ def planned_worlds(folder: Path) -> list[Path]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from herdphys.experiments.executors import ProcessExecutor, SerialExecutor, available_cores
+    from herdphys.experiments.batch.executors import available_cores
+    from herdphys.experiments.batch.runner import run_tasks
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--worlds", nargs="*", type=Path, default=None,
@@ -150,20 +151,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     tasks += [Task("generated", None, args.first_seed + k, mode, method)
               for k in range(args.maps) for mode in args.modes for method in args.methods]
     workers = args.workers or available_cores()
-    executor = SerialExecutor() if workers == 1 else ProcessExecutor(workers)
     began = time.perf_counter()
-    rows = []
-    try:
-        for i, (task, value, error) in enumerate(executor.map_unordered(run_one, tasks), 1):
-            if error is not None:
-                print(f"{task}: {error!r}", file=sys.stderr)
-                continue
-            rows.append(value)
-            if i % 20 == 0 or i == len(tasks):
-                print(f"{i}/{len(tasks)} runs, {time.perf_counter() - began:.0f} s",
-                      file=sys.stderr, flush=True)
-    finally:
-        executor.close()
+    finished = 0
+
+    def each(_task: Task, _value: object) -> None:
+        nonlocal finished
+        finished += 1
+        if finished % 20 == 0 or finished == len(tasks):
+            print(f"{finished}/{len(tasks)} runs, {time.perf_counter() - began:.0f} s",
+                  file=sys.stderr, flush=True)
+
+    def failed(task: Task, error: BaseException) -> None:
+        print(f"{task}: {error!r}", file=sys.stderr)
+
+    values = run_tasks(run_one, tasks, executor="processes", workers=workers, each=each,
+                       failed=failed)
+    rows = [value for value in values if value is not None]
     command = " ".join(["python tools/studies/bench_edges.py", *(argv if argv is not None
                                                            else sys.argv[1:])])
     print(f"`{command}`: {len(rows)} runs in {time.perf_counter() - began:.0f} s on "

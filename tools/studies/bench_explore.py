@@ -113,7 +113,8 @@ def report(rows: list[dict[str, Any]]) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from herdphys.experiments.executors import ProcessExecutor, SerialExecutor, available_cores
+    from herdphys.experiments.batch.executors import available_cores
+    from herdphys.experiments.batch.runner import run_tasks
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--maps", type=int, default=50)
@@ -131,17 +132,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     tasks = [Task(args.first_seed + k, mode, variant, size, args.regions)
              for k in range(args.maps) for mode in args.modes for variant in (None, args.explore)]
     workers = args.workers or available_cores()
-    executor = SerialExecutor() if workers == 1 else ProcessExecutor(workers)
     began = time.perf_counter()
-    rows = []
-    try:
-        for task, value, error in executor.map_unordered(run_one, tasks):
-            if error is not None:
-                print(f"seed {task.seed} {task.mode}: {error!r}", file=sys.stderr)
-                continue
-            rows.append(value)
-    finally:
-        executor.close()
+
+    def failed(task: Task, error: BaseException) -> None:
+        print(f"seed {task.seed} {task.mode}: {error!r}", file=sys.stderr)
+
+    values = run_tasks(run_one, tasks, executor="processes", workers=workers, failed=failed)
+    rows = [value for value in values if value is not None]
     command = " ".join(["python tools/studies/bench_explore.py", *(argv if argv is not None
                                                             else sys.argv[1:])])
     print(f"`{command}`: {len(rows)} runs in {time.perf_counter() - began:.0f} s on {workers} "

@@ -59,7 +59,7 @@ def run_one(task: Task) -> dict[str, Any]:
     """One map, mode and method: plan, run, and measure (a worker process calls this)."""
     import numpy as np
 
-    from herdphys.experiments.trajectory_metrics import mean_separation
+    from herdphys.experiments.paper.trajectory_metrics import mean_separation
     from herdphys.io.loading import parse_world
     from herdphys.io.maps import MapOptions, random_map
     from herdphys.model.split import holding_fences, largest_gap, split_of_rows
@@ -160,7 +160,8 @@ def report(rows: list[dict[str, Any]], maps: int) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from herdphys.experiments.executors import ProcessExecutor, SerialExecutor, available_cores
+    from herdphys.experiments.batch.executors import available_cores
+    from herdphys.experiments.batch.runner import run_tasks
     from herdphys.io.maps import parse_size
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -187,20 +188,22 @@ def main(argv: Sequence[str] | None = None) -> int:
                   args.cows, tuple(args.overrides))
              for k in range(args.maps) for mode in args.modes for method in args.methods]
     workers = args.workers or available_cores()
-    executor = SerialExecutor() if workers == 1 else ProcessExecutor(workers)
     began = time.perf_counter()
-    rows = []
-    try:
-        for i, (task, value, error) in enumerate(executor.map_unordered(run_one, tasks), 1):
-            if error is not None:
-                print(f"seed {task.seed} {task.mode} {task.method}: {error!r}", file=sys.stderr)
-                continue
-            rows.append(value)
-            if i % 20 == 0 or i == len(tasks):
-                print(f"{i}/{len(tasks)} runs, {time.perf_counter() - began:.0f} s",
-                      file=sys.stderr, flush=True)
-    finally:
-        executor.close()
+    finished = 0
+
+    def each(_task: Task, _value: object) -> None:
+        nonlocal finished
+        finished += 1
+        if finished % 20 == 0 or finished == len(tasks):
+            print(f"{finished}/{len(tasks)} runs, {time.perf_counter() - began:.0f} s",
+                  file=sys.stderr, flush=True)
+
+    def failed(task: Task, error: BaseException) -> None:
+        print(f"seed {task.seed} {task.mode} {task.method}: {error!r}", file=sys.stderr)
+
+    values = run_tasks(run_one, tasks, executor="processes", workers=workers, each=each,
+                       failed=failed)
+    rows = [value for value in values if value is not None]
     if args.rows:
         with open(args.rows, "w", encoding="utf-8") as fh:
             for row in sorted(rows, key=lambda r: (r["method"], r["mode"], r["seed"])):

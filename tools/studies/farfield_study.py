@@ -35,8 +35,8 @@ from pathlib import Path
 import numpy as np
 
 from herdphys.engine.sim import Simulation
-from herdphys.experiments.results import parse_cell, read_csv
-from herdphys.experiments.stats import summarize, summarize_proportion
+from herdphys.experiments.batch.results import parse_cell, read_csv
+from herdphys.experiments.batch.stats import summarize, summarize_proportion
 from herdphys.io.loading import load_world
 from herdphys.model.farfield import FarFieldForces
 from herdphys.model.herd import herd_forces

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from herdphys.experiments.methods import METHODS, Setup, sweep_setups, with_mode
+from herdphys.experiments.paper.methods import METHODS, Setup, sweep_setups, with_mode
 
 ROOT = Path(__file__).resolve().parents[2]
 WORLDS = ROOT / "worlds"
@@ -39,8 +39,8 @@ def sweep_rows() -> list[Row]:
 
 def run_one(task: tuple[Row, int]) -> dict[str, Any]:
     """One run's numbers (a worker process calls this)."""
-    from herdphys.experiments.plan import derive_seed
-    from herdphys.experiments.trajectory_metrics import mean_separation
+    from herdphys.experiments.batch.plan import derive_seed
+    from herdphys.experiments.paper.trajectory_metrics import mean_separation
     from herdphys.io.loading import load_world
     from herdphys.run import run_world
 
@@ -70,20 +70,19 @@ def run_one(task: tuple[Row, int]) -> dict[str, Any]:
 
 
 def run_all(rows: Sequence[Row], seeds: int, workers: int | None) -> dict[str, list[dict]]:
-    from herdphys.experiments.executors import make_executor
+    from herdphys.experiments.batch.runner import run_tasks
 
     tasks = [(row, k) for row in rows for k in range(seeds)]
-    executor = make_executor("processes", workers)
-    out: dict[tuple[str, int], dict[str, Any]] = {}
-    try:
-        for (row, k), value, error in executor.map_unordered(run_one, tasks):
-            if error is not None:
-                raise error
-            out[(row.label, k)] = value
-            print(f"\r{len(out)}/{len(tasks)} runs", end="", file=sys.stderr, flush=True)
-    finally:
-        executor.close()
+    finished = 0
+
+    def each(_task: object, _value: object) -> None:
+        nonlocal finished
+        finished += 1
+        print(f"\r{finished}/{len(tasks)} runs", end="", file=sys.stderr, flush=True)
+
+    values = run_tasks(run_one, tasks, executor="processes", workers=workers, each=each)
     print(file=sys.stderr)
+    out = {(row.label, k): value for (row, k), value in zip(tasks, values, strict=True)}
     return {row.label: [out[(row.label, k)] for k in range(seeds)] for row in rows}
 
 

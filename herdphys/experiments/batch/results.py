@@ -28,12 +28,12 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from herdphys.experiments.columns import OWN_METRICS, TAIL, flatten
-from herdphys.experiments.stats import Estimate, summarize, summarize_proportion
+from herdphys.experiments.batch.columns import OWN_METRICS, TAIL, flatten
+from herdphys.experiments.batch.stats import Estimate, summarize, summarize_proportion
 from herdphys.io.record import atomic_write_text
 
 if TYPE_CHECKING:
-    from herdphys.experiments.plan import RunSpec, SweepPlan
+    from herdphys.experiments.batch.plan import RunSpec, SweepPlan
 
 TEXT_COLUMNS = {"status", "error", "world", "method", "mode", "end_reason", "herdphys_version"}
 SYNC_EVERY_S = 1.0

@@ -11,6 +11,8 @@ baseline: bare
 variants:                    # each a partial world, merged onto every world
   bare: {}
   gentle: {controller: {collision_aware: [gentle]}}
+contrasts:                   # pairs of variants compared with each other, as with the baseline
+  - {variant: gentle, against: bare}
 ```
 
 A partial world merges as ``--set`` does, key by key: mappings merge, anything else (a list,
@@ -18,7 +20,7 @@ a number) replaces what the world had. ``plugins`` is the one list that adds to 
 own. Paths in the file (world files, plugins, a calibration file) are read from the file's
 folder. The file is read by one pydantic model (:class:`VariantsFile`); a bad key is one line
 naming the file and the key, with the nearest known key. The partial worlds are checked as
-worlds when the comparison is planned (:mod:`herdphys.experiments.compare_plan`), where a
+worlds when the comparison is planned (:mod:`herdphys.experiments.compare.plan`), where a
 problem names the file, the variant and the key.
 """
 
@@ -42,7 +44,7 @@ from herdphys.schema.errors import Problem, UsageError, WorldError
 from herdphys.schema.paths import SHIPPED_PREFIXES, shipped_worlds
 from herdphys.schema.world import MODE_HAS_CONTACTS
 
-STUDIES_PACKAGE = "herdphys.experiments"
+STUDIES_PACKAGE = "herdphys.experiments.compare"
 STUDIES_FOLDER = "studies"
 PATH_SUFFIXES = (".json", ".npz", ".yaml", ".yml", ".csv", ".py")
 """A relative text value with one of these endings (or a ``/``) that names a file beside the
@@ -111,6 +113,15 @@ class Quick(_Strict):
     worlds: list[str] | None = None
 
 
+class Contrast(_Strict):
+    """Two variants paired with each other, seed by seed, as every variant is with the
+    baseline: ``variant - against`` (the unicycle's cost on muddy ground, say, where the
+    baseline is the holonomic robot on open ground)."""
+
+    variant: str
+    against: str
+
+
 class VariantsFile(_Strict):
     """A variants file (see the module's docs)."""
 
@@ -125,11 +136,12 @@ class VariantsFile(_Strict):
     variants: dict[str, dict[str, Any] | None] = Field(min_length=1)
     metrics: list[str] | None = None
     quick: Quick = Quick()
+    contrasts: list[Contrast] = []
 
 
 MODELS: dict[str, type[BaseModel]] = {
     "": VariantsFile, "worlds.file": WorldFile, "worlds.random": RandomWorlds,
-    "worlds.random.random": RandomMaps, "quick": Quick}
+    "worlds.random.random": RandomMaps, "quick": Quick, "contrasts": Contrast}
 """Which model's keys a location's unknown key is compared with (for "did you mean")."""
 
 
@@ -197,7 +209,7 @@ class Variant:
 @dataclass(frozen=True)
 class CompareSpec:
     """A comparison as read: its worlds, variants and baseline, resolved and checked, not yet
-    validated as worlds (that is :func:`~herdphys.experiments.compare_plan.plan_compare`)."""
+    validated as worlds (that is :func:`~herdphys.experiments.compare.plan.plan_compare`)."""
 
     places: Places
     folder: Path
@@ -212,6 +224,8 @@ class CompareSpec:
     title: str | None = None
     path: Path | None = None
     """The variants file (None for a comparison given on the command line)."""
+    contrasts: tuple[tuple[str, str], ...] = ()
+    """Pairs ``(variant, against)`` compared with each other as with the baseline."""
 
     @property
     def variant_names(self) -> tuple[str, ...]:
@@ -332,11 +346,35 @@ def build_spec(raw: dict[str, Any], places: Places, folder: Path, path: Path | N
                 problems.append(Problem(places.key(f"quick.worlds[{i}]"), None,
                                         f"'{name}' is not a world of the comparison"
                                         f"{did_you_mean(name, names)}"))
+    contrasts = _contrasts(model, places, problems)
     if problems:
         raise WorldError.of(problems)
     return CompareSpec(places, folder, tuple(worlds), variants, model.baseline, model.seeds,
                        model.seed, common, None if model.metrics is None else
-                       tuple(model.metrics), model.quick, model.title, path)
+                       tuple(model.metrics), model.quick, model.title, path, contrasts)
+
+
+def _contrasts(model: VariantsFile, places: Places, problems: list[Problem]
+               ) -> tuple[tuple[str, str], ...]:
+    """The file's contrasts, each naming two different variants of the file, once each."""
+    names = list(model.variants)
+    out: list[tuple[str, str]] = []
+    for i, contrast in enumerate(model.contrasts):
+        pair = (contrast.variant, contrast.against)
+        for key, name in zip(("variant", "against"), pair, strict=True):
+            if name not in model.variants:
+                problems.append(Problem(places.key(f"contrasts[{i}].{key}"), None,
+                                        f"'{name}' is not a variant"
+                                        f"{did_you_mean(name, names)}"))
+        if pair[0] == pair[1]:
+            problems.append(Problem(places.key(f"contrasts[{i}]"), None,
+                                    f"'{pair[0]}' against itself: name two variants"))
+        elif pair in out:
+            problems.append(Problem(places.key(f"contrasts[{i}]"), None,
+                                    f"'{pair[0]}' against '{pair[1]}' is given twice"))
+        else:
+            out.append(pair)
+    return tuple(out)
 
 
 def _worlds(model: VariantsFile, places: Places, folder: Path, world_dir: Path | None,

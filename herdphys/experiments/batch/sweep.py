@@ -2,7 +2,7 @@
 
 From code::
 
-    from herdphys.experiments.sweep import run_sweep
+    from herdphys.experiments.batch.sweep import run_sweep
 
     result = run_sweep("worlds/paper-fixed-gain.yaml",
                        {"controller.k_L": [1, 2, 3, 5, 8], "physics.collisions": [False, True]},
@@ -15,12 +15,14 @@ as runs finish), ``summary.csv`` (written when every run is done) and, with ``ke
 ``runs/<combo>-seed<k>/`` run folders. Started again with the same arguments, a sweep runs only
 what ``results.csv`` lacks, and ends with the same file as a sweep that was never interrupted.
 A run that fails (a simulation fault, any exception) is a row with its error, not a stopped
-sweep. See :mod:`herdphys.experiments.plan` for the seeds, :mod:`herdphys.experiments.results`
-for the columns and :mod:`herdphys.experiments.executors` for where runs execute.
+sweep. See :mod:`herdphys.experiments.batch.plan` for the seeds,
+:mod:`herdphys.experiments.batch.results` for the columns and
+:mod:`herdphys.experiments.batch.executors` for where runs execute.
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import shutil
 import time
@@ -29,10 +31,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from herdphys.experiments.columns import TIMING
-from herdphys.experiments.executors import Executor, check_executor_spec, make_executor
-from herdphys.experiments.plan import Axis, GridInput, RunSpec, SweepPlan, plan_sweep
-from herdphys.experiments.results import (
+from herdphys.experiments.batch.columns import TIMING
+from herdphys.experiments.batch.executors import Executor, check_executor_spec
+from herdphys.experiments.batch.plan import Axis, GridInput, RunSpec, SweepPlan, plan_sweep
+from herdphys.experiments.batch.results import (
     TEXT_COLUMNS,
     ResultsFile,
     Row,
@@ -42,6 +44,8 @@ from herdphys.experiments.results import (
     summary_rows,
     write_summary,
 )
+from herdphys.experiments.batch.runner import executor_for, run_tasks
+from herdphys.io.out_folder import check_out_folder, make_out_folder
 from herdphys.io.record import write_json
 from herdphys.schema.errors import UsageError
 from herdphys.schema.version import __version__
@@ -160,47 +164,44 @@ def run_sweep(
             log(f"{folder}: {warning}")
     runs_dir = (folder / RUNS_DIR).resolve() if keep_runs and folder else None
     todo = [r for r in plan.runs(runs_dir) if r.key not in results]
-    owned = executor is None or isinstance(executor, str)
     start = time.perf_counter()   # runs/s counts the workers' start-up too
-    # Start the workers before the folder changes: a cluster out of reach changes nothing.
-    ex = make_executor(executor, workers) if todo else None
-    description = ex.description if ex is not None else "-"
+    description = "-"
     bar = None
     ran = 0
+
+    def each(task: RunSpec, value: RunOutcome) -> None:
+        nonlocal ran
+        if not isinstance(value, RunOutcome):
+            raise TypeError(f"the run function returned {type(value).__name__}, "
+                            "not a RunOutcome")
+        row = make_row(task, plan.keys, value.metrics, value.error)
+        results.add(row)
+        ran += 1
+        if bar is not None:
+            bar.update(row["status"] == "failed")
+
     try:
-        if folder is not None:
-            write_sweep_folder(folder, plan, force)
-            if todo:
-                (folder / SUMMARY_FILE).unlink(missing_ok=True)
-            if todo and runs_dir is not None:
-                runs_dir.mkdir(parents=True, exist_ok=True)
-        results.open()
-        bar = _RunBar(plan.size, plan.size - len(todo), results.failed) if progress else None
-        if ex is not None:
-            for task, value, error in ex.map_unordered(run, todo):
-                if error is not None:
-                    value = RunOutcome(None, error_text(error))
-                if not isinstance(value, RunOutcome):
-                    raise TypeError(f"the run function returned {type(value).__name__}, "
-                                    "not a RunOutcome")
-                row = make_row(task, plan.keys, value.metrics, value.error)
-                results.add(row)
-                ran += 1
-                if bar is not None:
-                    bar.update(row["status"] == "failed")
-    except BaseException as exc:
-        if ex is not None and owned:
-            ex.close(abort=True)
-            ex = None
-        if isinstance(exc, KeyboardInterrupt):
-            raise SweepInterrupted(len(results.rows), plan.size, folder) from None
-        raise
+        # Start the workers before the folder changes: a cluster out of reach changes nothing.
+        with executor_for(executor, workers) if todo else contextlib.nullcontext() as ex:
+            description = ex.description if ex is not None else "-"
+            if folder is not None:
+                write_sweep_folder(folder, plan, force)
+                if todo:
+                    (folder / SUMMARY_FILE).unlink(missing_ok=True)
+                if todo and runs_dir is not None:
+                    runs_dir.mkdir(parents=True, exist_ok=True)
+            results.open()
+            bar = _RunBar(plan.size, plan.size - len(todo), results.failed) if progress \
+                else None
+            if ex is not None:
+                run_tasks(run, todo, executor=ex, each=each,
+                          failed=lambda _task, error: RunOutcome(None, error_text(error)))
+    except KeyboardInterrupt:
+        raise SweepInterrupted(len(results.rows), plan.size, folder) from None
     finally:
         elapsed = time.perf_counter() - start
         if bar is not None:
             bar.close()
-        if ex is not None and owned:
-            ex.close()
         results.close()
     text_rows = results.sorted_rows()
     header, summary = summary_rows(plan, text_rows)
@@ -289,34 +290,28 @@ def grid_grows(old: Any, new: list[list[Any]]) -> bool:
 
 def check_sweep_folder(folder: Path, plan: SweepPlan, force: bool) -> None:
     """Refuse a folder that holds another sweep (or is not a sweep folder) unless ``force``."""
-    if folder.exists() and not folder.is_dir():
-        raise UsageError(f"--out {folder}: exists and is not a folder")
-    if force:
+    if not check_out_folder(folder, force, SWEEP_FILE) or force:
         return
     meta = folder / SWEEP_FILE
     args = sweep_arguments(plan)
-    if meta.exists():
-        try:
-            old = json.loads(meta.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as exc:
-            raise UsageError(f"--out {folder}: cannot read {SWEEP_FILE} ({exc}); use --force "
-                             "to start over") from None
-        for name in IDENTITY:
-            if old.get(name) != args[name] and not (
-                    name == "grid" and grid_grows(old.get(name), args[name])):
-                what = "the world file has changed" if name == "world_sha256" else (
-                    f"{'--' + name if name != 'set' else '--set'} was "
-                    f"{json.dumps(old.get(name))}, now {json.dumps(args[name])}")
-                raise UsageError(f"--out {folder} holds a sweep with other arguments ({what}); "
-                                 "give the same arguments to resume it, another --out, or "
-                                 "--force to start over")
-        if int(old.get("seeds", 0)) > args["seeds"]:
-            raise UsageError(f"--out {folder} holds a sweep of {old['seeds']} seeds; --seeds "
-                             f"{args['seeds']} would drop runs (give --seeds {old['seeds']} or "
-                             "more, or --force to start over)")
-    elif folder.is_dir() and any(folder.iterdir()):
-        raise UsageError(f"--out {folder}: folder is not empty and holds no {SWEEP_FILE} "
-                         "(use --force to write into it)")
+    try:
+        old = json.loads(meta.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise UsageError(f"--out {folder}: cannot read {SWEEP_FILE} ({exc}); use --force "
+                         "to start over") from None
+    for name in IDENTITY:
+        if old.get(name) != args[name] and not (
+                name == "grid" and grid_grows(old.get(name), args[name])):
+            what = "the world file has changed" if name == "world_sha256" else (
+                f"{'--' + name if name != 'set' else '--set'} was "
+                f"{json.dumps(old.get(name))}, now {json.dumps(args[name])}")
+            raise UsageError(f"--out {folder} holds a sweep with other arguments ({what}); "
+                             "give the same arguments to resume it, another --out, or "
+                             "--force to start over")
+    if int(old.get("seeds", 0)) > args["seeds"]:
+        raise UsageError(f"--out {folder} holds a sweep of {old['seeds']} seeds; --seeds "
+                         f"{args['seeds']} would drop runs (give --seeds {old['seeds']} or "
+                         "more, or --force to start over)")
 
 
 def write_sweep_folder(folder: Path, plan: SweepPlan, force: bool) -> None:
@@ -326,10 +321,7 @@ def write_sweep_folder(folder: Path, plan: SweepPlan, force: bool) -> None:
             (folder / name).unlink(missing_ok=True)
         if (folder / RUNS_DIR).is_dir():
             shutil.rmtree(folder / RUNS_DIR)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"--out {folder}: cannot create folder: {exc.strerror}") from None
+    make_out_folder(folder)
     write_json(folder / SWEEP_FILE, sweep_arguments(plan))
 
 

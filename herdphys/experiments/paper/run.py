@@ -7,10 +7,10 @@ Stages, all on one executor (the workers start once):
 2. one recorded run per controller figure (Figs. 4, 10, 13), in paper and contact mode, on seed
    index 0 (the same seed as the first run of the study's sweeps, so a figure is a row of the
    table);
-3. the study (:mod:`herdphys.experiments.study`): every method over the seeds in both modes,
+3. the study (:mod:`herdphys.experiments.paper.study`): every method over the seeds in both modes,
    and the gain sweeps of Methods 1 and 2;
-4. the figures, then the findings (:mod:`herdphys.experiments.findings`) and the report
-   (:mod:`herdphys.experiments.report`).
+4. the figures, then the findings (:mod:`herdphys.experiments.paper.findings`) and the report
+   (:mod:`herdphys.experiments.paper.report`).
 
 The folder::
 
@@ -30,8 +30,10 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from herdphys.experiments.executors import Executor
-from herdphys.experiments.methods import (
+from herdphys.experiments.batch.executors import Executor
+from herdphys.experiments.batch.plan import SweepPlan, derive_seed
+from herdphys.experiments.batch.runner import run_tasks
+from herdphys.experiments.paper.methods import (
     ADAPTIVE_GAIN,
     CALIBRATION,
     FIELD_A,
@@ -40,8 +42,7 @@ from herdphys.experiments.methods import (
     MODES,
     collisions_override,
 )
-from herdphys.experiments.plan import SweepPlan, derive_seed
-from herdphys.experiments.study import StudySweep
+from herdphys.experiments.paper.study import StudySweep
 from herdphys.schema.errors import HerdphysError, UsageError
 from herdphys.schema.world import World
 
@@ -206,7 +207,7 @@ class PaperPlan:
 
 def plan_paper(settings: PaperSettings, worlds: Path) -> PaperPlan:
     """Load every world and expand every sweep: a bad world file fails here, in one line."""
-    from herdphys.experiments.study import plan_study, study_sweeps
+    from herdphys.experiments.paper.study import plan_study, study_sweeps
     from herdphys.io.loading import load_world
 
     sweeps = study_sweeps(settings.fixed_gains, settings.alphas)
@@ -224,10 +225,10 @@ def run_paper(plan: PaperPlan, out: Path, executor: Executor, *, progress: bool 
     ``report.md`` and ``report.json`` are not written here: :func:`write_report` does that,
     last.
     """
-    from herdphys.experiments import findings
-    from herdphys.experiments.calibration import calibrate, curves_csv
-    from herdphys.experiments.calibration_plots import write_figures
-    from herdphys.experiments.study import run_study, table_rows
+    from herdphys.experiments.paper import findings
+    from herdphys.experiments.paper.calibration import calibrate, curves_csv
+    from herdphys.experiments.paper.calibration_plots import write_figures
+    from herdphys.experiments.paper.study import run_study, table_rows
     from herdphys.io.record import atomic_write_text, write_json
     from herdphys.schema.version import __version__
 
@@ -257,11 +258,8 @@ def run_paper(plan: PaperPlan, out: Path, executor: Executor, *, progress: bool 
     say(f"figure runs: {len(tasks)} recorded runs")
     bar = _bar(len(tasks), "figure runs", progress)
     try:
-        for _, _, error in executor.map_unordered(record_figure_run, tasks):
-            if error is not None:
-                raise error
-            if bar is not None:
-                bar.update(1)
+        run_tasks(record_figure_run, tasks, executor=executor,
+                  each=lambda _task, _value: bar.update(1) if bar is not None else None)
     finally:
         if bar is not None:
             bar.close()
@@ -318,7 +316,7 @@ def run_paper(plan: PaperPlan, out: Path, executor: Executor, *, progress: bool 
 def draw_figures(tasks: list[FigureRun], study: Any, settings: PaperSettings, fixed: World,
                  field_world: World, figures: Path, out: Path) -> dict[str, list[str]]:
     """Every figure but the calibration's; returns the files per figure, relative to out."""
-    from herdphys.experiments import findings, study_plots
+    from herdphys.experiments.paper import findings, study_plots
     from herdphys.render.plots import (
         Run,
         comparison_figure,
@@ -386,7 +384,7 @@ def _bar(total: int, desc: str, enabled: bool) -> Any:
 
 def write_report(out: Path, report: dict[str, Any], command: str) -> None:
     """``report.json``, then ``report.md`` (last: its presence marks a finished run)."""
-    from herdphys.experiments.report import render
+    from herdphys.experiments.paper.report import render
     from herdphys.io.record import atomic_write_text, write_json
 
     report = {**report, "command": command}

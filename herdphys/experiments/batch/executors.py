@@ -9,7 +9,7 @@ bounded number of tasks is in flight at a time, so a sweep of 100 000 runs does 
 * ``processes``: a pool of ``--workers`` processes started with ``spawn`` on every platform
   (forking a process that holds threads, such as tqdm's or Dask's, can hang). A worker ignores
   Ctrl-C; the sweep stops the pool. A worker ends when its parent dies, however it dies
-  (:mod:`herdphys.experiments.lifeline`), so a killed sweep leaves nothing running.
+  (:mod:`herdphys.experiments.batch.lifeline`), so a killed sweep leaves nothing running.
 * ``dask://HOST:PORT``: an existing Dask scheduler (``tcp://HOST:PORT``); ``dask-local`` starts a
   ``LocalCluster`` of ``--workers`` single-threaded worker processes (which Dask ends when
   their parent dies). Dask is imported only here, and only when asked for.
@@ -30,7 +30,7 @@ import threading
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol, TypeVar
 
-from herdphys.experiments.lifeline import die_with_parent
+from herdphys.experiments.batch.lifeline import die_with_parent
 from herdphys.schema.errors import HerdphysError, UsageError
 from herdphys.schema.version import __version__
 
@@ -108,7 +108,8 @@ def lost_workers_advice(finished: int) -> str:
 
 def _start_worker(parent_pid: int, kernel_signal: bool) -> None:
     """First thing in each pool worker: Ctrl-C is the parent's to handle, and the worker ends
-    when the parent does, however the parent dies (see :mod:`herdphys.experiments.lifeline`)."""
+    when the parent does, however the parent dies (see
+    :mod:`herdphys.experiments.batch.lifeline`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     die_with_parent(parent_pid, kernel_signal)
 

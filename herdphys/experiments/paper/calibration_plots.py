@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from herdphys.experiments.calibration import Calibration
+from herdphys.experiments.paper.calibration import Calibration
 from herdphys.io.record import atomic_write_bytes
 from herdphys.model.prediction import PAPER_INTERCEPT, PAPER_SLOPE
 

@@ -321,7 +321,7 @@ def merge_in_order(merged: list[str], names: Sequence[str]) -> None:
 def _probe(world: World, source: str) -> list[str]:
     """Run one step: placing the herd can still reject a world (a crowded start), and the
     metrics a run reports (hence the columns of ``results.csv``) depend only on the world."""
-    from herdphys.experiments.columns import metric_columns
+    from herdphys.experiments.batch.columns import metric_columns
     from herdphys.run import run_world
 
     one_step = world.model_copy(update={

@@ -1,7 +1,7 @@
 """A comparison planned: every world's sweep, one combination per variant, validated first.
 
-Each world of a :class:`~herdphys.experiments.variants.CompareSpec` becomes one sweep
-(:func:`~herdphys.experiments.plan.plan_world`) whose combinations are the variants: variant
+Each world of a :class:`~herdphys.experiments.compare.variants.CompareSpec` becomes one sweep
+(:func:`~herdphys.experiments.batch.plan.plan_world`) whose combinations are the variants: variant
 ``v`` on world ``w`` is ``w`` with the comparison's ``set``, the world entry's own ``set``, a
 ``--quick`` cut and ``v``'s partial world applied, in that order, as ``--set`` applies them.
 Every variant of a world runs on the same seeds (the world's seed, or the file's ``seed``, is
@@ -21,10 +21,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from herdphys.experiments.columns import TIMING
-from herdphys.experiments.plan import Axis, SweepPlan, check_seeds, plan_world, shown_path
-from herdphys.experiments.results import TEXT_COLUMNS
-from herdphys.experiments.variants import (
+from herdphys.experiments.batch.columns import TIMING
+from herdphys.experiments.batch.plan import Axis, SweepPlan, check_seeds, plan_world, shown_path
+from herdphys.experiments.batch.results import TEXT_COLUMNS
+from herdphys.experiments.compare.variants import (
     CompareSpec,
     Variant,
     WorldSource,
@@ -104,6 +104,11 @@ class ComparePlan:
     @property
     def baseline(self) -> str:
         return self.spec.baseline
+
+    @property
+    def contrasts(self) -> tuple[tuple[str, str], ...]:
+        """The file's pairs ``(variant, against)``, paired as with the baseline."""
+        return self.spec.contrasts
 
     @property
     def size(self) -> int:

@@ -9,7 +9,7 @@ variant and metric:
   both reached the goal); ``baseline_mean`` and ``variant_mean`` are over those seeds, so
   ``diff_mean`` is their difference;
 * ``ci_low``, ``ci_high``: the 95% interval of the mean difference, Student's t
-  (:func:`herdphys.experiments.stats.summarize`, the studies' own). Not a bootstrap: at the
+  (:func:`herdphys.experiments.batch.stats.summarize`, the studies' own). Not a bootstrap: at the
   few seeds a comparison runs (3 to 20) a percentile bootstrap's interval is too narrow (with
   4 seeds it cannot be wider than the range of the differences, so it says "sure" where t
   says "not yet"), and t needs no random draws, so the file is the same bits every time;
@@ -32,8 +32,8 @@ from typing import Any
 
 from herdphys.engine import metrics as _shipped  # noqa: F401  (registers the shipped metrics)
 from herdphys.engine.reporter import METRICS, Better
-from herdphys.experiments.results import parse_cell
-from herdphys.experiments.stats import summarize
+from herdphys.experiments.batch.results import parse_cell
+from herdphys.experiments.batch.stats import summarize
 
 RUN_HEADER_BETTER: dict[str, Better] = {
     "timing.wall_time_s": "lower", "timing.steps_per_second": "higher"}
@@ -89,6 +89,9 @@ class Paired:
     worst_world: str | None
     worst_diff: float | None
     better: str | None
+    against: str | None = None
+    """The variant this one is paired with: the baseline, or the other side of a contrast
+    (``contrasts.csv`` has it as a column; ``paired.csv``, all against the baseline, not)."""
 
     @property
     def significant(self) -> bool:
@@ -121,21 +124,25 @@ class Paired:
 COLUMNS = ("world", "variant", "metric", "n", "baseline_mean", "variant_mean", "diff_mean",
            "ci_low", "ci_high", "sign_p", "worst_seed", "worst_world", "worst_diff", "better")
 """``paired.csv``'s columns, in order."""
+CONTRAST_COLUMNS = ("world", "variant", "against", *COLUMNS[2:])
+"""``contrasts.csv``'s columns: ``paired.csv``'s with ``against`` (its ``baseline_mean`` is
+the mean of ``against``)."""
 
 
-def paired(world: str, variant: str, metric: str, pairs: Sequence[Pair]) -> Paired:
+def paired(world: str, variant: str, metric: str, pairs: Sequence[Pair],
+           against: str | None = None) -> Paired:
     """The paired difference of ``pairs`` (in seed order) with its interval and tests."""
     direction = better(metric)
     if not pairs:
         return Paired(world, variant, metric, 0, None, None, None, None, None, None, None,
-                      None, None, direction)
+                      None, None, direction, against)
     diffs = [p.diff for p in pairs]
     est = summarize(diffs)
     n = len(pairs)
     worst = max(pairs, key=lambda p: _badness(p.diff, direction))
     return Paired(world, variant, metric, n, math.fsum(p.baseline for p in pairs) / n,
                   math.fsum(p.variant for p in pairs) / n, est.mean, est.low, est.high,
-                  sign_test(diffs), worst.seed, worst.world, worst.diff, direction)
+                  sign_test(diffs), worst.seed, worst.world, worst.diff, direction, against)
 
 
 def _badness(diff: float, direction: str | None) -> float:

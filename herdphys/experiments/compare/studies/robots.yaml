@@ -7,7 +7,8 @@
 # The unicycles have the schema's default limits and a 2 m x 1.2 m box footprint (a quad
 # bike's); the mud (worlds/paper-unicycle-mud.yaml has the same) lies across the path's
 # northward leg between D1 and D2 and slows robots to a tenth of their top speed and the herd
-# to half its drift. Variants are named "DYNAMICS, GROUND" (robot-study reads them so).
+# to half its drift. Every variant is paired with the paper's robots on open ground; the
+# contrasts pair the unicycle with the holonomic robot on the same ground (what it costs).
 title: Realistic robots
 set: {robots: {unicycle: {shape: box, length: 2.0, width: 1.2}}}
 worlds:
@@ -36,3 +37,6 @@ metrics: [time_to_goal, max_path_deviation, fraction_outside_bounds, danger_entr
           leader_turn_limited_seconds, formation_error_mean, robot_cow_strikes,
           robot_cow_strikes_commanded, leader_blocked_seconds, reached_goal]
 quick: {seeds: 3, duration: null}
+contrasts:
+  - {variant: "unicycle, open", against: "holonomic, open"}
+  - {variant: "unicycle, mud", against: "holonomic, mud"}

@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from herdphys.experiments.calibration import Calibration, fit_line
-from herdphys.experiments.study import Study
+from herdphys.experiments.paper.calibration import Calibration, fit_line
+from herdphys.experiments.paper.study import Study
 from herdphys.model.goal import Goal
 from herdphys.model.prediction import PAPER_INTERCEPT, PAPER_SLOPE
 from herdphys.schema.world import World
@@ -432,7 +432,7 @@ PAIRED_METRICS = (
 def paired_differences(study: Study, rows: Sequence[Any]) -> list[dict[str, Any]]:
     """Per table row, contact minus paper mode seed by seed (both modes run the same seeds):
     the mean difference and its t interval, far tighter than comparing the two means."""
-    from herdphys.experiments.stats import summarize
+    from herdphys.experiments.batch.stats import summarize
 
     out = []
     for row in rows:

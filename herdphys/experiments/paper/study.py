@@ -1,12 +1,12 @@
 """The collision-aware study: every method on the paper's map, point masses against bodies.
 
-Each study sweep is an ordinary :func:`~herdphys.experiments.sweep.run_sweep` over
+Each study sweep is an ordinary :func:`~herdphys.experiments.batch.sweep.run_sweep` over
 ``physics.collisions = false, true`` (and, for Methods 1 and 2, the gain), so the study gets the
 sweep's seeds (the same seeds for every combination: paper and contact mode are compared on
 the same herd starts and noise), its 95% intervals and its ``results.csv`` / ``summary.csv``.
 The one difference is the run function, :func:`measured_run`: it records each run in memory
-and adds the numbers of :mod:`herdphys.experiments.trajectory_metrics` (the leader's slowdown at
-the turns, the herd's shape, the closest approach to danger) to its metrics.
+and adds the numbers of :mod:`herdphys.experiments.paper.trajectory_metrics` (the leader's
+slowdown at the turns, the herd's shape, the closest approach to danger) to its metrics.
 """
 
 from __future__ import annotations
@@ -16,8 +16,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from herdphys.experiments.executors import Executor
-from herdphys.experiments.methods import (
+from herdphys.experiments.batch.executors import Executor
+from herdphys.experiments.batch.plan import RunSpec, SweepPlan, plan_sweep
+from herdphys.experiments.batch.sweep import RunOutcome, SweepResult, error_text, run_sweep
+from herdphys.experiments.paper.methods import (
     ADAPTIVE_GAIN,
     FENCED_LANE,
     FIELD_A,
@@ -25,8 +27,6 @@ from herdphys.experiments.methods import (
     FIXED_GAIN,
     MODES,
 )
-from herdphys.experiments.plan import RunSpec, SweepPlan, plan_sweep
-from herdphys.experiments.sweep import RunOutcome, SweepResult, error_text, run_sweep
 
 COLLISIONS = "physics.collisions"
 FIXED_KEY = "controller.k_L"
@@ -90,7 +90,7 @@ def table_rows(low_gain: float, high_gain: float, alpha: float) -> tuple[TableRo
 
 def measured_run(run: RunSpec) -> RunOutcome:
     """Run one world, recorded in memory, and add the trajectory's numbers to its metrics."""
-    from herdphys.experiments.trajectory_metrics import trajectory_metrics
+    from herdphys.experiments.paper.trajectory_metrics import trajectory_metrics
     from herdphys.run import run_world
 
     try:

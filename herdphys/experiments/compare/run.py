@@ -1,8 +1,8 @@
 """``herdphys compare``: is a variant better than the baseline, on which worlds, by how much,
 how sure.
 
-A planned comparison (:mod:`herdphys.experiments.compare_plan`) runs as one sweep per world
-through :func:`~herdphys.experiments.sweep.run_sweeps` (so it resumes, runs on the local pool
+A planned comparison (:mod:`herdphys.experiments.compare.plan`) runs as one sweep per world
+through :func:`~herdphys.experiments.batch.sweep.run_sweeps` (so it resumes, runs on the local pool
 or Dask, ships plugins to the workers and records a failed run as a failed row), into
 ``DIR/sweeps/<world>/``. Then, from those rows:
 
@@ -10,11 +10,13 @@ or Dask, ships plugins to the workers and records a failed run as a failed row),
   ``status``, every metric (the controller's and its layers' telemetry means too), ``error``
   and the timing columns;
 * ``DIR/paired.csv``: one row per world, variant and metric, and a pooled row with world
-  ``all`` (:mod:`herdphys.experiments.paired` says what each column is);
+  ``all`` (:mod:`herdphys.experiments.compare.paired` says what each column is);
+* ``DIR/contrasts.csv``, when the file names ``contrasts``: the same for each pair of
+  variants it names, with the column ``against`` (the other side of the pair);
 * ``DIR/figures/<metric>.png``: each variant's paired difference with its interval, a row per
-  world (:mod:`herdphys.experiments.compare_plots`);
+  world (:mod:`herdphys.experiments.compare.plots`);
 * ``DIR/report.md``, written last: what holds everywhere, then a table per world
-  (:mod:`herdphys.experiments.compare_report`).
+  (:mod:`herdphys.experiments.compare.report`).
 
 ``DIR/compare.json`` records what decides the runs. A folder holding another comparison, or
 anything but a comparison, is refused unless ``force``; while runs are missing the folder has
@@ -27,34 +29,44 @@ import json
 import re
 import shutil
 import time
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from herdphys.experiments.columns import TIMING
-from herdphys.experiments.compare_plan import (
+from herdphys.experiments.batch.columns import TIMING
+from herdphys.experiments.batch.executors import Executor
+from herdphys.experiments.batch.plan import merge_in_order
+from herdphys.experiments.batch.results import Row, format_cell, write_summary
+from herdphys.experiments.batch.runner import executor_for
+from herdphys.experiments.batch.sweep import RunFunction, SweepResult, run_one, run_sweep
+from herdphys.experiments.compare.paired import (
+    COLUMNS,
+    CONTRAST_COLUMNS,
+    Pair,
+    Paired,
+    paired,
+    pairs_of,
+)
+from herdphys.experiments.compare.plan import (
     IDENTITY,
     MAPS_DIR,
     VARIANT_KEY,
     ComparePlan,
 )
-from herdphys.experiments.executors import Executor, make_executor
-from herdphys.experiments.paired import COLUMNS, Pair, Paired, paired, pairs_of
-from herdphys.experiments.plan import merge_in_order
-from herdphys.experiments.results import Row, format_cell, write_summary
-from herdphys.experiments.sweep import RunFunction, SweepResult, run_one, run_sweep
-from herdphys.experiments.variants import ALL
+from herdphys.experiments.compare.variants import ALL
+from herdphys.io.out_folder import check_out_folder, make_out_folder
 from herdphys.io.record import atomic_write_text, write_json
 from herdphys.schema.errors import UsageError
 
 COMPARE_FILE = "compare.json"
 RUNS_FILE = "runs.csv"
 PAIRED_FILE = "paired.csv"
+CONTRASTS_FILE = "contrasts.csv"
 REPORT_FILE = "report.md"
 FIGURES_DIR = "figures"
 SWEEPS_DIR = "sweeps"
-OUTPUTS = (RUNS_FILE, PAIRED_FILE, REPORT_FILE, "compare.md", "report.json")
+OUTPUTS = (RUNS_FILE, PAIRED_FILE, CONTRASTS_FILE, REPORT_FILE, "compare.md", "report.json")
 """Written when every run is done (the last two by the study commands): taken away while
 runs are missing."""
 FOLDERS = (FIGURES_DIR, SWEEPS_DIR, MAPS_DIR)
@@ -71,6 +83,8 @@ class CompareResult:
     failed: int
     elapsed_s: float
     executor: str
+    contrasts: list[Paired] = field(default_factory=list)
+    """The file's contrasts, each pair of variants paired (empty when it has none)."""
 
     @property
     def runs_per_second(self) -> float | None:
@@ -92,16 +106,9 @@ def folder_names(plan: ComparePlan) -> dict[str, str]:
 def check_compare_folder(folder: Path, plan: ComparePlan, force: bool) -> None:
     """Refuse a folder that holds another comparison (or is not a comparison's) unless
     ``force``: before anything is written."""
-    if folder.exists() and not folder.is_dir():
-        raise UsageError(f"--out {folder}: exists and is not a folder")
-    if force or not folder.exists():
+    if not check_out_folder(folder, force, COMPARE_FILE) or force:
         return
     meta = folder / COMPARE_FILE
-    if not meta.exists():
-        if any(folder.iterdir()):
-            raise UsageError(f"--out {folder}: folder is not empty and holds no "
-                             f"{COMPARE_FILE} (use --force to write into it)")
-        return
     try:
         old = json.loads(meta.read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:
@@ -145,10 +152,7 @@ def prepare_folder(folder: Path, plan: ComparePlan, force: bool) -> None:
         for name in (SWEEPS_DIR, MAPS_DIR):
             if (folder / name).is_dir():
                 shutil.rmtree(folder / name)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"--out {folder}: cannot create folder: {exc.strerror}") from None
+    make_out_folder(folder)
     for name in OUTPUTS:
         (folder / name).unlink(missing_ok=True)
     if (folder / FIGURES_DIR).is_dir():
@@ -167,67 +171,64 @@ def run_compare(plan: ComparePlan, out: Path | None, *, executor: str | Executor
                 command: str = "", report_name: str = REPORT_FILE,
                 figures: bool = True) -> CompareResult:
     """Run (or resume) every world's sweep and write the outputs (``out=None``: in memory).
-    ``report_name`` is the report's file name (the studies keep ``report.md`` for their own).
+    ``report_name`` is the report's file name (``report.md`` unless told).
     """
-    from herdphys.experiments.compare_report import render
+    from herdphys.experiments.compare.report import render
 
     if out is not None:
         check_compare_folder(out, plan, force)
         prepare_folder(out, plan, force)
     folders = folder_names(plan)
-    owned = executor is None or isinstance(executor, str)
-    ex = make_executor(executor, workers)
     results: dict[str, SweepResult] = {}
     start = time.perf_counter()
-    try:
+    with executor_for(executor, workers) as ex:
         for world in plan.worlds:
             if log is not None:
                 log(f"compare: {world.name} ({world.plan.size} runs)")
             folder = out / SWEEPS_DIR / folders[world.name] if out is not None else None
             results[world.name] = run_sweep(world.plan.world_path, plan=world.plan, out=folder,
                                             executor=ex, progress=progress, run=run, log=log)
-    except BaseException:
-        if owned:
-            ex.close(abort=True)
-        raise
-    if owned:
-        ex.close()
     elapsed = time.perf_counter() - start
     table = paired_table(plan, results)
+    contrasts = paired_table(plan, results, plan.contrasts) if plan.contrasts else []
     result = CompareResult(plan, out, results, table, sum(r.ran for r in results.values()),
-                           sum(r.failed for r in results.values()), elapsed, ex.description)
+                           sum(r.failed for r in results.values()), elapsed, ex.description,
+                           contrasts)
     if out is not None:
         write_runs(out / RUNS_FILE, plan, results)
         write_paired(out / PAIRED_FILE, table)
+        if contrasts:
+            write_paired(out / CONTRASTS_FILE, contrasts, CONTRAST_COLUMNS)
         if figures:
-            from herdphys.experiments.compare_plots import write_figures
+            from herdphys.experiments.compare.plots import write_figures
 
             write_figures(out / FIGURES_DIR, plan, table)
         rows = {name: r.text_rows for name, r in results.items()}
         atomic_write_text(out / report_name, render(plan, table, rows, command,
-                                                    figures=FIGURES_DIR if figures else None))
+                                                    figures=FIGURES_DIR if figures else None,
+                                                    contrasts=contrasts))
     return result
 
 
-def paired_table(plan: ComparePlan, results: dict[str, SweepResult]) -> list[Paired]:
-    """Every (world, variant, metric) against the baseline, world by world, then pooled."""
+def paired_table(plan: ComparePlan, results: dict[str, SweepResult],
+                 sides: Sequence[tuple[str, str]] | None = None) -> list[Paired]:
+    """Every (world, variant, metric) against the baseline, world by world, then pooled;
+    with ``sides``, each ``(variant, against)`` pair instead (the file's contrasts)."""
+    if sides is None:
+        sides = [(v, plan.baseline) for v in plan.variants if v != plan.baseline]
     out: list[Paired] = []
-    pooled: dict[tuple[str, str], list[Pair]] = {}
+    pooled: dict[tuple[str, str, str], list[Pair]] = {}
     for world in plan.worlds:
         rows = results[world.name].text_rows
-        for variant in plan.variants:
-            if variant == plan.baseline:
-                continue
+        for variant, against in sides:
             for metric in plan.metrics:
-                pairs = pairs_of(rows, world.name, plan.baseline, variant, metric,
-                                 key=VARIANT_KEY)
-                pooled.setdefault((variant, metric), []).extend(pairs)
-                out.append(paired(world.name, variant, metric, pairs))
-    for variant in plan.variants:
-        if variant == plan.baseline:
-            continue
+                pairs = pairs_of(rows, world.name, against, variant, metric, key=VARIANT_KEY)
+                pooled.setdefault((variant, against, metric), []).extend(pairs)
+                out.append(paired(world.name, variant, metric, pairs, against))
+    for variant, against in sides:
         for metric in plan.metrics:
-            out.append(paired(ALL, variant, metric, pooled.get((variant, metric), [])))
+            out.append(paired(ALL, variant, metric, pooled.get((variant, against, metric), []),
+                              against))
     return out
 
 
@@ -253,14 +254,14 @@ def write_runs(path: Path, plan: ComparePlan, results: dict[str, SweepResult]) -
     write_summary(path, header, rows)
 
 
-def write_paired(path: Path, table: list[Paired]) -> None:
-    rows = [{name: format_cell(value) for name, value in p.row().items()} for p in table]
-    write_summary(path, COLUMNS, rows)
+def write_paired(path: Path, table: list[Paired], columns: Sequence[str] = COLUMNS) -> None:
+    rows = [{name: format_cell(getattr(p, name)) for name in columns} for p in table]
+    write_summary(path, columns, rows)
 
 
 def read_paired(path: Path) -> list[dict[str, Any]]:
     """``paired.csv`` as rows of values (numbers parsed back), for scripts and tests."""
-    from herdphys.experiments.results import parse_cell, read_csv
+    from herdphys.experiments.batch.results import parse_cell, read_csv
 
-    return [{k: (v if k in ("world", "variant", "metric", "worst_world", "better")
+    return [{k: (v if k in ("world", "variant", "against", "metric", "worst_world", "better")
                  else parse_cell(v)) for k, v in row.items()} for row in read_csv(path)]

@@ -2,9 +2,10 @@
 
 Each table has a row per variant and a column per metric; the baseline's row gives its means,
 each variant's cell its mean over the seeds paired with the baseline and, in brackets, the
-paired difference with its 95% interval (:mod:`herdphys.experiments.paired`). A difference
+paired difference with its 95% interval (:mod:`herdphys.experiments.compare.paired`). A difference
 whose interval excludes 0 is bold, with ✓ where it is better and ✗ where worse (for a metric
-that has a better direction).
+that has a better direction). The file's contrasts (pairs of variants, such as a unicycle
+against a holonomic robot on the same ground) follow, read the same way.
 """
 
 from __future__ import annotations
@@ -14,14 +15,14 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from herdphys.experiments.paired import Paired, value
-from herdphys.experiments.plan import shown_path
-from herdphys.experiments.stats import summarize
-from herdphys.experiments.variants import ALL, Partial
+from herdphys.experiments.batch.plan import shown_path
+from herdphys.experiments.batch.stats import summarize
+from herdphys.experiments.compare.paired import Paired, value
+from herdphys.experiments.compare.variants import ALL, Partial
 
 if TYPE_CHECKING:
-    from herdphys.experiments.compare_plan import ComparePlan
-    from herdphys.experiments.results import Row
+    from herdphys.experiments.batch.results import Row
+    from herdphys.experiments.compare.plan import ComparePlan
 
 Rows = Mapping[str, Sequence["Row"]]
 """Each world's runs (``results.csv`` rows of text cells), by world name."""
@@ -72,18 +73,22 @@ def _names(worlds: Sequence[str], most: int = 3) -> str:
     return ", ".join(worlds) if len(worlds) <= most else f"{len(worlds)} worlds"
 
 
+def _sides(plan: ComparePlan, table: Sequence[Paired]) -> list[tuple[str, str]]:
+    """The pairs ``(variant, against)`` of a table, in its order."""
+    return list(dict.fromkeys((p.variant, p.against or plan.baseline) for p in table))
+
+
 def everywhere(plan: ComparePlan, table: Sequence[Paired]) -> list[str]:
-    """One sentence per variant: what its paired differences agree on across the worlds."""
-    by = {(p.world, p.variant, p.metric): p for p in table}
+    """One sentence per variant (or contrast): what its paired differences agree on across
+    the worlds."""
+    by = {(p.world, p.variant, p.against or plan.baseline, p.metric): p for p in table}
     worlds = [w.name for w in plan.worlds]
     lines = []
-    for variant in plan.variants:
-        if variant == plan.baseline:
-            continue
+    for variant, against in _sides(plan, table):
         agreed, unclear, mixed, identical = [], [], [], []
         for metric in plan.metrics:
-            cells = [by[(w, variant, metric)] for w in worlds
-                     if by[(w, variant, metric)].n >= 2]
+            cells = [by[(w, variant, against, metric)] for w in worlds
+                     if by[(w, variant, against, metric)].n >= 2]
             if not cells:
                 continue
             verdicts = {c.verdict for c in cells}
@@ -95,7 +100,7 @@ def everywhere(plan: ComparePlan, table: Sequence[Paired]) -> list[str]:
                 (verdict,) = verdicts
                 word = "lower" if (cells[0].diff_mean or 0.0) < 0 else "higher"
                 what = word if verdict in ("higher", "lower") else f"{word} ({verdict})"
-                pooled = by[(ALL, variant, metric)]
+                pooled = by[(ALL, variant, against, metric)]
                 lines_where = "" if len(cells) == len(worlds) else \
                     f" on the {len(cells)} worlds where it has values"
                 agreed.append(f"`{metric}` {what}{lines_where}, pooled {difference(pooled)}")
@@ -116,14 +121,16 @@ def everywhere(plan: ComparePlan, table: Sequence[Paired]) -> list[str]:
         if unclear:
             parts.append(f"no difference the seeds can tell anywhere in {', '.join(unclear)}")
         if identical:
-            parts.append(f"identical to the baseline on every seed in {', '.join(identical)}")
+            parts.append(f"identical to {'the baseline' if against == plan.baseline else against}"
+                         f" on every seed in {', '.join(identical)}")
         text = ". ".join(p[0].upper() + p[1:] for p in parts) if parts else \
             "No metric has paired values"
-        same = [by[(w, variant, m)] for w in worlds for m in plan.metrics]
+        same = [by[(w, variant, against, m)] for w in worlds for m in plan.metrics]
         if any(c.n for c in same) and all(c.n == 0 or c.identical for c in same):
-            text = "Identical to the baseline on every seed of every world, 0 [0, 0] on " \
-                   "every metric (the runs are paired)"
-        lines.append(f"**{variant}** against **{plan.baseline}**: {text}.")
+            text = (f"Identical to {'the baseline' if against == plan.baseline else against} "
+                    "on every seed of every world, 0 [0, 0] on every metric (the runs are "
+                    "paired)")
+        lines.append(f"**{variant}** against **{against}**: {text}.")
     return lines
 
 
@@ -185,9 +192,49 @@ def world_table(plan: ComparePlan, rows: Rows, world: str, table: Sequence[Paire
     return lines
 
 
+def contrast_table(plan: ComparePlan, world: str, contrasts: Sequence[Paired]) -> list[str]:
+    """A row per contrast ``variant - against`` on one world: each metric's mean of
+    ``against`` and of ``variant`` over their paired seeds, and the paired difference."""
+    by = {(p.variant, p.against, p.metric): p for p in contrasts if p.world == world}
+    lines = ["| variant - against | " + " | ".join(f"`{m}`" for m in plan.metrics) + " |",
+             "|---|" + "---:|" * len(plan.metrics)]
+    seeds = plan.seeds * (len(plan.worlds) if world == ALL else 1)
+    for variant, against in plan.contrasts:
+        cells = []
+        for metric in plan.metrics:
+            p = by[(variant, against, metric)]
+            if p.n == 0:
+                cells.append("–")
+                continue
+            cell = f"{num(p.baseline_mean)} → {num(p.variant_mean)}<br>{difference(p)}"
+            if p.n != seeds:
+                cell += f" (n = {p.n})"
+            cells.append(cell)
+        lines.append(f"| {variant} - {against} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def contrast_lines(plan: ComparePlan, contrasts: Sequence[Paired]) -> list[str]:
+    """The report's section on the file's contrasts (none when it names none)."""
+    if not contrasts:
+        return []
+    lines = ["## Contrasts", "",
+             "Pairs of variants the file names, paired by seed as every variant is with the "
+             "baseline: each cell is the mean of `against` → the mean of `variant` over their "
+             "paired seeds and, under it, the mean per-seed difference (variant - against) "
+             "with its 95% interval (contrasts.csv has every column of paired.csv).", "",
+             " ".join(everywhere(plan, contrasts)), ""]
+    worlds = [*(w.name for w in plan.worlds), *([ALL] if len(plan.worlds) > 1 else [])]
+    for world in worlds:
+        lines += [f"### {'All worlds pooled' if world == ALL else world}", "",
+                  *contrast_table(plan, world, contrasts), ""]
+    return lines
+
+
 def render(plan: ComparePlan, table: Sequence[Paired], rows: Rows, command: str,
-           figures: str | None = "figures") -> str:
-    """The whole report (see the module's docs) from the paired table and the runs."""
+           figures: str | None = "figures", contrasts: Sequence[Paired] = ()) -> str:
+    """The whole report (see the module's docs) from the paired table and the runs, and the
+    file's contrasts after the worlds' tables."""
     failed = {w: sum(1 for r in world_rows if r["status"] != "ok")
               for w, world_rows in rows.items()}
     n_worlds, n_variants = len(plan.worlds), len(plan.variants)
@@ -224,8 +271,11 @@ def render(plan: ComparePlan, table: Sequence[Paired], rows: Rows, command: str,
             if failed[world]:
                 lines += [f"{failed[world]} runs failed (their rows in runs.csv say why).", ""]
         lines += [*world_table(plan, rows, world, table), ""]
+    lines += contrast_lines(plan, contrasts)
     files = ["`runs.csv` (every run)", "`paired.csv` (every difference, with its sign test "
              "and worst seed)"]
+    if contrasts:
+        files.append("`contrasts.csv` (the contrasts' differences)")
     if figures is not None:
         files.append(f"`{figures}/` (a figure per metric)")
     lines += ["Files: " + ", ".join(files) + ".", ""]

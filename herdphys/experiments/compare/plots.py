@@ -11,13 +11,13 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from herdphys.experiments.paired import Paired
-from herdphys.experiments.variants import ALL
+from herdphys.experiments.compare.paired import Paired
+from herdphys.experiments.compare.variants import ALL
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from herdphys.experiments.compare_plan import ComparePlan
+    from herdphys.experiments.compare.plan import ComparePlan
 
 MARKERS = "osD^vP*Xh<>"
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from herdphys.experiments.findings import BODY_METRICS, PAIRED_METRICS, STUDY_METRICS
+from herdphys.experiments.paper.findings import BODY_METRICS, PAIRED_METRICS, STUDY_METRICS
 
 SECTIONS = (
     ("fig1", "Fig. 1: the pair force"),

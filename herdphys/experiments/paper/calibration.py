@@ -9,7 +9,7 @@ from ``warmup`` (the herd starts at rest and needs ~5 velocity time constants, `
 a)`` = 71 s, to reach its walking speed) to the stop. Per ``n`` the speeds are averaged over
 the seeds, and ``v_n = slope * n + intercept`` is fitted to the means (Fig. 7).
 
-Seeds: run ``k`` of every ``n`` uses :func:`herdphys.experiments.plan.derive_seed` of the
+Seeds: run ``k`` of every ``n`` uses :func:`herdphys.experiments.batch.plan.derive_seed` of the
 world's seed and ``k``, as a sweep does, so the same starts are used for every ``n``.
 
 For comparison, a herd far from stationary leaders walks at ``n theta1 / (m (1 - a))``
@@ -20,17 +20,21 @@ over its m members, and damping a turns a steady push into a speed. Closer in, t
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from herdphys.engine.sim import Simulation
-from herdphys.experiments.executors import Executor, make_executor
-from herdphys.experiments.plan import derive_seed
-from herdphys.experiments.stats import t_quantile_975
+from herdphys.experiments.batch.executors import Executor
+from herdphys.experiments.batch.plan import derive_seed
+from herdphys.experiments.batch.runner import Kept, run_tasks
+from herdphys.experiments.batch.stats import t_quantile_975
 from herdphys.model.prediction import PAPER_INTERCEPT, PAPER_SLOPE
 from herdphys.schema.errors import UsageError
 from herdphys.schema.world import World
@@ -232,37 +236,43 @@ def plan_tasks(worlds: dict[int, World], runs: int, stop_distance: float) -> lis
     return tasks
 
 
+def task_key(task: Task) -> str:
+    """A task's name in a :class:`~herdphys.experiments.batch.runner.Kept` file."""
+    return Kept.key((task.n, task.seed_index))
+
+
 def calibrate(worlds: dict[int, World], runs: int = DEFAULT_RUNS,
               stop_distance: float = STOP_DISTANCE, workers: int | None = None,
               progress: Callable[[Curve], None] | None = None,
-              executor: Executor | None = None) -> Calibration:
-    """Run every (n, seed) and collect the curves, in (n, seed) order whatever the workers.
+              executor: str | Executor | None = None,
+              kept: Kept[Curve] | None = None) -> Calibration:
+    """Run every (n, seed) and collect the curves, in (n, seed) order whatever the executor,
+    so the fit (and ``calibration.json``) is the same bits on any of them.
 
     ``worlds`` maps each n to its calibration world (n robots, leaders held, mode set).
-    ``executor``: run on it (and leave it open) instead of a pool of ``workers`` processes,
-    so a caller running several experiments starts its workers once.
+    ``executor``: ``processes`` (the default, ``workers`` of them), ``serial``, ``dask-local``,
+    ``dask://HOST:PORT``, or an :class:`Executor` to run on and leave open (a caller running
+    several experiments starts its workers once). ``kept`` holds the curves an interrupted
+    calibration finished (they are not run again) and gets each new one as it finishes.
     """
     if not worlds:
         raise ValueError("no numbers of leaders to calibrate")
     first = next(iter(worlds.values()))
     tasks = plan_tasks(worlds, runs, stop_distance)
-    owned = executor is None
-    ex = make_executor("processes", workers) if executor is None else executor
-    curves: dict[tuple[int, int], Curve] = {}
-    try:
-        for task, curve, error in ex.map_unordered(separation_curve, tasks):
-            if error is not None:
-                raise error
-            curves[(task.n, task.seed_index)] = curve
-            if progress is not None:
-                progress(curve)
-    except BaseException:
-        if owned:
-            ex.close(abort=True)
-        raise
-    if owned:
-        ex.close()
-    ordered = [curves[(t.n, t.seed_index)] for t in tasks]
+    done = {} if kept is None else {k: c for t in tasks
+                                    if (c := kept.get(k := task_key(t))) is not None}
+    todo = [t for t in tasks if task_key(t) not in done]
+
+    def each(task: Task, curve: Curve) -> None:
+        if kept is not None:
+            kept.add(task_key(task), curve)
+        if progress is not None:
+            progress(curve)
+
+    for task, curve in zip(todo, run_tasks(separation_curve, todo, executor=executor,
+                                           workers=workers, each=each), strict=True):
+        done[task_key(task)] = curve
+    ordered = [done[task_key(t)] for t in tasks]
     return Calibration(
         world=first.name,
         mode=first.mode,
@@ -275,6 +285,32 @@ def calibrate(worlds: dict[int, World], runs: int = DEFAULT_RUNS,
         theta1=first.herd.model.theta1,
         damping=first.herd.model.damping,
     )
+
+
+def curve_data(curve: Curve) -> dict[str, Any]:
+    """A curve as JSON data, exactly (every float as its shortest repr)."""
+    return {"n": curve.n, "seed_index": curve.seed_index, "seed": curve.seed,
+            "t": curve.t.tolist(), "separation": curve.separation.tolist(),
+            "reached_stop": curve.reached_stop, "speed": curve.speed,
+            "fit_points": curve.fit_points}
+
+
+def curve_from(data: dict[str, Any]) -> Curve:
+    """The curve :func:`curve_data` wrote, the same bits."""
+    return Curve(int(data["n"]), int(data["seed_index"]), int(data["seed"]),
+                 np.array(data["t"], dtype=float), np.array(data["separation"], dtype=float),
+                 bool(data["reached_stop"]), float(data["speed"]), int(data["fit_points"]))
+
+
+def kept_curves(path: Path, worlds: dict[int, World], runs: int,
+                stop_distance: float) -> Kept[Curve]:
+    """The file that keeps a calibration's finished curves, named by what decides them (the
+    worlds, the runs per n and the stop distance), so another calibration's is refused."""
+    worlds_text = json.dumps([[n, w.model_dump(mode="json")] for n, w in worlds.items()],
+                             sort_keys=True)
+    identity = {"herdphys_calibration_runs": 1, "runs": runs, "stop_distance": stop_distance,
+                "worlds_sha256": hashlib.sha256(worlds_text.encode()).hexdigest()}
+    return Kept(path, identity, curve_data, curve_from)
 
 
 def curves_csv(calibration: Calibration) -> str:
