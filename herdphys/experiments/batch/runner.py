@@ -56,7 +56,9 @@ def run_tasks(function: Callable[[T], R], tasks: Sequence[T], *,
     finishes, in the order they finish."""
     if not tasks:
         return []
-    place = {id(task): k for k, task in enumerate(tasks)}
+    places: dict[int, list[int]] = {}   # by identity: a task may be in the list twice
+    for k, task in enumerate(tasks):
+        places.setdefault(id(task), []).append(k)
     values: list[Any] = [None] * len(tasks)
     with executor_for(executor, workers) as ex:
         for task, value, error in ex.map_unordered(function, tasks):
@@ -64,7 +66,7 @@ def run_tasks(function: Callable[[T], R], tasks: Sequence[T], *,
                 if failed is None:
                     raise error
                 value = failed(task, error)
-            values[place[id(task)]] = value
+            values[places[id(task)].pop(0)] = value
             if each is not None:
                 each(task, value)
     return values
