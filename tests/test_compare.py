@@ -427,4 +427,8 @@ def test_a_plugin_metric_declares_which_way_is_better_and_compare_reads_it():
             return 1.0
 
     register_metric(Calmness)
-    assert better("calmness_declared_higher") == "higher"
+    try:
+        assert better("calmness_declared_higher") == "higher"
+    finally:   # no later run of the process reports it
+        from herdphys.engine.reporter import METRICS
+        METRICS.remove("calmness_declared_higher")

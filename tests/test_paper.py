@@ -183,7 +183,7 @@ def test_a_broken_world_file_stops_it_before_the_folder_is_made(tmp_path):
 
 def test_a_run_that_stops_halfway_leaves_no_report_even_over_a_finished_one(
         tmp_path, monkeypatch, capsys):
-    from herdphys.experiments import paper
+    from herdphys.experiments.paper import run as paper
     from herdphys.schema.errors import SimulationError
 
     out = tmp_path / "out"
