@@ -33,9 +33,11 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "compare": ("herdphys.commands.compare",
                 "every variant against a baseline on many worlds, paired by seed"),
     "layer-study": ("herdphys.commands.layer_study",
-                    "every method with and without each collision-aware layer, paired by seed"),
+                    "compare layers under its old name: every method with and without each "
+                    "collision-aware layer"),
     "robot-study": ("herdphys.commands.robot_study",
-                    "the paper's methods with unicycle robots and mud, paired by seed"),
+                    "compare robots under its old name: the paper's methods with unicycles "
+                    "and mud"),
     "plan": ("herdphys.commands.plan", "plan a world's path and show it, without running"),
     "map": ("herdphys.commands.map", "write a generated, solvable world: map random --seed N ..."),
 }
