@@ -24,8 +24,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from herdphys.engine.contacts import ContactLog
 from herdphys.engine.sim import Simulation
-from herdphys.experiments.compare_plan import plan_compare
-from herdphys.experiments.variants import load_variants
+from herdphys.experiments.compare.plan import plan_compare
+from herdphys.experiments.compare.variants import load_variants
 from herdphys.run import run_world
 
 HEADER = ("| variant | reached | time to goal (s) | strikes | by the leader | by the followers | "
