@@ -111,3 +111,52 @@ def test_aims_are_on_the_map_and_the_robot_is_kept_there() -> None:
     assert Simulation(world).controller.keeps_robots_on_map
     raw = by_the_north_edge(edge=False)
     assert not Simulation(parse_world(raw, "edge.yaml")).controller.keeps_robots_on_map
+
+
+def half_followers_by_the_north_edge(edge: bool | None, seed: int) -> dict[str, Any]:
+    """The same field with half the sheep followers (they walk to a robot within 65 m, the
+    others flee it), for ``lead_herd``; ``edge`` None: its default."""
+    raw = by_the_north_edge("lead_herd", edge=bool(edge))
+    if edge is None:
+        del raw["controller"]["edge"]
+    raw["herd"]["robots_as"] = {"mixed": {"followers": 0.5}}
+    raw["time"]["duration"] = 1500
+    raw["seed"] = seed
+    return raw
+
+
+def test_lead_herd_keeps_a_mixed_herd_nearer_the_map_by_default() -> None:
+    """Its default: the robot leads the followers in and herds the evaders, going round the
+    herd rather than pushing it over the side; with Strömbom's rules as written the evaders
+    spend more than twice the cow-seconds off the map. Four seeds (about 2 s), because a
+    mixed herd's runs differ much from seed to seed and the rules do not keep every stray
+    on (docs/shepherding.md; here 2 of the 4 reach the goal within 1 500 s with them, 3
+    without)."""
+    seeds = range(4)
+    on = [outcome(half_followers_by_the_north_edge(None, seed)) for seed in seeds]
+    off = [outcome(half_followers_by_the_north_edge(False, seed)) for seed in seeds]
+    assert all(m["robot_outside_map_seconds"] == 0.0 for m in on)
+    outside_on = sum(m["cows_outside_map_seconds"] for m in on)
+    outside_off = sum(m["cows_outside_map_seconds"] for m in off)
+    assert 2.0 * outside_on < outside_off
+
+
+def test_a_lead_herd_robot_by_the_stray_it_collects_does_not_go_round_the_herd() -> None:
+    """The round rule governs every driving robot and every collecting robot whose stray is
+    farther from it than the driving offset; a stray nearer it, far from the herd, is a cow
+    that walked out to it: the robot stands for it, to lead it."""
+    from herdphys.controllers.collect_drive import COLLECT, DRIVE
+    from herdphys.controllers.lead_herd import LeadHerd
+    from herdphys.engine.sim import Simulation
+
+    raw = by_the_north_edge("lead_herd")
+    raw["robots"] = {"count": 3, "start": {"center": [100.0, 110.0], "radius": 10.0}}
+    controller = Simulation(parse_world(raw, "edge.yaml")).controller
+    assert isinstance(controller, LeadHerd)
+    offset = controller.lengths.drive_offset
+    robots = np.array([[100.0, 100.0], [60.0, 100.0], [140.0, 100.0]])
+    controller.modes[:] = (DRIVE, COLLECT, COLLECT)
+    controller.strays[:] = ([0.0, 0.0],                        # a driver's row is not read
+                            [60.0 + 0.5 * offset, 100.0],      # beside its robot
+                            [140.0, 100.0 + 2.0 * offset])     # well away from it
+    assert controller.goes_round(robots).tolist() == [True, False, True]

@@ -255,6 +255,8 @@ class CollectDrive(Controller):
         self.modes = np.full(n, DRIVE, dtype=np.int64)
         self.aims = np.zeros((n, 2))
         """Each robot's point this step (for tests and drawings)."""
+        self.strays = np.zeros((n, 2))
+        """The cow each collecting robot is after this step (a driving robot's row is stale)."""
         goal = context.geometry.goal
         self.edge = (HerdingEdge(context.world, self.target.goal) if spec.edge and goal
                      is not None else None)
@@ -321,6 +323,7 @@ class CollectDrive(Controller):
                 self.aims[k] = (cows[far, 0] + L.collect_offset * ux,
                                 cows[far, 1] + L.collect_offset * uy)
                 self.modes[k] = COLLECT
+                self.strays[k] = cows[far]
             else:
                 a = float(self.slot_angles[rank[k]])
                 ca, sa = math.cos(a), math.sin(a)
@@ -363,12 +366,14 @@ class CollectDrive(Controller):
         self.telemetry[1] = float(np.count_nonzero(near))
 
     def heads(self, state: SimState, near: np.ndarray, mine: np.ndarray,
-              out: np.ndarray, around: bool = False) -> None:
+              out: np.ndarray, around: bool | np.ndarray = False) -> None:
         """Commands for the robots in ``mine``: toward their aim at ``speed`` with noise,
-        slowed to ``near_speed`` near a cow; with ``around``, round the herd (at ``speed``)
-        while a robot's push on it runs toward a side it is near (the map's edge)."""
+        slowed to ``near_speed`` near a cow; with ``around`` (every robot, or those of a mask),
+        round the herd (at ``speed``) while a robot's push on it runs toward a side it is near
+        (the map's edge)."""
         L, dt = self.lengths, self.dt
-        pushed = around and (self.push[0] != 0.0 or self.push[1] != 0.0)
+        pushed = self.push[0] != 0.0 or self.push[1] != 0.0
+        rounds = np.broadcast_to(np.asarray(around, dtype=bool), (self.n,)) & pushed
         radius = (self.edge.round_radius(L.spread_limit, L.stop_distance)
                   if self.edge is not None else 0.0)
         for k in np.flatnonzero(mine):
@@ -377,7 +382,7 @@ class CollectDrive(Controller):
             dx, dy = ax - rx, ay - ry
             gap = math.hypot(dx, dy)
             way = (HerdingEdge.round_heading((rx, ry), self.center, (ax, ay), self.push, radius)
-                   if pushed else None)
+                   if rounds[k] else None)
             if way is not None:
                 hx, hy = way
                 gap, speed = math.inf, L.speed

@@ -24,7 +24,8 @@ is herded to the bit as the paper's rules herd it.
   the collected herd and its stop rules); where the circle crosses the edge the robot runs
   along the edge, between the herd and the side, pushing the herd in. It goes the shorter
   way round to its aim, at its full speed (it does not stand there, as a robot pushing the
-  herd out would), until its push no longer runs toward the side.
+  herd out would), until its push no longer runs toward the side. ``lead_herd`` exempts a robot collecting a stray within the driving offset of it: in a
+  mixed herd that is a cow that walked out to it, which it stands for and leads.
 * **The robot stays on the map**: every aim is moved onto the map (a robot's radius inside it
   in contact mode), and the simulation cuts any command that would still cross a side
   (``Controller.keeps_robots_on_map``).

@@ -18,7 +18,9 @@ stops near, only the cows still out.
   ``lead_speed`` (the 2026 leader walks at 0.9 of a sheep's step, so its followers keep up).
   The other robots keep the world's formation about it, as in the paper.
 * **Nobody follows: herd.** Every robot runs ``collect_drive`` (Strömbom 2014, with its
-  sectors for several robots) on the cows not yet delivered.
+  sectors for several robots) on the cows not yet delivered, with its rules for the map's
+  edge (``edge``, :mod:`herdphys.controllers.herding_edge`), but for a robot collecting a
+  stray beside it, which stands for the stray to come instead of going round the herd.
 
 ``strategy: lead`` is the 2026 paper's lead-only robot instead: when nobody follows, the
 leader walks to the herd centre (at the herding speed) to be found, stopping half a follow
@@ -36,6 +38,8 @@ from pydantic import Strict
 
 from herdphys.controllers.base import Context, register
 from herdphys.controllers.collect_drive import (
+    COLLECT,
+    DRIVE,
     CollectDrive,
     CollectDriveSpec,
     Lengths,
@@ -82,13 +86,12 @@ class LeadHerdSpec(CollectDriveSpec):
     hold, the 2026 code's rule (its delivered sheep are removed and cannot follow), and what
     a herd whose delivered cows leave it (``herd.model.delivered: leave``) gets."""
 
-    edge: Annotated[bool, Strict()] = False
-    """The herding half's edge rules, as ``collect_drive``'s (docs/shepherding.md), off by
-    default: where some cows follow, the herd centre lies between the followers by the robot
-    and the evaders away from it, the robot leading its followers pushes the evaders toward
-    the far side, and the rules, which keep the robot from coming at them from inside,
-    lost ``worlds/strombom-mixed.yaml``'s herd on 5 seeds of 5. On a herd that only flees,
-    ``true`` keeps it on the map as ``collect_drive``'s do."""
+    edge: Annotated[bool, Strict()] = True
+    """The herding half's edge rules, as ``collect_drive``'s (docs/shepherding.md), but for
+    one: a robot collecting a stray within the driving offset of it does not go round the
+    herd (:meth:`LeadHerd.goes_round`). In a mixed herd the cows that walk out to the robot
+    are its strays, and going round the herd for them took it away from them and left the
+    evaders to drift off the map; ``false``: Strömbom's rules on an open plane."""
 
     label: ClassVar[str] = "lead when possible, herd when necessary (Strömbom 2026)"
 
@@ -215,9 +218,21 @@ class LeadHerd(CollectDrive):
         self.lengths = self.lengths_for(len(rest))
         self.aim_at(rest, center, state.robots)
         near = self.near_cows(state, rest) | self.near_center(state.robots, center)
-        self.heads(state, near, np.ones(self.n, dtype=bool), out, around=True)
-        self.telemetry[0] = float(np.count_nonzero(self.modes == 0))
+        self.heads(state, near, np.ones(self.n, dtype=bool), out,
+                   around=self.goes_round(state.robots))
+        self.telemetry[0] = float(np.count_nonzero(self.modes == COLLECT))
         self.telemetry[1] = float(np.count_nonzero(near))
+
+    def goes_round(self, robots: np.ndarray) -> np.ndarray:
+        """Which robots the edge's round rule governs: every driving robot, and a collecting
+        one whose stray is farther from it than the driving offset (``r_a sqrt(N)``, N the
+        cows still out: about their herd's radius). A stray that near its robot,
+        away from the herd, is a cow that walked out to it (a follower): the robot stands for
+        it to come (it stops near a cow) and leads it, where going round the herd would take
+        it away at full speed and leave the cow behind."""
+        gap = self.strays - robots
+        far = np.hypot(gap[:, 0], gap[:, 1]) > self.lengths.drive_offset
+        return np.asarray((self.modes == DRIVE) | far)
 
     def holds(self, gap: np.ndarray, outside: np.ndarray) -> bool:
         """Whether the cows ``outside`` (the goal, and not following the robot; ``gap``:
