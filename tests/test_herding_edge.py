@@ -113,27 +113,25 @@ def test_aims_are_on_the_map_and_the_robot_is_kept_there() -> None:
     assert not Simulation(parse_world(raw, "edge.yaml")).controller.keeps_robots_on_map
 
 
-def half_followers_by_the_north_edge(edge: bool | None, seed: int) -> dict[str, Any]:
+def half_followers_by_the_north_edge(edge: bool, seed: int) -> dict[str, Any]:
     """The same field with half the sheep followers (they walk to a robot within 65 m, the
-    others flee it), for ``lead_herd``; ``edge`` None: its default."""
-    raw = by_the_north_edge("lead_herd", edge=bool(edge))
-    if edge is None:
-        del raw["controller"]["edge"]
+    others flee it), for ``lead_herd``."""
+    raw = by_the_north_edge("lead_herd", edge=edge)
     raw["herd"]["robots_as"] = {"mixed": {"followers": 0.5}}
     raw["time"]["duration"] = 1500
     raw["seed"] = seed
     return raw
 
 
-def test_lead_herd_keeps_a_mixed_herd_nearer_the_map_by_default() -> None:
-    """Its default: the robot leads the followers in and herds the evaders, going round the
+def test_lead_herd_with_the_edge_rules_keeps_a_mixed_herd_nearer_the_map() -> None:
+    """With ``edge: true`` the robot leads the followers in and herds the evaders, going round the
     herd rather than pushing it over the side; with Strömbom's rules as written the evaders
     spend more than twice the cow-seconds off the map. Four seeds (about 2 s), because a
     mixed herd's runs differ much from seed to seed and the rules do not keep every stray
     on (docs/shepherding.md; here 2 of the 4 reach the goal within 1 500 s with them, 3
     without)."""
     seeds = range(4)
-    on = [outcome(half_followers_by_the_north_edge(None, seed)) for seed in seeds]
+    on = [outcome(half_followers_by_the_north_edge(True, seed)) for seed in seeds]
     off = [outcome(half_followers_by_the_north_edge(False, seed)) for seed in seeds]
     assert all(m["robot_outside_map_seconds"] == 0.0 for m in on)
     outside_on = sum(m["cows_outside_map_seconds"] for m in on)

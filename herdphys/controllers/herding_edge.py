@@ -3,9 +3,9 @@
 Strömbom's rules are made for an open plane: the robot pushes the herd away from itself, so
 a robot that comes at the herd from the inside of the map, or stands there, pushes it over
 an open edge, and a collecting point behind a stray by the edge lies beyond it. Three rules,
-on by default (``controller.edge``), keep the herd and the robot on the map. They act only
-where the herd centre is within a band along a side, so a herd that never comes near the edge
-is herded to the bit as the paper's rules herd it.
+on by default for ``collect_drive`` (``controller.edge``), keep the herd and the robot on the
+map. They act only where the herd centre is within a band along a side, so a herd that
+never comes near the edge is herded to the bit as the paper's rules herd it.
 
 * **The band** is Method 3's (:class:`herdphys.model.mapedge.EdgeBand`), with the shepherd's
   own lengths: ``2 f(N)`` wide (``f(N)``, the spread limit, is the radius of a herd the
@@ -24,7 +24,8 @@ is herded to the bit as the paper's rules herd it.
   the collected herd and its stop rules); where the circle crosses the edge the robot runs
   along the edge, between the herd and the side, pushing the herd in. It goes the shorter
   way round to its aim, at its full speed (it does not stand there, as a robot pushing the
-  herd out would), until its push no longer runs toward the side. ``lead_herd`` exempts a robot collecting a stray within the driving offset of it: in a
+  herd out would), until its push no longer runs toward the side. ``lead_herd`` (with
+  ``edge: true``) exempts a robot collecting a stray within the driving offset of it: in a
   mixed herd that is a cow that walked out to it, which it stands for and leads.
 * **The robot stays on the map**: every aim is moved onto the map (a robot's radius inside it
   in contact mode), and the simulation cuts any command that would still cross a side

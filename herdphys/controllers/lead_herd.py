@@ -18,9 +18,9 @@ stops near, only the cows still out.
   ``lead_speed`` (the 2026 leader walks at 0.9 of a sheep's step, so its followers keep up).
   The other robots keep the world's formation about it, as in the paper.
 * **Nobody follows: herd.** Every robot runs ``collect_drive`` (Strömbom 2014, with its
-  sectors for several robots) on the cows not yet delivered, with its rules for the map's
-  edge (``edge``, :mod:`herdphys.controllers.herding_edge`), but for a robot collecting a
-  stray beside it, which stands for the stray to come instead of going round the herd.
+  sectors for several robots) on the cows not yet delivered; with ``edge: true`` with its
+  rules for the map's edge (:mod:`herdphys.controllers.herding_edge`), but for a robot
+  collecting a stray beside it, which stands for the stray to come instead of going round.
 
 ``strategy: lead`` is the 2026 paper's lead-only robot instead: when nobody follows, the
 leader walks to the herd centre (at the herding speed) to be found, stopping half a follow
@@ -86,12 +86,14 @@ class LeadHerdSpec(CollectDriveSpec):
     hold, the 2026 code's rule (its delivered sheep are removed and cannot follow), and what
     a herd whose delivered cows leave it (``herd.model.delivered: leave``) gets."""
 
-    edge: Annotated[bool, Strict()] = True
+    edge: Annotated[bool, Strict()] = False
     """The herding half's edge rules, as ``collect_drive``'s (docs/shepherding.md), but for
     one: a robot collecting a stray within the driving offset of it does not go round the
-    herd (:meth:`LeadHerd.goes_round`). In a mixed herd the cows that walk out to the robot
-    are its strays, and going round the herd for them took it away from them and left the
-    evaders to drift off the map; ``false``: Strömbom's rules on an open plane."""
+    herd (:meth:`LeadHerd.goes_round`); in a mixed herd such a stray is a cow that walked out
+    to it. Off by default: with them a herd that follows is slower, and on generated maps a
+    mixed herd is kept on the map no better than without them (docs/shepherding.md, "What is
+    not done"); on a herd that only flees, ``true`` keeps it on the map as
+    ``collect_drive``'s do."""
 
     label: ClassVar[str] = "lead when possible, herd when necessary (Strömbom 2026)"
 
