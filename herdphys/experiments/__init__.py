@@ -18,7 +18,9 @@ import importlib.abc
 import importlib.machinery
 import sys
 import warnings
+from collections.abc import Callable
 from types import ModuleType
+from typing import Any
 
 MOVED = {f"{__name__}.{old}": f"{__name__}.{new}" for old, new in {
     "sweep": "batch.sweep", "plan": "batch.plan", "executors": "batch.executors",
@@ -41,6 +43,22 @@ def moved(old: str, new: str, stacklevel: int = 3) -> None:
     machinery's frames)."""
     warnings.warn(f"{old} is an old import path: import from {new}", DeprecationWarning,
                   stacklevel=stacklevel)
+
+
+def old_names(package: str, names: frozenset[str]) -> Callable[[str], Any]:
+    """A room package's ``__getattr__`` for the names of the old module it replaced: each is
+    the name in the room's ``run`` module, with a DeprecationWarning the first time."""
+
+    def answer(name: str) -> Any:
+        if name not in names:
+            raise AttributeError(f"module {package!r} has no attribute {name!r}")
+        module = sys.modules[package]
+        value = getattr(importlib.import_module(f"{package}.run"), name)
+        moved(f"{package}.{name}", f"{package}.run.{name}", stacklevel=3)
+        setattr(module, name, value)
+        return value
+
+    return answer
 
 
 class _OldPaths(importlib.abc.MetaPathFinder, importlib.abc.Loader):

@@ -37,9 +37,13 @@ import time
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))   # tools.shared.progress
+
 from herdphys.controllers.base import method_label
+from tools.shared.progress import every_runs
 
 METHODS = ("fixed_gain", "adaptive_gain", "potential_field")
 """The methods benchmarked, in the table's order (each named by its spec's label)."""
@@ -190,14 +194,7 @@ def main(argv: Sequence[str] | None = None) -> int:
              for k in range(args.maps) for mode in args.modes for method in args.methods]
     workers = args.workers or available_cores()
     began = time.perf_counter()
-    finished = 0
-
-    def each(_task: Task, _value: object) -> None:
-        nonlocal finished
-        finished += 1
-        if finished % 20 == 0 or finished == len(tasks):
-            print(f"{finished}/{len(tasks)} runs, {time.perf_counter() - began:.0f} s",
-                  file=sys.stderr, flush=True)
+    each = every_runs(len(tasks))
 
     def failed(task: Task, error: BaseException) -> None:
         print(f"seed {task.seed} {task.mode} {task.method}: {error!r}", file=sys.stderr)

@@ -10,8 +10,7 @@ answered here, with a DeprecationWarning the first time.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from herdphys.experiments import old_names
 
 _OLD = frozenset({
     "COMPARE_FILE", "RUNS_FILE", "PAIRED_FILE", "REPORT_FILE", "FIGURES_DIR", "SWEEPS_DIR",
@@ -21,12 +20,4 @@ _OLD = frozenset({
 """The names the old module ``herdphys.experiments.compare`` had."""
 
 
-def __getattr__(name: str) -> Any:
-    if name not in _OLD:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    from herdphys.experiments import moved
-
-    value = getattr(importlib.import_module(f"{__name__}.run"), name)
-    moved(f"{__name__}.{name}", f"{__name__}.run.{name}", stacklevel=3)
-    globals()[name] = value
-    return value
+__getattr__ = old_names(__name__, _OLD)
