@@ -119,12 +119,62 @@ def test_with_a_pressed_herd_out_of_its_sight_the_leader_steps_back_and_waits():
     assert unblock.telemetry[2] == 0.0
 
 
+def led_on(cows: list[tuple[float, float]], cow_velocity: tuple[float, float],
+           method: str = "fixed_gain") -> tuple[np.ndarray, Simulation]:
+    """The commands of two robots after ``unblock`` (leader at (100, 100) on a path east,
+    commanded 0.3 m/s east and 0.1 m/s north; a follower beside it), with cows at the given
+    places all walking at ``cow_velocity``."""
+    controller: dict = {"method": method, "collision_aware": ["unblock"]}
+    raw = minimal_world(
+        physics={"collisions": True},
+        herd={"positions": [list(c) for c in cows]},
+        robots={"positions": [[100, 100], [100, 106]]},
+        path={"waypoints": [[50, 100], [190, 100]], "bound": 30},
+        goal={"center": [185, 100], "radius": 10},
+        controller=controller)
+    sim = Simulation(parse_world(raw, "led on"))
+    sim.state.cow_velocities[:] = cow_velocity
+    commands = np.array([[0.3, 0.1], [0.35, 0.1]])
+    sim.controller.layers[0].adjust(sim.state, commands)  # type: ignore[attr-defined]
+    return commands, sim
+
+
+def test_a_leader_that_cows_walk_after_faster_than_it_goes_walks_on_ahead_at_their_pace():
+    # A cow 2 m behind (surface gap 0.75 m) walking east at 1 m/s would reach a leader going
+    # 0.3 m/s within a second: the leader's speed along the path becomes the cow's.
+    commands, sim = led_on([(97.0, 100.0)], (1.0, 0.0))
+    np.testing.assert_allclose(commands, [[1.0, 0.1], [1.05, 0.1]])  # the follower keeps its place
+    assert sim.controller.layers[0].telemetry[3] == pytest.approx(0.7)  # type: ignore[attr-defined]
+
+
+def test_cows_ahead_far_behind_or_slower_than_the_leader_leave_its_command_alone():
+    untouched = [[0.3, 0.1], [0.35, 0.1]]
+    ahead, _ = led_on([(103.0, 100.0)], (1.0, 0.0))            # walking away in front
+    far, _ = led_on([(80.0, 100.0)], (1.0, 0.0))               # 18.75 m off: 27 s away
+    slower, _ = led_on([(97.0, 100.0)], (0.2, 0.0))            # never catches up
+    for commands in (ahead, far, slower):
+        np.testing.assert_allclose(commands, untouched)
+
+
+def test_a_method_without_a_way_on_keeps_its_commands_among_cows_walking_after_it():
+    commands, sim = led_on([(97.0, 100.0)], (1.0, 0.0), method="potential_field")
+    assert sim.controller.way_on(sim.state) is None
+    np.testing.assert_allclose(commands, [[0.3, 0.1], [0.35, 0.1]])
+
+
+def test_methods_1_and_2_lead_on_along_their_path_until_its_end():
+    _, sim = led_on([(97.0, 100.0)], (0.0, 0.0))
+    np.testing.assert_allclose(sim.controller.way_on(sim.state), [1.0, 0.0])
+    sim.controller.base.follower.s = 140.0  # type: ignore[attr-defined]
+    assert sim.controller.way_on(sim.state) is None
+
+
 def test_layers_apply_in_order_and_their_telemetry_is_recorded_by_name():
     world = load_world(WORLDS / "crossing.yaml", [
         "time.duration=30", "controller.collision_aware=[unblock, slide, gentle]"])
     sim = Simulation(world)
     assert sim.controller.telemetry_names == (
-        "gain", "unblock_sliding", "unblock_backing_off", "unblock_waiting",
+        "gain", "unblock_sliding", "unblock_backing_off", "unblock_waiting", "unblock_ahead",
         "slide_sliding", "slide_on_trail", "gentle_limited")
     assert [type(layer).__name__ for layer in sim.controller.layers] == [  # type: ignore[attr-defined]
         "Unblock", "Slide", "Gentle"]

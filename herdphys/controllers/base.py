@@ -105,6 +105,14 @@ class Controller(_Built):
     lose it: docs/shepherding.md); a plugin's commands are its own unless it says so. Read once,
     when the simulation is built."""
 
+    def way_on(self, state: SimState) -> np.ndarray | None:
+        """The unit direction in which the method leads the herd on from the leader's place
+        this step, or None where it has none (a method that chooses afresh each step where
+        to go, or a way that has ended). Layers read it to lead on ahead of cows that walk
+        after the leader (``unblock``'s ``keep_ahead``); Methods 1 and 2 give their path's
+        direction at the leader."""
+        return None
+
     def leader_velocity(self, state: SimState) -> tuple[float, float]:
         """The leader's velocity command for this step (m/s)."""
         raise NotImplementedError(f"{type(self).__name__} must define leader_velocity or "
@@ -146,6 +154,10 @@ class Layer(_Built):
     ``telemetry_names`` (recorded as ``<layer name>_<value name>``).
     """
 
+    method: Controller | None = None
+    """The method the layer is stacked on, set when the stack is built: what it declares
+    (:meth:`Controller.way_on`) is the layer's to read; its commands arrive in ``adjust``."""
+
     goes_last: ClassVar[str] = ""
     """Why the layer belongs after every layer without this mark, if it does: what a layer
     after it could undo (``gentle``: no layer after it can speed a robot toward a cow). A
@@ -167,6 +179,8 @@ class Layered(Controller):
         super().__init__(base.spec, context)
         self.base = base
         self.layers = layers
+        for layer in layers:
+            layer.method = base
         self.keeps_robots_on_map = base.keeps_robots_on_map  # type: ignore[misc]
         self.raised_in: Layer | None = None
         """The layer whose ``adjust`` raised, if one did."""
@@ -182,6 +196,9 @@ class Layered(Controller):
         self.base.reset(state)
         for layer in self.layers:
             layer.reset(state)
+
+    def way_on(self, state: SimState) -> np.ndarray | None:
+        return self.base.way_on(state)
 
     def command(self, state: SimState, out: np.ndarray) -> None:
         self.base.command(state, out)

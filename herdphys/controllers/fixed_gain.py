@@ -18,6 +18,8 @@ from herdphys.schema.rows import Telemetry
 from herdphys.schema.world import ControllerSpec, Positive
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from herdphys.model.state import SimState
 
 
@@ -57,6 +59,13 @@ class PathSpeedController(Controller):
 
     def gain(self, state: SimState) -> float:
         raise NotImplementedError
+
+    def way_on(self, state: SimState) -> np.ndarray | None:
+        """The path's direction at the leader's tracked place, until the path's end."""
+        s = self.follower.s
+        if s >= self.path.length:
+            return None
+        return self.path.tangent_at(s)
 
     def leader_velocity(self, state: SimState) -> tuple[float, float]:
         gain = self.gain(state)

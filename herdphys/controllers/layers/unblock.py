@@ -1,5 +1,6 @@
 """``unblock``: a blocked robot slides along what blocks it, then backs off; while the herd is
-pressed against a fence, the leader steps back until the herd sees it past the fence, and waits.
+pressed against a fence, the leader steps back until the herd sees it past the fence, and waits;
+a leader that cows walk after faster than it goes walks on ahead of them.
 
 A robot is blocked when it achieves less than ``metrics.blocked_ratio`` of the velocity its
 drive would give it without contacts (``state.blocked``, ``state.blocked_seconds``). Then:
@@ -20,9 +21,21 @@ on as long before it may wait again). A herd pressed against a fence with its le
 is left to the method. The followers keep their places about the leader: the leader's change
 of command is applied to every robot.
 
+A leader **keeps ahead** of cows that walk after it: where cows behind it (along the way its
+method leads on, :meth:`~herdphys.controllers.base.Controller.way_on`) walk that way faster
+than the leader goes and would reach it within ``keep_ahead`` seconds, the leader's speed
+along the way is raised to the fastest of theirs (at most its drive's ``max_speed``); the
+part of its command across the way is the method's, and the followers keep their places.
+Only a method that declares a way on is led on so (the paper's Methods 1 and 2, along their
+path); one that chooses afresh each step where to go keeps its own commands.
+
 Why this design: pushing harder never frees a robot from a crowd or a fence; sliding costs
 least, backing off frees it from a dead end; and a leader that keeps pulling a herd into a
-fence only presses it harder, where one in its sight leads it round.
+fence only presses it harder, where one in its sight leads it round. A leader that slows for
+a herd that walks at it (Method 1's speed law slows the leader as the herd falls behind) is
+caught by it: cows that walk into a robot shove it onto others, and a robot closed in among
+followers cannot lead out without striking (docs/collision-aware.md, "Crowds"). Walking on
+ahead of them, at their pace, is what a leader of followers does.
 """
 
 from __future__ import annotations
@@ -34,6 +47,7 @@ import numpy as np
 
 from herdphys.controllers.base import Context, Layer, register_layer
 from herdphys.model.state import COW, FENCE, ROBOT, SimState
+from herdphys.schema.rows import Telemetry
 from herdphys.schema.world import CountOrZero, LayerSpec, NonNegative, Positive
 
 _TRAIL_SPACING = 1.0
@@ -56,13 +70,18 @@ class UnblockSpec(LayerSpec):
     """Speed (m/s) the leader steps back along its trail at while the herd is pressed."""
     max_wait: Positive = 120.0
     """Longest the leader waits for a pressed herd (s) before it goes on for as long again."""
+    keep_ahead: NonNegative = 5.0
+    """Seconds within which cows walking after the leader faster than it goes would reach it,
+    from which on it walks on ahead of them at their pace (0: never)."""
 
 
 class Unblock(Layer):
-    """See the module's docs. Telemetry: robots ``sliding`` and ``backing_off``, and whether
-    the leader is ``waiting`` for a pressed herd (1: stepping back, 2: waiting in sight)."""
+    """See the module's docs. Telemetry: robots ``sliding`` and ``backing_off``, whether
+    the leader is ``waiting`` for a pressed herd (1: stepping back, 2: waiting in sight), and
+    by how much it walks on ``ahead`` of the cows after it (m/s)."""
 
-    telemetry_names = ("sliding", "backing_off", "waiting")
+    telemetry_names = ("sliding", "backing_off", "waiting",
+                       Telemetry("ahead", unit="m/s", label="keeping ahead by"))
 
     def __init__(self, spec: UnblockSpec, context: Context) -> None:
         super().__init__(spec, context)
@@ -73,6 +92,9 @@ class Unblock(Layer):
         self.trail: list[tuple[float, float]] = []
         self.pressed_since = -math.inf
         self.go_until = -math.inf
+        world = context.world
+        self.contact_gap = world.herd.radius + world.robots.radius
+        self.max_speed = float(world.robots.drive.max_speed)
 
     def reset(self, state: SimState) -> None:
         if state.n:
@@ -83,6 +105,7 @@ class Unblock(Layer):
             return
         self._extend_trail(state.robots[0])
         self.telemetry[2] = self._pressed(state, commands)
+        self.telemetry[3] = 0.0 if self.telemetry[2] else self._keep_ahead(state, commands)
         spec, t = self.spec, state.t
         sliding = backing = 0
         if not (state.blocked.any() or (self.back_off_until > t).any()):
@@ -127,6 +150,33 @@ class Unblock(Layer):
         if float(tangent @ lean) < 0.0:
             tangent = -tangent
         return tangent * speed
+
+    def _keep_ahead(self, state: SimState, commands: np.ndarray) -> float:
+        """Raise the leader's speed along its method's way on to that of the cows behind it
+        that walk that way faster and would reach it within ``keep_ahead`` seconds (module
+        docs); returns by how much (m/s)."""
+        horizon = self.spec.keep_ahead
+        if horizon == 0.0 or state.m == 0 or self.method is None:
+            return 0.0
+        way = self.method.way_on(state)
+        if way is None:
+            return 0.0
+        ex, ey = float(way[0]), float(way[1])
+        speed = float(commands[0, 0]) * ex + float(commands[0, 1]) * ey
+        offset = state.cows - state.robots[0]
+        along = offset[:, 0] * ex + offset[:, 1] * ey
+        pace = state.cow_velocities[:, 0] * ex + state.cow_velocities[:, 1] * ey
+        gap = np.hypot(offset[:, 0], offset[:, 1]) - self.contact_gap
+        closing = pace - speed
+        after = (along < 0.0) & (closing > 0.0) & (gap < closing * horizon)
+        if not after.any():
+            return 0.0
+        raised = min(float(pace[after].max()), self.max_speed) - speed
+        if raised <= 0.0:
+            return 0.0
+        commands[:, 0] += raised * ex      # the followers keep their places about it
+        commands[:, 1] += raised * ey
+        return raised
 
     def _extend_trail(self, leader: np.ndarray) -> None:
         x, y = float(leader[0]), float(leader[1])
