@@ -1,9 +1,9 @@
 # The crowd study's layers one part at a time (docs/collision-aware.md, "Crowds"): gentle's
-# switches and each layer alone, against all three, on the worlds of `compare crowds` where
-# cows press in, contact mode, 3 seeds paired by seed. Two rows are measurements, not
-# variants to use: gentle on the followers only (the leader left to the method), and no
-# layers with the drive capped at the strike speed (robots that can never drive at a cow
-# faster than metrics.strike_speed).
+# switches, unblock's keep_ahead and each layer alone, against all three, on the worlds of
+# `compare crowds` where cows press in, contact mode, 3 seeds paired by seed. Two rows are
+# measurements, not variants to use: gentle on the followers only (the leader left to the
+# method), and no layers with the drive capped at the strike speed (robots that can never
+# drive at a cow faster than metrics.strike_speed).
 #
 #   python -m herdphys compare examples/compare-crowd-parts.yaml --out runs/crowd-parts --workers 2
 title: The layers in crowds, one part at a time
@@ -33,5 +33,7 @@ variants:
   all three, gentle on followers:
     controller: {collision_aware: [unblock, slide, {name: gentle, applies_to: followers}]}
   none, drive capped at 0.3 m/s: {robots: {drive: {max_speed: 0.3}}}
+  all three, no keep ahead:
+    controller: {collision_aware: [{name: unblock, keep_ahead: 0}, slide, gentle]}
 metrics: [reached_goal, time_to_goal, robot_cow_strikes, robot_cow_strikes_commanded,
           leader_blocked_seconds]
