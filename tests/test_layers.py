@@ -157,9 +157,16 @@ def test_cows_ahead_far_behind_or_slower_than_the_leader_leave_its_command_alone
 
 
 def test_a_method_without_a_way_on_keeps_its_commands_among_cows_walking_after_it():
-    commands, sim = led_on([(97.0, 100.0)], (1.0, 0.0), method="potential_field")
+    commands, sim = led_on([(97.0, 100.0)], (1.0, 0.0), method="drive")
     assert sim.controller.way_on(sim.state) is None
     np.testing.assert_allclose(commands, [[0.3, 0.1], [0.35, 0.1]])
+
+
+def test_method_3_leads_on_along_its_fields_direction_at_the_herd_centre():
+    _, sim = led_on([(97.0, 100.0)], (0.0, 0.0), method="potential_field")
+    base = sim.controller.base  # type: ignore[attr-defined]
+    np.testing.assert_allclose(sim.controller.way_on(sim.state), [base.nx, base.ny])
+    assert np.hypot(base.nx, base.ny) == pytest.approx(1.0)
 
 
 def test_methods_1_and_2_lead_on_along_their_path_until_its_end():

@@ -110,7 +110,7 @@ class Controller(_Built):
         this step, or None where it has none (a method that chooses afresh each step where
         to go, or a way that has ended). Layers read it to lead on ahead of cows that walk
         after the leader (``unblock``'s ``keep_ahead``); Methods 1 and 2 give their path's
-        direction at the leader."""
+        direction at the leader, Method 3 its field's direction at the herd centre."""
         return None
 
     def leader_velocity(self, state: SimState) -> tuple[float, float]:

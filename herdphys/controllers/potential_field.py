@@ -49,6 +49,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Annotated, ClassVar, Literal
 
+import numpy as np
 from pydantic import Field as Default
 from pydantic import Strict, model_validator
 
@@ -206,6 +207,10 @@ class PotentialField(Controller):
             return False
         self.nx, self.ny = fx / norm, fy / norm
         return True
+
+    def way_on(self, state: SimState) -> np.ndarray | None:
+        """The field's direction at the herd centre: the way the leader leads it on."""
+        return np.array([self.nx, self.ny])
 
     def leader_velocity(self, state: SimState) -> tuple[float, float]:
         cx, cy = float(state.herd_center[0]), float(state.herd_center[1])

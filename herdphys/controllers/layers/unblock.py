@@ -26,8 +26,9 @@ method leads on, :meth:`~herdphys.controllers.base.Controller.way_on`) walk that
 than the leader goes and would reach it within ``keep_ahead`` seconds, the leader's speed
 along the way is raised to the fastest of theirs (at most its drive's ``max_speed``); the
 part of its command across the way is the method's, and the followers keep their places.
-Only a method that declares a way on is led on so (the paper's Methods 1 and 2, along their
-path); one that chooses afresh each step where to go keeps its own commands.
+Only a method that declares a way on is led on so (the paper's three methods: Methods 1 and 2
+along their path, Method 3 along its field's direction); one that chooses afresh each step
+where to go keeps its own commands.
 
 Why this design: pushing harder never frees a robot from a crowd or a fence; sliding costs
 least, backing off frees it from a dead end; and a leader that keeps pulling a herd into a
