@@ -47,12 +47,35 @@ from typing import Literal
 import numpy as np
 
 from herdphys.controllers.base import Context, Layer, register_layer
+from herdphys.model.kernels import njit
 from herdphys.model.state import COW, FENCE, ROBOT, SimState
 from herdphys.schema.rows import Telemetry
 from herdphys.schema.world import CountOrZero, LayerSpec, NonNegative, Positive
 
 _TRAIL_SPACING = 1.0
 """Distance (m) between the points of the leader's trail."""
+
+
+@njit(cache=True)
+def fastest_after(cows: np.ndarray, cow_velocities: np.ndarray, lx: float, ly: float,
+                  ex: float, ey: float, speed: float, contact_gap: float, horizon: float
+                  ) -> float:
+    """The fastest pace along ``(ex, ey)`` of the cows behind the leader at ``(lx, ly)`` that
+    walk that way faster than ``speed`` and would reach it within ``horizon`` seconds, or
+    -inf if none does: one pass over the cows."""
+    top = -math.inf
+    for j in range(cows.shape[0]):
+        ox = cows[j, 0] - lx
+        oy = cows[j, 1] - ly
+        if ox * ex + oy * ey >= 0.0:
+            continue                      # not behind it
+        pace = cow_velocities[j, 0] * ex + cow_velocities[j, 1] * ey
+        closing = pace - speed
+        if closing <= 0.0 or pace <= top:
+            continue
+        if math.hypot(ox, oy) - contact_gap < closing * horizon:
+            top = pace
+    return top
 
 
 class UnblockSpec(LayerSpec):
@@ -164,15 +187,12 @@ class Unblock(Layer):
             return 0.0
         ex, ey = float(way[0]), float(way[1])
         speed = float(commands[0, 0]) * ex + float(commands[0, 1]) * ey
-        offset = state.cows - state.robots[0]
-        along = offset[:, 0] * ex + offset[:, 1] * ey
-        pace = state.cow_velocities[:, 0] * ex + state.cow_velocities[:, 1] * ey
-        gap = np.hypot(offset[:, 0], offset[:, 1]) - self.contact_gap
-        closing = pace - speed
-        after = (along < 0.0) & (closing > 0.0) & (gap < closing * horizon)
-        if not after.any():
+        leader = state.robots[0]
+        top = fastest_after(state.cows, state.cow_velocities, float(leader[0]),
+                            float(leader[1]), ex, ey, speed, self.contact_gap, horizon)
+        if top == -math.inf:
             return 0.0
-        raised = min(float(pace[after].max()), self.max_speed) - speed
+        raised = min(top, self.max_speed) - speed
         if raised <= 0.0:
             return 0.0
         commands[:, 0] += raised * ex      # the followers keep their places about it
