@@ -28,6 +28,7 @@ def test_the_shipped_controllers_and_layers_conform_in_both_modes(name):
     ("not_a_number", "commands", "robot 0 got (nan, "),
     ("unseeded", "deterministic", "first differs at step"),
     ("explode", "commands", "ZeroDivisionError"),
+    ("long_way", "commands", "way_on() gave (3.0, 0.0) at step 0"),
 ])
 def test_a_controller_that_breaks_a_rule_fails_that_check_by_name(name, check, says):
     report = check_controller(name, steps=30)

@@ -7,8 +7,9 @@ user gives, and these are checked, in order:
 
 1. ``builds``: its spec validates with its defaults (or the world's values), and it builds and
    resets;
-2. ``commands``: every step it fills the (n, 2) command array with finite numbers, and its
-   telemetry has one finite value per name;
+2. ``commands``: every step it fills the (n, 2) command array with finite numbers, its
+   telemetry has one finite value per name, and its way on (``way_on``), if it gives one, is
+   a unit vector of two numbers;
 3. ``state untouched``: it does not write into the state it is given (the state's arrays are
    made read-only while it runs, and compared before and after);
 4. ``deterministic``: two runs with one seed give the same bits (the first differing step is
@@ -156,6 +157,7 @@ class _Watched(Controller):
                 start = time.perf_counter()
                 self.inner.command(state, out)
                 self.calls.append(time.perf_counter() - start)
+                way = self.inner.way_on(state)
         except ValueError as exc:
             if "read-only" in str(exc):
                 raise _Failed("state untouched", f"it writes into the state at step "
@@ -172,6 +174,9 @@ class _Watched(Controller):
             i = int(np.flatnonzero(bad)[0])
             raise _Failed("commands", f"robot {i} got ({out[i, 0]}, {out[i, 1]}) at step "
                                       f"{state.step} (not filled, or not finite)")
+        if way is not None and not _is_unit(way):
+            raise _Failed("commands", f"way_on() gave {way!r} at step {state.step} (a unit "
+                                      "vector of two numbers, or None)")
         tele = self.inner.telemetry
         if len(tele) != len(self.inner.telemetry_names):
             raise _Failed("commands", f"telemetry has {len(tele)} values for "
@@ -179,6 +184,15 @@ class _Watched(Controller):
         if not np.isfinite(tele).all():
             values = dict(zip(self.inner.telemetry_names, tele.tolist(), strict=True))
             raise _Failed("commands", f"telemetry {values} at step {state.step} is not finite")
+
+
+def _is_unit(way: object) -> bool:
+    try:
+        vector = np.asarray(way, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    return (vector.shape == (2,) and bool(np.isfinite(vector).all())
+            and abs(float(np.hypot(vector[0], vector[1])) - 1.0) < 1e-6)
 
 
 def _controller_section(name: str, world_raw: dict[str, Any], layers: Sequence[str]

@@ -47,7 +47,20 @@ class Unseeded(Controller):
         return (random.random(), 0.0)         # not from the run's seed
 
 
+class LongWaySpec(ControllerSpec):
+    method: Literal["long_way"] = "long_way"
+
+
+class LongWay(Controller):
+    def leader_velocity(self, state):
+        return (0.1, 0.0)
+
+    def way_on(self, state):
+        return (3.0, 0.0)                     # not a unit vector
+
+
 register(ExplodeSpec, Explode)
 register(ScribbleSpec, Scribble)
 register(NotANumberSpec, NotANumber)
 register(UnseededSpec, Unseeded)
+register(LongWaySpec, LongWay)
