@@ -27,6 +27,14 @@ def check_out_folder(path: Path, force: bool, marker: str | None = None) -> bool
                      "to write into it)")
 
 
+def refuse_fewer_seeds(path: Path, held: int, asked: int, kind: str) -> None:
+    """Refuse to resume a folder of ``held`` seeds per run with ``asked`` fewer: the runs of the
+    seeds left out would be dropped (``kind``: ``sweep``, ``comparison``)."""
+    if held > asked:
+        raise UsageError(f"--out {path} holds a {kind} of {held} seeds; --seeds {asked} would "
+                         f"drop runs (give --seeds {held} or more, or --force to start over)")
+
+
 def make_out_folder(path: Path) -> None:
     """Create the folder (and its parents), one line naming it if that fails."""
     try:

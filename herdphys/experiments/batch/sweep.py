@@ -45,7 +45,7 @@ from herdphys.experiments.batch.results import (
     write_summary,
 )
 from herdphys.experiments.batch.runner import executor_for, run_tasks
-from herdphys.io.out_folder import check_out_folder, make_out_folder
+from herdphys.io.out_folder import check_out_folder, make_out_folder, refuse_fewer_seeds
 from herdphys.io.record import write_json
 from herdphys.schema.errors import UsageError
 from herdphys.schema.version import __version__
@@ -308,10 +308,7 @@ def check_sweep_folder(folder: Path, plan: SweepPlan, force: bool) -> None:
             raise UsageError(f"--out {folder} holds a sweep with other arguments ({what}); "
                              "give the same arguments to resume it, another --out, or "
                              "--force to start over")
-    if int(old.get("seeds", 0)) > args["seeds"]:
-        raise UsageError(f"--out {folder} holds a sweep of {old['seeds']} seeds; --seeds "
-                         f"{args['seeds']} would drop runs (give --seeds {old['seeds']} or "
-                         "more, or --force to start over)")
+    refuse_fewer_seeds(folder, int(old.get("seeds", 0)), int(args["seeds"]), "sweep")
 
 
 def write_sweep_folder(folder: Path, plan: SweepPlan, force: bool) -> None:

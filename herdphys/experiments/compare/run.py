@@ -55,7 +55,7 @@ from herdphys.experiments.compare.plan import (
     ComparePlan,
 )
 from herdphys.experiments.compare.variants import ALL
-from herdphys.io.out_folder import check_out_folder, make_out_folder
+from herdphys.io.out_folder import check_out_folder, make_out_folder, refuse_fewer_seeds
 from herdphys.io.record import atomic_write_text, write_json
 from herdphys.schema.errors import UsageError
 
@@ -124,10 +124,7 @@ def check_compare_folder(folder: Path, plan: ComparePlan, force: bool) -> None:
             raise UsageError(f"--out {folder} holds another comparison ({what}); give the same "
                              "file and options to resume it, another --out, or --force to "
                              "start over")
-    if int(old.get("seeds", 0)) > new["seeds"]:
-        raise UsageError(f"--out {folder} holds a comparison of {old['seeds']} seeds; --seeds "
-                         f"{new['seeds']} would drop runs (give --seeds {old['seeds']} or more, "
-                         "or --force to start over)")
+    refuse_fewer_seeds(folder, int(old.get("seeds", 0)), int(new["seeds"]), "comparison")
 
 
 def variants_dropped(old: Any, new: dict[str, list[str]]) -> str | None:
